@@ -5,7 +5,7 @@
 # of over an hour at the paper's dp 0.02); extra arguments go to the solver (e.g. --device cpu).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo build --release --bins
+cargo build --release --workspace --bins
 bin=target/release
 "$bin/gencase" cases/flume.yaml ${FLUME_DP:+--dp "$FLUME_DP"}
 "$bin/solver" "$@"

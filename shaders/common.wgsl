@@ -139,6 +139,15 @@ fn tait_pressure_delta(d: f32) -> f32 {
     return K.b * (pow(1.0 + e, K.gamma) - 1.0);
 }
 
+// (1 + x)^a - 1 by its Taylor series to x^4, for Fourtakas' hydrostatic density difference
+// (mirrors flume_core::eos::hydrostatic_ratio_minus_one: |x| stays below 0.02 within a support).
+fn hydrostatic_ratio_minus_one(x: f32, a: f32) -> f32 {
+    let c2 = a * (a - 1.0) / 2.0;
+    let c3 = c2 * (a - 2.0) / 3.0;
+    let c4 = c3 * (a - 3.0) / 4.0;
+    return x * (a + x * (c2 + x * (c3 + x * c4)));
+}
+
 // A position (cell, offset) with the offset brought back into [0, side).
 struct CellPos {
     cell: vec2<i32>,

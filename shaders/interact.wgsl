@@ -64,7 +64,7 @@ fn pairs(acc: ptr<function, Acc>, b0: u32, b1: u32, fb: bool, sx: f32, sz: f32, 
             if (K.diffusion == DIFF_MOLTENI) {
                 (*acc).dd += (ra * irb - 1.0) * fac * r2 * inv_r2e;
             } else if (K.diffusion == DIFF_FOURTAKAS || K.diffusion == DIFF_FOURTAKAS_FULL) {
-                let rho_h = K.rho0 * (pow(1.0 + K.kg * dz, K.inv_gamma) - 1.0);
+                let rho_h = K.rho0 * hydrostatic_ratio_minus_one(K.kg * dz, K.inv_gamma);
                 (*acc).dd += ((rb - ra) - rho_h) * fac * r2 * irb * inv_r2e;
             }
         }

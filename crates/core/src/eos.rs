@@ -43,6 +43,24 @@ pub fn hydrostatic_density(z: f64, surface: f64, rho0: f64, g: f64, b: f64, gamm
     tait_density(rho0 * g * depth, rho0, b, gamma)
 }
 
+/// The hydrostatic density difference of Fourtakas' diffusion term divided by rho0:
+/// `(1 + x)^a - 1` with `x = rho0 g z_ab / B` and `a = 1/gamma`, by its Taylor series to x^4.
+///
+/// Within a kernel support `|x| <= rho0 g 2h / B` is about 3e-3 for the flume (and below 0.02 for
+/// any case with `c0 >= 10 sqrt(g depth)` and `2h` below a fifth of the depth); at |x| = 0.02 the
+/// first dropped term, `a(a-1)(a-2)(a-3)(a-4)/120 x^5`, is 3e-8 of the result: rounding in f32.
+/// A `powf` per pair stops the pair loop from vectorising (it made the pass 3.6 times slower).
+/// The WGSL mirror in `shaders/common.wgsl` evaluates the same polynomial.
+#[inline(always)]
+pub fn hydrostatic_ratio_minus_one<T: Float>(x: T, a: T) -> T {
+    let one = T::one();
+    let n = |v: f64| T::from(v).unwrap();
+    let c2 = a * (a - one) / n(2.0);
+    let c3 = c2 * (a - n(2.0)) / n(3.0);
+    let c4 = c3 * (a - n(3.0)) / n(4.0);
+    x * (a + x * (c2 + x * (c3 + x * c4)))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -77,5 +95,23 @@ mod tests {
         let p = tait_pressure(rho, 1000.0, b, 7.0);
         assert!((p - 1000.0 * 9.81 * 1.39).abs() < 1e-6, "p {p}");
         assert_eq!(hydrostatic_density(2.0, 1.4, 1000.0, 9.81, b, 7.0), 1000.0);
+    }
+
+    #[test]
+    fn hydrostatic_series_matches_powf_within_the_support() {
+        let a = 1.0 / 7.0;
+        for i in -100..=100 {
+            let x = 0.02 * i as f64 / 100.0;
+            let exact = (1.0 + x).powf(a) - 1.0;
+            let series = hydrostatic_ratio_minus_one(x, a);
+            assert!(
+                (series - exact).abs() <= 5e-8 * exact.abs() + 1e-15,
+                "x {x}: series {series} exact {exact}"
+            );
+        }
+        // Another gamma and f32.
+        let exact = (1.01f64).powf(1.0 / 1.5) - 1.0;
+        let s32 = hydrostatic_ratio_minus_one(0.01f32, 1.0 / 1.5) as f64;
+        assert!((s32 - exact).abs() < 1e-5 * exact, "{s32} {exact}");
     }
 }

@@ -19,6 +19,7 @@
 use super::neighbours::CellList;
 use crate::params::SimParams;
 use flume_core::case::DensityDiffusion;
+use flume_core::eos::hydrostatic_ratio_minus_one;
 use flume_core::kernel::Wendland;
 use rayon::prelude::*;
 
@@ -503,7 +504,7 @@ fn pairs<const D: u8>(
             let dd = match D {
                 MOLTENI => (ra * irb - 1.0) * fac * r2[l] * inv_r2e,
                 _ => {
-                    let rho_h = k.rho0 * ((1.0 + k.kg * dz[l]).powf(k.inv_gamma) - 1.0);
+                    let rho_h = k.rho0 * hydrostatic_ratio_minus_one(k.kg * dz[l], k.inv_gamma);
                     ((rb - ra) - rho_h) * fac * r2[l] * irb * inv_r2e
                 }
             };
