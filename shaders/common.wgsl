@@ -20,6 +20,19 @@ const DIFF_MOLTENI: u32 = 1u;
 const DIFF_FOURTAKAS: u32 = 2u;
 const DIFF_FOURTAKAS_FULL: u32 = 3u;
 
+// Boundary conditions (Consts.boundary; Rust: gpu::types::BC_*).
+const BC_DBC: u32 = 0u;
+const BC_MDBC: u32 = 1u;
+
+// mDBC slip modes (Consts.slip; Rust: gpu::types::SLIP_*, mirrors flume_core::case::Slip).
+const SLIP_WALL: u32 = 0u;
+const SLIP_NO_SLIP: u32 = 1u;
+const SLIP_FREE_SLIP: u32 = 2u;
+
+// mDBC: |det| of the corrected system below which the Shepard value is used (mirrors
+// solver::mdbc::DET_MIN; checked by a test).
+const MDBC_DET_MIN: f32 = 1e-3;
+
 // The run's constants (f32 conversions of SimParams; Rust: gpu::types::Consts).
 struct Consts {
     alpha_d: f32,      // Wendland 7 / (4 pi h^2)
@@ -48,8 +61,8 @@ struct Consts {
     drho_max: f32,     // rho_max - rho0
     g: f32,            // gravity magnitude, acting in -z
     removed_key: u32,  // 2 ncell: the bucket of removed particles
-    _pad0: u32,
-    _pad1: u32,
+    boundary: u32,     // BC_DBC or BC_MDBC
+    slip: u32,         // mDBC: SLIP_WALL, SLIP_NO_SLIP or SLIP_FREE_SLIP
 }
 
 // What changes per step (Rust: gpu::types::StepUniform).
@@ -61,7 +74,7 @@ struct Step {
     half_cell: i32,    // paddle displacement at t + dt/2 as cell + offset
     half_off: f32,
     half_vel: f32,
-    _p0: u32,
+    start_vel: f32,    // paddle velocity at t (mDBC's wall velocity before the predictor)
     full_cell: i32,    // paddle displacement at t + dt
     full_off: f32,
     full_vel: f32,

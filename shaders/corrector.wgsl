@@ -2,7 +2,9 @@
 // at t^(n+1/2): v = v_pre + dt (a - g e_z), r = r_pre + dt (v_pre + v)/2 (fluid) and
 // rho = rho_pre (2 - eps)/(2 + eps), eps = -(drho/dt) dt / rho_half, written for the deviation
 // d = rho - rho0 as d_pre - rho_pre 2 eps / (2 + eps) (no cancellation in f32); boundaries
-// clamped to rho >= rho0. Removal and the paddle follow in their own passes.
+// clamped to rho >= rho0 (DBC; with mDBC a boundary particle keeps the density the mDBC pass
+// gave it before this stage's interaction, as solver::cpu's restore_mdbc_rho). Removal and the
+// paddle follow in their own passes.
 
 @group(0) @binding(1) var<uniform> S: Step;
 @group(0) @binding(2) var<storage, read_write> parts: array<Particle>;
@@ -26,7 +28,7 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec
         p.off = q.off;
         p.vel = v;
         p.rho = rho;
-    } else {
+    } else if (K.boundary == BC_DBC) {
         p.rho = max(rho, 0.0);
     }
     parts[i] = p;

@@ -338,23 +338,21 @@ pub fn run(opts: &Options, cwd: &Path) -> Result<Outcome, SolverError> {
         SolverError::BadOption(format!("cannot start {:?} threads: {e}", opts.threads))
     })?;
     let params = params::SimParams::from_case(&case);
-    // mDBC runs on the CPU backend only for now: an error when the GPU is asked for, the CPU
-    // when `auto` would have picked the GPU.
-    let mdbc = params.boundary == flume_core::case::BoundaryCondition::Mdbc;
-    if use_gpu && mdbc && opts.device == Device::Gpu {
-        return Err(SolverError::Device(
-            "mDBC is not on the GPU backend yet; use --device cpu".into(),
-        ));
-    }
-    if use_gpu && mdbc && !opts.quiet {
-        eprintln!("solver: device auto: mDBC is not on the GPU backend yet, using the CPU");
-    }
-    let use_gpu = use_gpu && !mdbc;
     let paddle = motion::Paddle::new(case.paddle.map(|p| p.law));
     pool.install(|| {
         let mut backend: Box<dyn backend::Backend> = if use_gpu {
-            let mut g = gpu::GpuBackend::new(&frame.particles, params, paddle.at(t_start))
-                .map_err(|e| SolverError::Device(e.to_string()))?;
+            let mut g = gpu::GpuBackend::with_normals(
+                &frame.particles,
+                frame.normals.as_deref(),
+                params,
+                paddle.at(t_start),
+            )
+            .map_err(|e| match e {
+                gpu::GpuError::NoNormals | gpu::GpuError::NormalsLength { .. } => {
+                    SolverError::Device(format!("{}: {e}", ppath.display()))
+                }
+                e => SolverError::Device(e.to_string()),
+            })?;
             if !opts.quiet {
                 eprintln!("solver: GPU backend on {}", g.adapter());
             }

@@ -2,10 +2,10 @@
 //! file per pass in `shaders/` and one module here per pass owning its layout and dispatch.
 //!
 //! All state stays on the device between steps. One step is, as on the CPU:
-//! sort (cell index with atomic counts, prefix scan, scatter), interaction, predictor, paddle;
-//! sort, interaction, corrector, paddle, removal; then one small read of the step's maxima
-//! (48 bytes: the next dt, the blow-up flag and the removal count) and, only when particles were
-//! removed, of their records.
+//! sort (cell index with atomic counts, prefix scan, scatter), mDBC (`boundary: mdbc` only),
+//! interaction, predictor, paddle; sort, mDBC, interaction, corrector, paddle, removal; then one
+//! small read of the step's maxima (48 bytes: the next dt, the blow-up flag and the removal
+//! count) and, only when particles were removed, of their records.
 //!
 //! Precision: single precision arithmetic, but positions are an integer cell plus an f32 offset
 //! inside it (resolution ~1e-8 m anywhere in the flume; plain f32 absolute positions round away
@@ -30,6 +30,7 @@ pub mod cell_index;
 pub mod corrector;
 pub mod device;
 pub mod interact;
+pub mod mdbc;
 pub mod paddle;
 pub mod predictor;
 pub mod remove;
@@ -43,6 +44,9 @@ mod tests;
 #[cfg(test)]
 mod restart_tests;
 
+#[cfg(test)]
+mod mdbc_tests;
+
 pub use device::{auto_choice, bench_guard, probe_adapter, AdapterSummary, Gpu};
 
 use crate::backend::{
@@ -51,6 +55,7 @@ use crate::backend::{
 use crate::motion::{PaddleKinematics, PaddleState};
 use crate::params::SimParams;
 use device::Pass;
+use flume_core::case::BoundaryCondition;
 use flume_core::eos::tait_pressure;
 use flume_core::particles::{Kind, ParticleSet};
 use std::time::{Duration, Instant};
@@ -103,6 +108,17 @@ pub enum GpuError {
         /// The adapter's limit.
         limit: u64,
     },
+    /// `boundary: mdbc` without boundary normals.
+    #[error("initial.vtk has no Normal array: run gencase again")]
+    NoNormals,
+    /// The normals do not match the particles.
+    #[error("the Normal array has {got} entries for {want} particles: run gencase again")]
+    NormalsLength {
+        /// Entries in the Normal array.
+        got: usize,
+        /// Particles.
+        want: usize,
+    },
     /// Creating the device's resources failed (out of memory, or a validation error).
     #[error("creating GPU resources failed: {0}")]
     Resources(String),
@@ -122,6 +138,8 @@ struct Passes {
     paddle: Pass,
     remove: Pass,
     scan: scan::Scan,
+    /// With `boundary: mdbc` only.
+    mdbc: Option<Pass>,
 }
 
 /// The bind groups, built once ([0] serves the first half step, [1] the second).
@@ -134,6 +152,8 @@ struct Binds {
     corrector: wgpu::BindGroup,
     paddle: [wgpu::BindGroup; 2],
     remove: wgpu::BindGroup,
+    /// With `boundary: mdbc` only ([0] on buffer B, [1] on buffer A).
+    mdbc: Option<[wgpu::BindGroup; 2]>,
 }
 
 /// The device buffers.
@@ -187,6 +207,9 @@ pub struct GpuBackend {
     download_staging: Option<wgpu::Buffer>,
     error: Option<GpuError>,
     read_wait: Duration,
+    /// The paddle's velocity at the state's time [m/s] (mDBC's wall velocity before the
+    /// predictor, as the CPU backend's).
+    paddle_vel: f64,
 }
 
 impl std::fmt::Debug for GpuBackend {
@@ -218,11 +241,30 @@ fn validate(set: &ParticleSet) -> Result<(), GpuError> {
     Ok(())
 }
 
+/// mDBC needs one normal per particle (as [`crate::cpu::CpuBackend::with_normals`] checks).
+fn check_normals(
+    set: &ParticleSet,
+    normals: Option<&[[f32; 2]]>,
+    params: &SimParams,
+) -> Result<(), GpuError> {
+    match (params.boundary, normals) {
+        (BoundaryCondition::Dbc, _) => Ok(()),
+        (BoundaryCondition::Mdbc, None) => Err(GpuError::NoNormals),
+        (BoundaryCondition::Mdbc, Some(nv)) if nv.len() != set.len() => {
+            Err(GpuError::NormalsLength {
+                got: nv.len(),
+                want: set.len(),
+            })
+        }
+        (BoundaryCondition::Mdbc, Some(_)) => Ok(()),
+    }
+}
+
 impl GpuBackend {
     /// Opens the adapter (see [`Gpu::new`]) and uploads `set` as [`crate::cpu::CpuBackend::new`]
     /// does: moving particles at `rest + paddle.displacement` with the paddle's velocity, fixed
     /// ones at rest, fluid particles already outside the domain or the density bounds removed
-    /// (and recorded).
+    /// (and recorded). `boundary: mdbc` needs the normals: [`GpuBackend::with_normals`].
     pub fn new(
         set: &ParticleSet,
         params: SimParams,
@@ -232,6 +274,20 @@ impl GpuBackend {
         Self::with_gpu(Gpu::new()?, set, params, paddle)
     }
 
+    /// As [`GpuBackend::new`], with the boundary normals of `set` (gencase's `Normal` array,
+    /// in `set`'s order), which `boundary: mdbc` needs (as
+    /// [`crate::cpu::CpuBackend::with_normals`]).
+    pub fn with_normals(
+        set: &ParticleSet,
+        normals: Option<&[[f32; 2]]>,
+        params: SimParams,
+        paddle: PaddleKinematics,
+    ) -> Result<Self, GpuError> {
+        validate(set)?;
+        check_normals(set, normals, &params)?;
+        Self::with_gpu_normals(Gpu::new()?, set, normals, params, paddle)
+    }
+
     /// As [`GpuBackend::new`] on an already open device.
     pub fn with_gpu(
         gpu: Gpu,
@@ -239,7 +295,19 @@ impl GpuBackend {
         params: SimParams,
         paddle: PaddleKinematics,
     ) -> Result<Self, GpuError> {
+        Self::with_gpu_normals(gpu, set, None, params, paddle)
+    }
+
+    /// As [`GpuBackend::with_normals`] on an already open device.
+    pub fn with_gpu_normals(
+        gpu: Gpu,
+        set: &ParticleSet,
+        normals: Option<&[[f32; 2]]>,
+        params: SimParams,
+        paddle: PaddleKinematics,
+    ) -> Result<Self, GpuError> {
         validate(set)?;
+        check_normals(set, normals, &params)?;
         let grid = Grid::new(&params);
         let n = set.len();
         let d = params.domain;
@@ -368,6 +436,13 @@ impl GpuBackend {
         let stats = gpu.storage("stats", STATS_WORDS as u64 * 4);
         let records = gpu.storage("removal records", n64 * 32);
         let stats_staging = gpu.staging("stats read-back", STATS_WORDS as u64 * 4);
+        // mDBC's interface vectors by id (checked present above)
+        let normals = match (params.boundary, normals) {
+            (BoundaryCondition::Mdbc, Some(nv)) => {
+                Some(gpu.storage_init("normals", &mdbc::normals_by_id(&set.id, nv)))
+            }
+            _ => None,
+        };
 
         let passes = Passes {
             cell_index: cell_index::pass(&gpu),
@@ -378,6 +453,7 @@ impl GpuBackend {
             paddle: paddle::pass(&gpu),
             remove: remove::pass(&gpu),
             scan: scan::Scan::new(&gpu, &consts, &counts, &starts, nb as u32),
+            mdbc: normals.as_ref().map(|_| mdbc::pass(&gpu)),
         };
         let [a, b] = &parts;
         let ci = |s: usize, p: &wgpu::Buffer| {
@@ -411,6 +487,15 @@ impl GpuBackend {
                 .paddle
                 .bind(&gpu, "paddle", &[&consts, &step, &stage[s], p])
         };
+        let md = |s: usize, p: &wgpu::Buffer, pass: &Pass, nv: &wgpu::Buffer| {
+            pass.bind(
+                &gpu,
+                "mdbc",
+                &[
+                    &consts, &step, &stage[s], &skey, &starts, nv, p, &hot0, &hot1,
+                ],
+            )
+        };
         let binds = Binds {
             cell_index: [ci(0, a), ci(1, b)],
             sort: [so(0, a, b), so(1, b, a)],
@@ -425,6 +510,10 @@ impl GpuBackend {
             remove: passes
                 .remove
                 .bind(&gpu, "remove", &[&consts, &step, a, &stats, &records]),
+            mdbc: match (&passes.mdbc, &normals) {
+                (Some(pass), Some(nv)) => Some([md(0, b, pass, nv), md(1, a, pass, nv)]),
+                _ => None,
+            },
         };
         if let Some(e) = pollster::block_on(val.pop()) {
             return Err(GpuError::Resources(e.to_string()));
@@ -432,6 +521,8 @@ impl GpuBackend {
         if let Some(e) = pollster::block_on(oom.pop()) {
             return Err(GpuError::Resources(e.to_string()));
         }
+        let mut other = vec![consts, keys, ranks, stage[0].clone(), stage[1].clone()];
+        other.extend(normals);
         let bufs = Buffers {
             step,
             parts,
@@ -444,7 +535,7 @@ impl GpuBackend {
             stats,
             records,
             stats_staging,
-            _other: vec![consts, keys, ranks, stage[0].clone(), stage[1].clone()],
+            _other: other,
         };
         Ok(Self {
             gpu,
@@ -463,6 +554,7 @@ impl GpuBackend {
             download_staging: None,
             error: None,
             read_wait: Duration::ZERO,
+            paddle_vel: paddle.velocity,
         })
     }
 
@@ -508,7 +600,7 @@ impl GpuBackend {
             half_cell: hc,
             half_off: ho,
             half_vel: paddle.half.velocity as f32,
-            _p0: 0,
+            start_vel: self.paddle_vel as f32,
             full_cell: fc,
             full_off: fo,
             full_vel: paddle.full.velocity as f32,
@@ -536,11 +628,16 @@ impl GpuBackend {
             .dispatch(&self.gpu, &mut p, &self.binds.sort[s], n);
     }
 
+    /// mDBC (with `boundary: mdbc`, as the CPU backend's `apply_mdbc`) and the interaction pass
+    /// for half step `s`, on the particles the sort just ordered.
     fn encode_interact(&self, enc: &mut wgpu::CommandEncoder, s: usize) {
         let mut p = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
             label: Some("interact"),
             timestamp_writes: None,
         });
+        if let (Some(pass), Some(bind)) = (&self.passes.mdbc, &self.binds.mdbc) {
+            pass.dispatch(&self.gpu, &mut p, &bind[s], self.alive);
+        }
         self.passes
             .interact
             .dispatch(&self.gpu, &mut p, &self.binds.interact[s], self.alive);
@@ -600,6 +697,8 @@ impl GpuBackend {
     ) -> Result<Option<[u32; STATS_WORDS]>, GpuError> {
         let t_step = Instant::now();
         self.write_step(dt, paddle);
+        // the state's time becomes t + dt
+        self.paddle_vel = paddle.full.velocity;
         let mut enc = self.encoder();
         enc.clear_buffer(&self.bufs.stats, 0, None);
         type Encode = fn(&GpuBackend, &mut wgpu::CommandEncoder);

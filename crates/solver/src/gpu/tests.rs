@@ -53,6 +53,10 @@ mod validate {
         check("remove", super::remove::SOURCE);
     }
     #[test]
+    fn mdbc_shader_validates() {
+        check("mdbc", super::mdbc::SOURCE);
+    }
+    #[test]
     fn eos_probe_shader_validates() {
         check("eos probe", super::EOS_PROBE);
     }
@@ -92,7 +96,7 @@ use crate::cpu::CpuBackend;
 use flume_core::case::{BoxSpec, DensityDiffusion};
 
 /// Pseudo-random numbers in [0, 1).
-fn lcg(seed: &mut u64) -> f64 {
+pub(crate) fn lcg(seed: &mut u64) -> f64 {
     *seed = seed
         .wrapping_mul(6364136223846793005)
         .wrapping_add(1442695040888963407);

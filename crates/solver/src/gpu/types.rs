@@ -3,7 +3,7 @@
 
 use crate::params::SimParams;
 use bytemuck::{Pod, Zeroable};
-use flume_core::case::DensityDiffusion;
+use flume_core::case::{BoundaryCondition, DensityDiffusion, Slip};
 use flume_core::kernel::Wendland;
 use flume_core::particles::Kind;
 
@@ -17,6 +17,17 @@ pub const MOVING: u32 = 2;
 pub const REMOVED: u32 = 3;
 /// The id bits of `tag`.
 pub const ID_MASK: u32 = 0x3fff_ffff;
+
+/// `Consts.boundary` of DBC (WGSL `BC_DBC`).
+pub const BC_DBC: u32 = 0;
+/// `Consts.boundary` of mDBC (WGSL `BC_MDBC`).
+pub const BC_MDBC: u32 = 1;
+/// `Consts.slip` of [`Slip::Wall`] (WGSL `SLIP_WALL`).
+pub const SLIP_WALL: u32 = 0;
+/// `Consts.slip` of [`Slip::NoSlip`] (WGSL `SLIP_NO_SLIP`).
+pub const SLIP_NO_SLIP: u32 = 1;
+/// `Consts.slip` of [`Slip::FreeSlip`] (WGSL `SLIP_FREE_SLIP`).
+pub const SLIP_FREE_SLIP: u32 = 2;
 
 /// The tag of a particle: `id | kind << 30`.
 pub fn tag(id: u32, kind: Kind) -> u32 {
@@ -64,8 +75,8 @@ pub struct Consts {
     pub drho_max: f32,
     pub g: f32,
     pub removed_key: u32,
-    pub _pad0: u32,
-    pub _pad1: u32,
+    pub boundary: u32,
+    pub slip: u32,
 }
 
 impl Consts {
@@ -111,8 +122,15 @@ impl Consts {
             drho_max: (p.rho_max - p.rho0) as f32,
             g: p.g as f32,
             removed_key: (2 * grid.nx * grid.nz) as u32,
-            _pad0: 0,
-            _pad1: 0,
+            boundary: match p.boundary {
+                BoundaryCondition::Dbc => BC_DBC,
+                BoundaryCondition::Mdbc => BC_MDBC,
+            },
+            slip: match p.slip {
+                Slip::Wall => SLIP_WALL,
+                Slip::NoSlip => SLIP_NO_SLIP,
+                Slip::FreeSlip => SLIP_FREE_SLIP,
+            },
         }
     }
 }
@@ -129,7 +147,8 @@ pub struct StepUniform {
     pub half_cell: i32,
     pub half_off: f32,
     pub half_vel: f32,
-    pub _p0: u32,
+    /// The paddle's velocity at t, the state's time (mDBC's wall velocity before the predictor).
+    pub start_vel: f32,
     pub full_cell: i32,
     pub full_off: f32,
     pub full_vel: f32,
