@@ -829,3 +829,116 @@ fn post_report_rejects_a_bad_section() {
         "{e}"
     );
 }
+
+#[test]
+fn post_compares_runs_and_takes_set_overrides() {
+    // Two reports of the exact wave, at 1.6 s and 2.0 s, the first into the case's own
+    // post/report, the second (another label, --out elsewhere) comparing with it and with a
+    // run that does not exist. The overrides go through --set only.
+    let tmp = tempfile::tempdir().unwrap();
+    let w = exact_wave();
+    exact_wave_case(tmp.path(), &w);
+    std::fs::write(tmp.path().join("lines.yaml"), REPORT_LINES).unwrap();
+    run_ok(
+        "post",
+        &["lines.yaml", "--no-plots", "--set", "report.time=1.6"],
+        tmp.path(),
+    );
+    run_ok(
+        "post",
+        &[
+            "lines.yaml",
+            "--out",
+            "second",
+            "--set",
+            "report.label=at 2 s",
+            "--set",
+            "report.compare=[{dir: case, label: at 1.6 s}, {dir: out/none, label: not run}]",
+        ],
+        tmp.path(),
+    );
+    let read = |p: &str| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(tmp.path().join(p)).unwrap()).unwrap()
+    };
+    let first = read("case/post/report/report.json");
+    let second = read("second/report/report.json");
+    // the report now holds what a comparison needs
+    assert!(first["surface"].as_array().unwrap().len() > 100);
+    assert!(!first["sph_lines"]["beds"].as_array().unwrap().is_empty());
+    assert_eq!(first["label"], "case");
+    let rows = second["comparison"]["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 3);
+    let f = |v: &serde_json::Value| v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"));
+    assert_eq!(rows[0]["label"], "at 2 s");
+    assert!((f(&rows[0]["time"]) - 2.0).abs() < 1e-9, "{}", rows[0]);
+    assert!((f(&rows[1]["time"]) - 1.6).abs() < 1e-9, "{}", rows[1]);
+    // each row's numbers are its own report's: crests, checks and the bed line's
+    for (row, rep) in [(&rows[0], &second), (&rows[1], &first)] {
+        let crests: Vec<f64> = rep["extrema"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|e| e["crest"] == true)
+            .map(|e| f(&e["x"]))
+            .collect();
+        let got: Vec<f64> = row["crests"].as_array().unwrap().iter().map(f).collect();
+        assert_eq!(got, crests);
+        let check = |id: &str| {
+            rep["checks"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|c| c["id"] == id)
+                .unwrap()["items"][0]["value"]
+                .clone()
+        };
+        assert!((f(&row["bed_u_fraction"]) - f(&check("bed_u_monotonic"))).abs() < 1e-12);
+        assert!((f(&row["bed_v_rms"]) - f(&check("v_zero_bed"))).abs() < 1e-12);
+        assert_eq!(row["bed_from"], "samples");
+        assert_eq!(row["checks_passed"], 10, "{row}");
+        assert_eq!(row["checks_applicable"], 10, "{row}");
+    }
+    // the crest moves at the celerity between the two times: 0.4 c
+    let dx = f(&rows[0]["crests"][0]) - f(&rows[1]["crests"][0]);
+    let l = w.wavelength();
+    let shift = (dx - 0.4 * w.celerity).rem_euclid(l);
+    assert!(shift.min(l - shift) < DP, "crest moved {dx} m");
+    assert_eq!(rows[2]["found"], false);
+    let md = std::fs::read_to_string(tmp.path().join("second/report/report.md")).unwrap();
+    assert!(md.contains("## 5. Runs compared"), "{md}");
+    assert!(md.contains("| | at 2 s | at 1.6 s |"), "{md}");
+    assert!(
+        md.contains("- `not run`: missing: no case directory out/none"),
+        "{md}"
+    );
+    for stem in [
+        "compare_surface",
+        "compare_height",
+        "compare_bed_u",
+        "compare_crest_u",
+    ] {
+        assert!(md.contains(&format!("(plots/{stem}.png)")), "{stem}");
+        assert!(tmp
+            .path()
+            .join(format!("second/report/plots/{stem}.png"))
+            .is_file());
+    }
+    let (h, n, _) = python_csv(&tmp.path().join("second/report/compare.csv"));
+    assert_eq!((h[0].as_str(), n), ("label", 3));
+
+    // an unknown key through --set: named, with the nearest, and nothing written
+    let out = run(
+        "post",
+        &["lines.yaml", "--out", "third", "--set", "report.tme=2"],
+        tmp.path(),
+    );
+    assert!(!out.status.success());
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        e.contains("field `report.tme`")
+            && e.contains("did you mean `time`?")
+            && e.contains("--set report.tme=2"),
+        "{e}"
+    );
+    assert!(!tmp.path().join("third").exists());
+}

@@ -14,7 +14,8 @@
 //! The same functions run on the exact stream-function wave (the report's sanity column),
 //! where every check must pass.
 
-use serde::Serialize;
+use crate::compare::{nan_f64, nan_vec};
+use serde::{Deserialize, Serialize};
 
 /// A least-squares line with the standard error of its slope.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -173,38 +174,51 @@ pub fn rms(v: &[f64]) -> f64 {
 }
 
 /// A vertical profile at `x`, z ascending, with the local surface height.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default)]
 pub struct Profile {
     /// Label (`crest1`, `trough2`).
     pub label: String,
     /// x [m].
+    #[serde(deserialize_with = "nan_f64")]
     pub x: f64,
     /// Heights above the bed [m], ascending.
+    #[serde(deserialize_with = "nan_vec")]
     pub z: Vec<f64>,
     /// Horizontal velocity [m/s] (NaN: no fluid).
+    #[serde(deserialize_with = "nan_vec")]
     pub u: Vec<f64>,
     /// Vertical velocity [m/s].
+    #[serde(deserialize_with = "nan_vec")]
     pub v: Vec<f64>,
     /// Gauge pressure [Pa].
+    #[serde(deserialize_with = "nan_vec")]
     pub p: Vec<f64>,
     /// Surface height above the bed here [m].
+    #[serde(deserialize_with = "nan_f64")]
     pub surface: f64,
 }
 
 /// A line along the bed from a crest (first sample) to the next trough (last sample).
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default)]
 pub struct BedLine {
     /// Label (`crest1-trough1`).
     pub label: String,
     /// Height of the line [m].
+    #[serde(deserialize_with = "nan_f64")]
     pub z: f64,
     /// x [m], from the crest to the trough.
+    #[serde(deserialize_with = "nan_vec")]
     pub x: Vec<f64>,
     /// Horizontal velocity [m/s].
+    #[serde(deserialize_with = "nan_vec")]
     pub u: Vec<f64>,
     /// Vertical velocity [m/s].
+    #[serde(deserialize_with = "nan_vec")]
     pub v: Vec<f64>,
     /// Gauge pressure [Pa].
+    #[serde(deserialize_with = "nan_vec")]
     pub p: Vec<f64>,
 }
 
@@ -217,7 +231,8 @@ impl BedLine {
 }
 
 /// The profiles the checks run on.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default)]
 pub struct Field {
     /// Profiles under crests.
     pub crests: Vec<Profile>,

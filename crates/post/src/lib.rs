@@ -7,13 +7,15 @@
 //! [`probe_vtk`] and [`plot`] write the results; [`analysis`] finds wave heights, periods,
 //! crests and troughs; [`paraview`] writes `open_run.py`; [`report`] writes the
 //! paper-reproduction report (with [`checks`] for Constantin's results and [`reflection`]
-//! for the two-gauge method). [`run`] does it all.
+//! for the two-gauge method, and [`compare`] for other runs on the same plots). [`sets`]
+//! applies `--set KEY=VALUE` overrides to the probes file. [`run`] does it all.
 //!
 //! Nothing is written until every frame has been read and sampled, so bad input leaves no
 //! output behind; each file is written atomically (temp + rename).
 
 pub mod analysis;
 pub mod checks;
+pub mod compare;
 pub mod csv_out;
 pub mod locate;
 pub mod paraview;
@@ -23,6 +25,7 @@ pub mod probes;
 pub mod reflection;
 pub mod report;
 pub mod sample;
+pub mod sets;
 #[cfg(test)]
 pub(crate) mod testutil;
 
@@ -81,6 +84,8 @@ pub struct Options {
     pub separator: Option<char>,
     /// Draw plots (overrides `plots:`).
     pub plots: Option<bool>,
+    /// `--set KEY=VALUE` overrides of any key of the probes file ([`sets`]).
+    pub set: Vec<String>,
     /// The current directory (for relative paths and `.openflume-last-case`).
     pub cwd: PathBuf,
 }
@@ -156,7 +161,23 @@ fn resolve_case_dir(
 /// Runs the whole post-processing described by `opts.lines`.
 pub fn run(opts: &Options) -> Result<Summary, PostError> {
     let lines_path = opts.cwd.join(&opts.lines);
-    let (mut lf, text) = probes::load(&lines_path)?;
+    run_lines(opts, &lines_path).map_err(|e| match e {
+        // an error about a value an override gave names the override, not the file's line
+        PostError::Input(c) if c.file == lines_path => {
+            let parsed: Vec<sets::Set> = opts
+                .set
+                .iter()
+                .filter_map(|s| sets::parse(s).ok())
+                .collect();
+            PostError::Input(sets::blame(c, &parsed))
+        }
+        e => e,
+    })
+}
+
+fn run_lines(opts: &Options, lines_path: &Path) -> Result<Summary, PostError> {
+    let lines_path = lines_path.to_path_buf();
+    let (mut lf, text) = probes::load_with(&lines_path, &opts.set)?;
     let src = Source {
         file: &lines_path,
         text: &text,
@@ -238,7 +259,7 @@ pub fn run(opts: &Options) -> Result<Summary, PostError> {
     }
 
     // The report: its own crest analysis at its time, the gauges' series, the theories.
-    let report_data = match &lf.report {
+    let mut report_data = match &lf.report {
         Some(r) => Some(build_report(
             r,
             &all_frames,
@@ -272,7 +293,6 @@ pub fn run(opts: &Options) -> Result<Summary, PostError> {
         }
     }
 
-    // Everything is sampled: now write.
     let base = lines_path
         .parent()
         .map(Path::to_path_buf)
@@ -282,6 +302,34 @@ pub fn run(opts: &Options) -> Result<Summary, PostError> {
         (None, Some(o)) => base.join(o),
         (None, None) => dir.post_dir(),
     };
+
+    // The comparison with other runs: read their reports (a missing one is listed, not an
+    // error).
+    if let (Some(spec), Some(rd)) = (&lf.report, report_data.as_mut()) {
+        if spec.label.is_none() {
+            if let Some(n) = dir.root.file_name() {
+                rd.label = n.to_string_lossy().into_owned();
+            }
+        }
+        if !spec.compare.is_empty() {
+            let lines_arg = opts.lines.display().to_string();
+            let mut runs = vec![compare::Run {
+                label: rd.label.clone(),
+                dir: Some(dir.root.clone()),
+                report: out_dir.join("report").join("report.json"),
+                data: Ok(rd.as_run()),
+                info: Some(rd.run_info.clone()),
+            }];
+            runs.extend(
+                spec.compare
+                    .iter()
+                    .map(|c| compare::load(c, &opts.cwd, &lines_arg)),
+            );
+            rd.comparison = Some(compare::compare(&runs, &rd.reference()));
+        }
+    }
+
+    // Everything is sampled: now write.
     let sep = lf.csv.separator.as_bytes()[0];
     let mut files = Vec::new();
     let mut overlays = Vec::new();

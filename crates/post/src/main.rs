@@ -32,8 +32,20 @@ use std::process::ExitCode;
 /// height_h}) and `report` (the paper-reproduction report under <out>/report/: report.md with
 /// its plots, report.json, checks.csv, extrema.csv, gauges.csv; keys time, x_range, spacing,
 /// gauges, wave, current, modes, reflection_x, window, paper, profile_count, bed_count,
-/// height_h, spacing_h, min_fraction, v_tolerance, p_surface_tolerance, phase_average).
+/// height_h, spacing_h, min_fraction, v_tolerance, p_surface_tolerance, phase_average,
+/// label, compare). `report.compare` is a list of other runs, each {dir: CASE_DIR, label} or
+/// {report: REPORT_DIR, label} (paths relative to the current directory; a run's report is
+/// <dir>/post/report/report.json unless `report` is given): the report then overlays every
+/// run that exists on one plot each (surface, H along the flume, bed u and v from crest 1 to
+/// the next trough on a normalised crest-to-trough position, u under crest 1) and tabulates
+/// them (dp, particles, settings, crests, troughs, spacing, generation, H, checks, bed u
+/// fraction decreasing, bed RMS v) in report.md, report.json and compare.csv; a run not made
+/// yet is listed with how to make it.
 /// Bed lines sit at the bed's interface + h, since a probe on the wall itself reads no fluid.
+///
+/// Any key can be overridden on the command line: `--set report.time=10 --set
+/// crests.0.time=10` (dotted keys, a number indexes a list; YAML values), e.g. for a report at
+/// another time into another directory with --out.
 ///
 /// Without `case:` in the file or --case, the case is the one gencase last wrote from the
 /// current directory. A sample probes file is cases/lines.yaml in the repository.
@@ -54,6 +66,11 @@ struct Cli {
     /// CSV field separator: `,` (default) or `;` (as DualSPHysics writes).
     #[arg(long, value_name = "CHAR")]
     separator: Option<char>,
+    /// Override any key of the probes file: `--set report.time=10 --set crests.0.time=10`
+    /// (dotted key, a number indexes a list; YAML value; repeatable). For variants without
+    /// copying the file.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
     /// Do not draw plots.
     #[arg(long)]
     no_plots: bool,
@@ -71,6 +88,7 @@ fn real_main() -> anyhow::Result<()> {
         long: cli.long.then_some(true),
         separator: cli.separator,
         plots: cli.no_plots.then_some(false),
+        set: cli.set,
         cwd: std::env::current_dir()?,
     };
     let s = post::run(&opts)?;

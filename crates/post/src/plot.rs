@@ -65,13 +65,128 @@ fn range(vals: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// Line colours: the Tableau 10 palette (distinct on white, no pale yellow), cycled.
+const COLOURS: [(u8, u8, u8); 10] = [
+    (31, 119, 180),
+    (255, 127, 14),
+    (44, 160, 44),
+    (214, 39, 40),
+    (148, 103, 189),
+    (140, 86, 75),
+    (227, 119, 194),
+    (127, 127, 127),
+    (188, 189, 34),
+    (23, 190, 207),
+];
+
+fn colour(k: usize) -> RGBAColor {
+    let (r, g, b) = COLOURS[k % COLOURS.len()];
+    RGBColor(r, g, b).to_rgba()
+}
+
+/// Where the legend covers the fewest points of the curves (the segments between points
+/// sampled too): the corners first, then the middle of either side. `x` and `y` are the axis
+/// ranges, `plot` the plotting area and `legend` the legend box, in pixels. Returns the
+/// position and how many sampled points it covers.
+fn legend_position(
+    curves: &[Curve],
+    x: (f64, f64),
+    y: (f64, f64),
+    plot: (u32, u32),
+    legend: (f64, f64),
+) -> (SeriesLabelPosition, usize) {
+    use SeriesLabelPosition::*;
+    let (pw, ph) = (plot.0 as f64, plot.1 as f64);
+    let to_px = |p: (f64, f64)| {
+        (
+            (p.0 - x.0) / (x.1 - x.0) * pw,
+            (y.1 - p.1) / (y.1 - y.0) * ph,
+        )
+    };
+    let mut pts = Vec::new();
+    for c in curves {
+        for w in c.points.windows(2) {
+            if !(w[0].0.is_finite()
+                && w[0].1.is_finite()
+                && w[1].0.is_finite()
+                && w[1].1.is_finite())
+            {
+                continue;
+            }
+            let (a, b) = (to_px(w[0]), to_px(w[1]));
+            let n = ((b.0 - a.0).hypot(b.1 - a.1) / 4.0)
+                .ceil()
+                .clamp(1.0, 400.0) as usize;
+            for i in 0..=n {
+                let f = i as f64 / n as f64;
+                pts.push((a.0 + f * (b.0 - a.0), a.1 + f * (b.1 - a.1)));
+            }
+        }
+        if let [p] = c.points.as_slice() {
+            pts.push(to_px(*p));
+        }
+    }
+    let (lw, lh) = legend;
+    let mid = |len: f64, l: f64| (len - l) / 2.0;
+    let cands = [
+        (UpperRight, pw - lw - 5.0, 5.0),
+        (UpperLeft, 5.0, 5.0),
+        (LowerRight, pw - lw - 5.0, ph - lh - 5.0),
+        (LowerLeft, 5.0, ph - lh - 5.0),
+        (MiddleRight, pw - lw - 5.0, mid(ph, lh)),
+        (MiddleLeft, 5.0, mid(ph, lh)),
+    ];
+    let covered = |x0: f64, y0: f64| {
+        pts.iter()
+            .filter(|p| p.0 >= x0 && p.0 <= x0 + lw && p.1 >= y0 && p.1 <= y0 + lh)
+            .count()
+    };
+    let mut best = (UpperRight, usize::MAX);
+    for (pos, x0, y0) in cands {
+        let n = covered(x0, y0);
+        if n < best.1 {
+            best = (pos, n);
+        }
+    }
+    best
+}
+
+/// The legend's size in pixels (13 px text, about 7.5 px a character, 16 px a line, the
+/// sample line and the margins), None when there is no legend.
+fn legend_size(c: &Chart) -> Option<(f64, f64)> {
+    if !(c.curves.len() > 1 || c.curves.first().is_some_and(|k| !k.label.is_empty())) {
+        return None;
+    }
+    let chars = c
+        .curves
+        .iter()
+        .map(|k| k.label.chars().count())
+        .max()
+        .unwrap_or(0);
+    Some((
+        chars as f64 * 7.5 + 60.0,
+        c.curves.len() as f64 * 16.0 + 25.0,
+    ))
+}
+
 fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, c: &Chart) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let (x0, x1) = range(c.curves.iter().flat_map(|k| k.points.iter().map(|p| p.0)));
-    let (y0, y1) = range(c.curves.iter().flat_map(|k| k.points.iter().map(|p| p.1)));
+    let (y0, mut y1) = range(c.curves.iter().flat_map(|k| k.points.iter().map(|p| p.1)));
+    let legend = legend_size(c);
+    if let Some(l) = legend {
+        // where the legend would cover the curves everywhere, make room for it above them
+        // (the plotting area is about the picture less the label areas, margins and title)
+        let (w, h) = root.dim_in_pixel();
+        let plot = (w.saturating_sub(100), h.saturating_sub(100));
+        if legend_position(c.curves, (x0, x1), (y0, y1), plot, l).1 > 0 {
+            let free = (plot.1 as f64 - l.1 - 10.0).max(0.3 * plot.1 as f64);
+            y1 += (l.1 + 10.0) / free * (y1 - y0);
+        }
+    }
     let mut chart = ChartBuilder::on(&root)
         .caption(c.title, (FAMILY, 22))
         .margin(12)
@@ -88,7 +203,7 @@ where
         .draw()
         .map_err(|e| e.to_string())?;
     for (k, curve) in c.curves.iter().enumerate() {
-        let color = Palette99::pick(k).to_rgba();
+        let color = colour(k);
         // split at NaN: no fluid there, so no line through it
         let mut segs: Vec<Vec<(f64, f64)>> = vec![vec![]];
         for &p in &curve.points {
@@ -116,9 +231,17 @@ where
             }
         }
     }
-    if c.curves.len() > 1 || c.curves.first().is_some_and(|k| !k.label.is_empty()) {
+    if let Some(legend) = legend {
+        let (pos, _) = legend_position(
+            c.curves,
+            (x0, x1),
+            (y0, y1),
+            chart.plotting_area().dim_in_pixel(),
+            legend,
+        );
         chart
             .configure_series_labels()
+            .position(pos)
             .background_style(WHITE.mix(0.8))
             .border_style(BLACK)
             .label_font((FAMILY, 13))
@@ -178,6 +301,26 @@ pub fn write(stem: &Path, chart: &Chart) -> Result<Vec<PathBuf>, PostError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_legend_goes_where_the_curves_are_not() {
+        let curve = |pts: Vec<(f64, f64)>| Curve {
+            label: "c".into(),
+            points: pts,
+        };
+        let at = |c: &[Curve]| {
+            format!(
+                "{:?}",
+                legend_position(c, (0.0, 1.0), (0.0, 1.0), (900, 500), (200.0, 80.0)).0
+            )
+        };
+        // a line across the top: the legend goes below it
+        assert_eq!(at(&[curve(vec![(0.0, 0.95), (1.0, 0.95)])]), "LowerRight");
+        // a rising line from lower left to upper right: upper left
+        assert_eq!(at(&[curve(vec![(0.0, 0.0), (1.0, 1.0)])]), "UpperLeft");
+        // nothing in the way: upper right
+        assert_eq!(at(&[curve(vec![(0.4, 0.5), (0.6, 0.5)])]), "UpperRight");
+    }
 
     #[test]
     fn draws_png_and_svg_with_the_bundled_font() {

@@ -365,6 +365,14 @@ pub fn load(path: &Path) -> Result<(LinesFile, String), CaseError> {
     flume_core::case::read_yaml(path)
 }
 
+/// Reads the probes file with `--set KEY=VALUE` overrides applied ([`crate::sets`]).
+pub fn load_with(path: &Path, sets: &[String]) -> Result<(LinesFile, String), CaseError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CaseError::whole_file(path, format!("cannot read the file: {e}")))?;
+    let lf = crate::sets::parse_with(path, &text, sets)?;
+    Ok((lf, text))
+}
+
 /// Checks what can be checked without the case.
 pub fn validate(lf: &LinesFile, src: &Source) -> Result<(), CaseError> {
     lf.interp.validate(src.file, src.text, "interp")?;

@@ -17,6 +17,11 @@
 //! 3. profiles under crests and troughs and along the bed (the paper's Figs. 9 to 14);
 //! 4. Constantin's results checked one by one ([`crate::checks`]) on the SPH profiles and, as a
 //!    sanity column, on the exact wave sampled the same way (they must all pass there).
+//! 5. with `compare:`, other runs (a dp series, other settings) on the same plots and in one
+//!    table ([`crate::compare`]).
+//!
+//! report.json holds every number of the report and the samples the comparison overlays (the
+//! surface, the profiles and the bed lines; NaN is written as null).
 
 // `!(b > a)` also rejects NaN, on purpose.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -93,6 +98,14 @@ pub struct ReportSpec {
     /// Profiles phase-averaged at a fixed x over several periods (the clean comparison).
     #[serde(default)]
     pub phase_average: Option<PhaseAverageSpec>,
+    /// This run's label in the comparison (default the case directory's name).
+    #[serde(default)]
+    pub label: Option<String>,
+    /// Other runs to compare with, each `{dir, label}` or `{report, label}`
+    /// ([`crate::compare`]): their figures on this report's plots and a table of their
+    /// numbers (a run not there yet is listed as missing).
+    #[serde(default)]
+    pub compare: Vec<crate::compare::CompareSpec>,
 }
 
 /// Phase-averaged profiles at a fixed x: every frame in the window is sampled on a vertical
@@ -225,6 +238,10 @@ pub fn validate(
             return bad("window", "expected [from, to] with to > from");
         }
     }
+    if r.label.as_ref().is_some_and(|l| l.trim().is_empty()) {
+        return bad("label", "give a label or leave the key out");
+    }
+    crate::compare::validate(&r.compare, r.label.as_deref(), src)?;
     if let Some(pa) = &r.phase_average {
         if pa.window.is_some_and(|w| !(w[1] > w[0])) {
             return bad("phase_average.window", "expected [from, to] with to > from");
@@ -462,6 +479,10 @@ pub struct ProfileRow {
 pub struct Report {
     /// Case name.
     pub case: String,
+    /// The run's label in a comparison (`report.label`, default the case directory's name).
+    pub label: String,
+    /// The run's settings (dp, particles, boundary, diffusion), for comparisons.
+    pub run_info: crate::compare::CaseInfo,
     /// Frame time used [s].
     pub time: f64,
     /// dp [m].
@@ -520,10 +541,15 @@ pub struct Report {
     pub settings: Settings,
     /// Notes (what could not be done and why).
     pub notes: Vec<String>,
-    #[serde(skip)]
-    surface: Vec<(f64, f64)>,
-    #[serde(skip)]
+    /// The comparison with other runs (`report.compare`).
+    pub comparison: Option<crate::compare::Comparison>,
+    /// The sampled surface at the analysis time, (x, eta) [m] (null: no surface found).
+    pub surface: Vec<(f64, f64)>,
+    /// The SPH profiles under the crests and troughs and the bed lines (null: no fluid).
+    #[serde(rename = "sph_lines")]
     sph: Field,
+    #[serde(skip)]
+    exact_field: Field,
     #[serde(skip)]
     exact_nominal: Vec<Profile>,
     #[serde(skip)]
@@ -1018,6 +1044,10 @@ pub fn build(inp: &Inputs) -> Result<Report, PostError> {
     };
     Ok(Report {
         case: case.name.clone(),
+        label: spec.label.clone().unwrap_or_else(|| case.name.clone()),
+        run_info: serde_json::to_value(case)
+            .map(|v| crate::compare::CaseInfo::from_case(&v))
+            .unwrap_or_default(),
         time: c.time,
         dp: case.dp,
         h: case.derived.h,
@@ -1047,8 +1077,10 @@ pub fn build(inp: &Inputs) -> Result<Report, PostError> {
         phase_average,
         settings,
         notes,
+        comparison: None,
         surface: c.surface.clone(),
         sph,
+        exact_field: ef,
         exact_nominal,
         exact_local,
         stokes,
@@ -1057,6 +1089,28 @@ pub fn build(inp: &Inputs) -> Result<Report, PostError> {
         curves_exact,
         curves_stokes,
     })
+}
+
+impl Report {
+    /// This report as a compared run reads it back from report.json.
+    pub fn as_run(&self) -> crate::compare::RunReport {
+        serde_json::to_value(self)
+            .ok()
+            .and_then(|v| serde_json::from_value(v).ok())
+            .unwrap_or_default()
+    }
+
+    /// The exact wave for the comparison's plots: crest and trough levels, the target H,
+    /// its bed line from crest to trough and its profile under the crest.
+    pub fn reference(&self) -> crate::compare::Reference {
+        crate::compare::Reference {
+            crest: self.exact_crest,
+            trough: self.exact_trough,
+            height: self.wave.height,
+            bed: self.exact_field.beds.first().cloned(),
+            crest_profile: self.exact_field.crests.first().cloned(),
+        }
+    }
 }
 
 /// Harmonics of the period fitted for the phase averages (two leave the crest of a wave with
@@ -1708,6 +1762,11 @@ pub fn write(dir: &Path, r: &Report, plots: bool) -> Result<Vec<PathBuf>, PostEr
             },
         )?;
         img(&mut m, a.id, f);
+    }
+    if let Some(c) = &r.comparison {
+        let (sec, fs) = crate::compare::write(dir, c, plots, "5. Runs compared")?;
+        m.push_str(&sec);
+        files.extend(fs);
     }
     if !r.notes.is_empty() {
         let _ = writeln!(m, "## Notes\n");
