@@ -29,11 +29,16 @@ fn read_rows(path: &Path) -> Vec<Vec<f64>> {
 /// gradient's noise), and a sloshing mode grows from t = 0.6 s (0.1 m/s and pressure noise of
 /// 50 % by t = 2 s); DualSPHysics runs mDBC with density diffusion.
 fn tank_yaml(boundary: &str) -> String {
+    tank_yaml_with(boundary, 10.0)
+}
+
+/// [`tank_yaml`] with the speed of sound's coefficient `coefsound` (c0 = coefsound sqrt(g 0.5 m)).
+fn tank_yaml_with(boundary: &str, coefsound: f64) -> String {
     format!(
         "
 name: tank_{boundary}
 dp: 0.02
-constants: {{cfl: 0.2, boundary: {boundary}, density_diffusion: fourtakas}}
+constants: {{cfl: 0.2, boundary: {boundary}, density_diffusion: fourtakas, coefsound: {coefsound}}}
 run: {{tmax: 2.0, tout: 0.1}}
 gauges:
   interval: 0.01
@@ -62,7 +67,12 @@ struct Tank {
 }
 
 fn still_tank(tmp: &Path, boundary: &str) -> Tank {
-    let dir = generate(tmp, &format!("tank_{boundary}"), &tank_yaml(boundary));
+    still_tank_with(tmp, boundary, 10.0)
+}
+
+fn still_tank_with(tmp: &Path, boundary: &str, coefsound: f64) -> Tank {
+    let name = format!("tank_{boundary}_c{coefsound}");
+    let dir = generate(tmp, &name, &tank_yaml_with(boundary, coefsound));
     let rc = ResolvedCase::load(&dir.case_file()).unwrap();
     run_ok(
         "solver",
@@ -109,20 +119,26 @@ fn still_tank(tmp: &Path, boundary: &str) -> Tank {
 /// until its density balances the column).
 ///
 /// The pressure at a probe at the interface + h, averaged over t in [1, 2] s, against
-/// rho0 g (mean surface - z_probe): FLAGGED, the issue's 1 % is not met: mDBC measures +2.1 %,
-/// asserted within 3 %. DBC measures +1.8 % in the same tank, so the excess (about 100 Pa, a
-/// uniform offset of the whole column from the start) is the tank's, not the bed's.
+/// rho0 g (mean surface - z_probe): at the paper's coefsound 10, mDBC measures +2.1 % and DBC
+/// +1.8 %, asserted within 3 % (the issue's 1 % is not met there). The excess is the weakly
+/// compressible fluid's, not the bed's: it does not shrink with dp (+2.5 % at dp 0.01), it
+/// scales with 1/c0^2 (coefsound 15: +1.5 %, 20: +0.8 %), and compressing the initial rows to
+/// the hydrostatic density's spacing halves it (+1.1 %: a uniform lattice carrying a
+/// hydrostatic density has particle volumes m/rho that do not tile it, and the pressure term's
+/// 2 p_a sum_b V_b grad W then pushes down). So the same mDBC tank with coefsound 20 is asserted
+/// within the issue's 1 % (gap within [0.4, 0.6] dp there too).
 #[test]
 fn mdbc_closes_the_gap_in_a_still_tank() {
     let tmp = tempfile::tempdir().unwrap();
     let m = still_tank(tmp.path(), "mdbc");
     let d = still_tank(tmp.path(), "dbc");
+    let s = still_tank_with(tmp.path(), "mdbc", 20.0);
     let settled = |t: &Tank| {
         let g: Vec<f64> = t.gaps.iter().filter(|g| g.0 >= 1.0).map(|g| g.1).collect();
         mean(&g)
     };
     let (gm, gd) = (settled(&m), settled(&d));
-    for (name, t) in [("dbc", &d), ("mdbc", &m)] {
+    for (name, t) in [("dbc", &d), ("mdbc", &m), ("mdbc coefsound 20", &s)] {
         let series: Vec<String> = t
             .gaps
             .iter()
@@ -148,6 +164,19 @@ fn mdbc_closes_the_gap_in_a_still_tank() {
         m.p_probe,
         m.p_expect,
         100.0 * err
+    );
+    let (gs, es) = (settled(&s), s.p_probe / s.p_expect - 1.0);
+    assert_eq!(s.lost, 0, "mdbc (coefsound 20) lost particles");
+    assert!(
+        (0.4..=0.6).contains(&gs),
+        "mdbc (coefsound 20) gap {gs:.3} dp"
+    );
+    assert!(
+        es.abs() < 0.01,
+        "mdbc (coefsound 20) pressure at interface + h: {:.1} vs {:.1} Pa ({:+.2} %)",
+        s.p_probe,
+        s.p_expect,
+        100.0 * es
     );
 }
 
@@ -179,20 +208,240 @@ geometry:
     assert_front_follows_martin_moyce(&dir, &rc, a, "mdbc dam break");
 }
 
-/// `--device gpu` with mDBC is a clear error (the GPU backend has no mDBC pass yet).
+/// mDBC on the GPU backend end to end (lavapipe in CI, where CI=true fails the test without
+/// an adapter; elsewhere it skips without one): the real solver with `--device gpu` on a still
+/// tank half as wide as [`tank_yaml`]'s (0.5 m x 0.5 m of water, dp 0.02, coefsound 10, CFL
+/// 0.2, Fourtakas' diffusion, mDBC), 1 s. No fluid particle is lost, and the gap between the
+/// lowest fluid row (x in [0.1, 0.4] m) and the bed's interface, averaged over t in [0.5, 1] s,
+/// lies in [0.4, 0.6] dp, the CPU test's bound for mDBC. Measured on lavapipe: 0.498 dp (the
+/// series stays within 0.486..0.503 dp); the same run with `boundary: dbc` settles at
+/// 0.371 dp and fails the bound. The solver took 33 s on lavapipe on a loaded 2-core machine.
 #[test]
-fn mdbc_on_the_gpu_is_a_clear_error() {
+fn mdbc_on_the_gpu_closes_the_gap() {
+    match solver::gpu::device::probe_adapter() {
+        Ok(a) => eprintln!("mdbc_on_the_gpu_closes_the_gap: adapter {a}"),
+        Err(e) if std::env::var("CI").as_deref() == Ok("true") => {
+            panic!("CI=true but no GPU adapter (is mesa-vulkan-drivers installed?): {e}")
+        }
+        Err(e) => {
+            eprintln!("mdbc_on_the_gpu_closes_the_gap: skipped, no GPU adapter: {e}");
+            return;
+        }
+    }
     let tmp = tempfile::tempdir().unwrap();
-    let dir = generate(tmp.path(), "tank_gpu", &tank_yaml("mdbc"));
-    let out = crate::harness::run(
+    let yaml = "
+name: tank_gpu
+dp: 0.02
+constants: {cfl: 0.2, boundary: mdbc, density_diffusion: fourtakas}
+run: {tmax: 1.0, tout: 0.05}
+geometry:
+  fluid:
+    - box: {min: [0.0, 0.0], max: [0.5, 0.5]}
+  walls:
+    - polyline: [[0.0, 0.8], [0.0, 0.0], [0.5, 0.0], [0.5, 0.8]]
+";
+    let dir = generate(tmp.path(), "tank_gpu", yaml);
+    let rc = ResolvedCase::load(&dir.case_file()).unwrap();
+    let t0 = std::time::Instant::now();
+    run_ok(
         "solver",
         &[dir.root.to_str().unwrap(), "--quiet", "--device", "gpu"],
         tmp.path(),
     );
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success());
+    let wall = t0.elapsed().as_secs_f64();
+    let dp = rc.dp;
+    let (mut gaps, mut lost) = (Vec::new(), 0);
+    for (t, f) in frames(&dir) {
+        let p = &f.particles;
+        let z: Vec<f64> = (0..p.len())
+            .filter(|&i| p.kind[i] == Kind::Fluid && (0.1..=0.4).contains(&p.pos[i][0]))
+            .map(|i| p.pos[i][1])
+            .collect();
+        let zmin = z.iter().cloned().fold(f64::MAX, f64::min);
+        let row: Vec<f64> = z.into_iter().filter(|&z| z < zmin + 0.5 * dp).collect();
+        gaps.push((t, mean(&row) / dp));
+        lost = lost.max(rc.counts.fluid - p.count(Kind::Fluid));
+    }
+    let series: Vec<String> = gaps.iter().map(|(t, g)| format!("{t:.2}:{g:.3}")).collect();
+    let settled: Vec<f64> = gaps.iter().filter(|g| g.0 >= 0.5).map(|g| g.1).collect();
+    let gap = mean(&settled);
+    eprintln!(
+        "gpu still tank mdbc: gap [dp] by time: {}",
+        series.join(" ")
+    );
+    eprintln!(
+        "gpu still tank mdbc: settled gap {gap:.3} dp over {} frames, {lost} lost, solver {wall:.1} s",
+        settled.len()
+    );
     assert!(
-        err.contains("mDBC is not on the GPU backend yet; use --device cpu"),
-        "{err}"
+        settled.len() >= 10,
+        "{} frames in [0.5, 1] s",
+        settled.len()
+    );
+    assert_eq!(lost, 0, "mdbc on the GPU lost particles");
+    assert!(
+        (0.4..=0.6).contains(&gap),
+        "mdbc gap on the GPU {gap:.3} dp"
+    );
+}
+
+/// The reduced flume of solver.rs (dp 0.04, 6 m flat bed, 1:3 beach) with `boundary: <b>`,
+/// Fourtakas' diffusion, CFL 0.2, to 5.5 s, and a gauge at x = 1 m.
+fn paddle_flume(boundary: &str) -> String {
+    format!(
+        "
+name: paddle_{boundary}
+dp: 0.04
+constants: {{cfl: 0.2, boundary: {boundary}, density_diffusion: fourtakas}}
+run: {{tmax: 5.5, tout: 0.25}}
+gauges: {{interval: 0.01, elevation: [1.0]}}
+flume:
+  depth: 1.4
+  flat_length: 6
+  beach: {{slope: 0.3333, length: 5}}
+  paddle:
+    height: 2.0
+    wave: {{height: 0.2, period: 1.31, order: 2, phase: 0, ramp_periods: 1}}
+"
+    )
+}
+
+/// What the moving paddle gives with one boundary condition.
+struct PaddleRun {
+    /// Gap at the paddle's face [dp] per frame: mean x of the fluid column nearest the paddle
+    /// (z in [0.2, 1.0] m, below the troughs) minus the face's interface (front particles'
+    /// x + dp/2).
+    gaps: Vec<(f64, f64)>,
+    /// Fluid particles found behind the face's interface (more than 0.1 dp).
+    behind: usize,
+    /// Fluid particles lost.
+    lost: usize,
+    /// Mean crest-to-trough height at x = 1 m over t in [3, 5.5] s [m] (waves between zero
+    /// up-crossings).
+    height: f64,
+    /// Worst paddle-particle position error against the law [m].
+    law_error: f64,
+}
+
+fn run_paddle(tmp: &Path, boundary: &str) -> PaddleRun {
+    let dir = generate(tmp, &format!("paddle_{boundary}"), &paddle_flume(boundary));
+    let rc = ResolvedCase::load(&dir.case_file()).unwrap();
+    let law = rc.paddle.as_ref().expect("the flume has a paddle").law;
+    run_ok(
+        "solver",
+        &[dir.root.to_str().unwrap(), "--quiet", "--device", "cpu"],
+        tmp,
+    );
+    let dp = rc.dp;
+    let init = flume_core::vtk::read_frame(&dir.initial_particles())
+        .unwrap()
+        .particles;
+    let face0 = (0..init.len())
+        .filter(|&i| init.kind[i] == Kind::Moving)
+        .map(|i| init.pos[i][0])
+        .fold(f64::MIN, f64::max)
+        + 0.5 * dp;
+    let rest: std::collections::HashMap<u32, [f64; 2]> = (0..init.len())
+        .filter(|&i| init.kind[i] == Kind::Moving)
+        .map(|i| (init.id[i], init.pos[i]))
+        .collect();
+    let (mut gaps, mut behind, mut lost, mut law_error) = (Vec::new(), 0, 0, 0.0f64);
+    for (t, f) in frames(&dir) {
+        let p = &f.particles;
+        let face = face0 + law.position(t);
+        for i in (0..p.len()).filter(|&i| p.kind[i] == Kind::Moving) {
+            let r = rest[&p.id[i]];
+            law_error = law_error.max((p.pos[i][0] - r[0] - law.position(t)).abs());
+        }
+        let xs: Vec<f64> = (0..p.len())
+            .filter(|&i| p.kind[i] == Kind::Fluid && (0.2..=1.0).contains(&p.pos[i][1]))
+            .map(|i| p.pos[i][0])
+            .filter(|&x| x < face + 3.0 * dp)
+            .collect();
+        behind = behind.max(xs.iter().filter(|&&x| x < face - 0.1 * dp).count());
+        let xmin = xs.iter().cloned().fold(f64::MAX, f64::min);
+        let col: Vec<f64> = xs.into_iter().filter(|&x| x < xmin + 0.5 * dp).collect();
+        gaps.push((t, (mean(&col) - face) / dp));
+        lost = lost.max(rc.counts.fluid - p.count(Kind::Fluid));
+    }
+    let g: Vec<(f64, f64)> = read_rows(&dir.gauges_dir().join("elevation.csv"))
+        .into_iter()
+        .map(|r| (r[0], r[1]))
+        .filter(|r| r.1.is_finite() && (3.0..=5.5).contains(&r.0))
+        .collect();
+    // crest-to-trough heights between consecutive zero up-crossings
+    let ups: Vec<usize> = (1..g.len())
+        .filter(|&k| g[k - 1].1 < 0.0 && g[k].1 >= 0.0)
+        .collect();
+    let heights: Vec<f64> = ups
+        .windows(2)
+        .map(|w| {
+            let seg = &g[w[0]..w[1]];
+            seg.iter().map(|r| r.1).fold(f64::MIN, f64::max)
+                - seg.iter().map(|r| r.1).fold(f64::MAX, f64::min)
+        })
+        .collect();
+    PaddleRun {
+        gaps,
+        behind,
+        lost,
+        height: if heights.is_empty() {
+            f64::NAN
+        } else {
+            mean(&heights)
+        },
+        law_error,
+    }
+}
+
+/// mDBC on a moving boundary: the piston paddle of the reduced flume. The paddle's particles
+/// follow the law (1e-6 m), their normals move with them (a piston translates them unchanged),
+/// and the fluid stays against the moving face: the gap between the face's interface and the
+/// nearest fluid column, averaged over the frames, lies in [0.3, 0.75] dp with no frame
+/// beyond 1 dp (it starts at 0.5 dp); no fluid particle gets behind the face and none is lost;
+/// the wave the paddle makes has its height at x = 1 m over t in [3, 5.5] s within 25 % of
+/// H = 0.2 m. Measured: mDBC mean gap 0.49 dp (0.45 to 0.53 dp); the same run with DBC
+/// (`run_paddle(dir, "dbc")`, not repeated here to save a minute) 0.42 dp, shrinking to
+/// 0.36 dp by t = 4 s as the fluid presses into the DBC paddle.
+#[test]
+fn mdbc_on_the_moving_paddle() {
+    let tmp = tempfile::tempdir().unwrap();
+    let m = run_paddle(tmp.path(), "mdbc");
+    for (name, r) in [("mdbc", &m)] {
+        let g: Vec<f64> = r.gaps.iter().map(|g| g.1).collect();
+        let series: Vec<String> = r
+            .gaps
+            .iter()
+            .map(|(t, g)| format!("{t:.2}:{g:.2}"))
+            .collect();
+        eprintln!("paddle {name}: gap [dp] by time: {}", series.join(" "));
+        eprintln!(
+            "paddle {name}: mean gap {:.3} dp, max {:.3} dp; {} behind the face, {} lost; H at x = 1 m {:.4} m; law error {:.1e} m",
+            mean(&g),
+            g.iter().cloned().fold(f64::MIN, f64::max),
+            r.behind,
+            r.lost,
+            r.height,
+            r.law_error
+        );
+    }
+    let g: Vec<f64> = m.gaps.iter().map(|g| g.1).collect();
+    let (gm, gx) = (mean(&g), g.iter().cloned().fold(f64::MIN, f64::max));
+    assert!(
+        (0.3..=0.75).contains(&gm),
+        "mdbc mean gap at the paddle {gm:.3} dp"
+    );
+    assert!(gx <= 1.0, "mdbc gap at the paddle reached {gx:.3} dp");
+    assert_eq!(m.behind, 0, "fluid behind the paddle");
+    assert_eq!(m.lost, 0, "mdbc lost particles");
+    assert!(
+        m.law_error < 1e-6,
+        "paddle off its law by {} m",
+        m.law_error
+    );
+    assert!(
+        (m.height / 0.2 - 1.0).abs() < 0.25,
+        "mdbc wave height at x = 1 m: {}",
+        m.height
     );
 }
