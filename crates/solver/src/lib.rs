@@ -46,7 +46,7 @@ pub enum Device {
     Cpu,
     /// The GPU backend (wgpu compute shaders).
     Gpu,
-    /// The best available: the CPU for now.
+    /// A real GPU when one is found (not lavapipe or another CPU implementation), else the CPU.
     #[default]
     Auto,
 }
