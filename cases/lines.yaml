@@ -65,13 +65,12 @@ report:
   phase_average:                  # profiles phase-averaged over the steady window at a fixed x
     x: 5.0                        # window 8.75 to 16.4 s here (5.8 periods, 76 frames at tout 0.1 s)
     count: 40
-  # label: dp 0.02                # this run's label in a comparison (default: its directory's name)
-  # Other runs on the same plots and in one table (report.md section 5, compare.csv): a dp
-  # series made with `gencase cases/flume.yaml --dp 0.04 --out out/flume_dp004`, `solver
-  # out/flume_dp004` and `post cases/lines.yaml --case out/flume_dp004` (likewise 0.03). Paths
-  # relative to the current directory; a run not made yet is listed with how to make it.
-  # Or without editing this file: --set 'report.compare=[{dir: out/flume_dp004, label: dp 0.04}]'
-  # compare:
-  #   - {dir: out/flume_dp004, label: dp 0.04}
-  #   - {dir: out/flume_dp003, label: dp 0.03}
-  #   - {dir: out/flume_dp003, report: out/flume_dp003/post_t10/report, label: dp 0.03 at 10 s}
+  # label: dp 0.02                # this run's label in the comparison (default: its directory's name)
+  # Other runs on the same plots and in one table (report.md section 5, compare.csv):
+  # scripts/convergence.sh makes them (or gencase cases/flume.yaml --dp 0.04 --out
+  # out/flume_dp004, solver out/flume_dp004, post cases/lines.yaml --case out/flume_dp004).
+  # Paths relative to the current directory; a run not made yet is listed with how to make it.
+  # --set 'report.compare=[]' leaves them out.
+  compare:
+    - {dir: out/flume_dp004, label: dp 0.04}
+    - {dir: out/flume_dp003, label: dp 0.03}

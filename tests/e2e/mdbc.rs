@@ -21,18 +21,14 @@ fn read_rows(path: &Path) -> Vec<Vec<f64>> {
         .collect()
 }
 
-/// The still tank of solver.rs (1 m x 0.5 m of water, dp 0.02, coefsound 10, CFL 0.2), 2 s,
+/// The still tank of solver.rs (1 m x 0.5 m of water, dp 0.02, CFL 0.2) with the speed of
+/// sound's coefficient `coefsound` (c0 = coefsound sqrt(g 0.5 m); the paper's is 10), 2 s,
 /// with `boundary`, Fourtakas' density diffusion, and a pressure probe at the interface + h
 /// (h = 1.2 sqrt(2) dp = 0.0339 m; the bed's interface is z = 0). Without density diffusion
 /// the mDBC tank is not steady: the bed's extrapolated densities feed the fluid's undamped
 /// density noise back (the deep layers' ghosts lie up to 7 dp away, which amplifies the
 /// gradient's noise), and a sloshing mode grows from t = 0.6 s (0.1 m/s and pressure noise of
 /// 50 % by t = 2 s); DualSPHysics runs mDBC with density diffusion.
-fn tank_yaml(boundary: &str) -> String {
-    tank_yaml_with(boundary, 10.0)
-}
-
-/// [`tank_yaml`] with the speed of sound's coefficient `coefsound` (c0 = coefsound sqrt(g 0.5 m)).
 fn tank_yaml_with(boundary: &str, coefsound: f64) -> String {
     format!(
         "
@@ -407,7 +403,8 @@ fn run_paddle(tmp: &Path, boundary: &str) -> PaddleRun {
 fn mdbc_on_the_moving_paddle() {
     let tmp = tempfile::tempdir().unwrap();
     let m = run_paddle(tmp.path(), "mdbc");
-    for (name, r) in [("mdbc", &m)] {
+    {
+        let (name, r) = ("mdbc", &m);
         let g: Vec<f64> = r.gaps.iter().map(|g| g.1).collect();
         let series: Vec<String> = r
             .gaps
