@@ -21,6 +21,29 @@ fn read_rows(path: &Path) -> Vec<Vec<f64>> {
         .collect()
 }
 
+/// The gap at the bed per frame, (t, gap [dp]): the mean z of the lowest fluid row with x in
+/// `xs` minus the bed's interface z = 0; and the most fluid particles lost by any frame.
+fn bed_gaps(
+    dir: &flume_core::layout::CaseDir,
+    rc: &ResolvedCase,
+    xs: std::ops::RangeInclusive<f64>,
+) -> (Vec<(f64, f64)>, usize) {
+    let dp = rc.dp;
+    let (mut gaps, mut lost) = (Vec::new(), 0);
+    for (t, f) in frames(dir) {
+        let p = &f.particles;
+        let z: Vec<f64> = (0..p.len())
+            .filter(|&i| p.kind[i] == Kind::Fluid && xs.contains(&p.pos[i][0]))
+            .map(|i| p.pos[i][1])
+            .collect();
+        let zmin = z.iter().cloned().fold(f64::MAX, f64::min);
+        let row: Vec<f64> = z.into_iter().filter(|&z| z < zmin + 0.5 * dp).collect();
+        gaps.push((t, mean(&row) / dp));
+        lost = lost.max(rc.counts.fluid - p.count(Kind::Fluid));
+    }
+    (gaps, lost)
+}
+
 /// The still tank of solver.rs (1 m x 0.5 m of water, dp 0.02, CFL 0.2) with the speed of
 /// sound's coefficient `coefsound` (c0 = coefsound sqrt(g 0.5 m); the paper's is 10), 2 s,
 /// with `boundary`, Fourtakas' density diffusion, and a pressure probe at the interface + h
@@ -75,20 +98,7 @@ fn still_tank_with(tmp: &Path, boundary: &str, coefsound: f64) -> Tank {
         &[dir.root.to_str().unwrap(), "--quiet", "--device", "cpu"],
         tmp,
     );
-    let dp = rc.dp;
-    let mut gaps = Vec::new();
-    let mut lost = 0;
-    for (t, f) in frames(&dir) {
-        let p = &f.particles;
-        let z: Vec<f64> = (0..p.len())
-            .filter(|&i| p.kind[i] == Kind::Fluid && (0.2..=0.8).contains(&p.pos[i][0]))
-            .map(|i| p.pos[i][1])
-            .collect();
-        let zmin = z.iter().cloned().fold(f64::MAX, f64::min);
-        let row: Vec<f64> = z.into_iter().filter(|&z| z < zmin + 0.5 * dp).collect();
-        gaps.push((t, mean(&row) / dp));
-        lost = lost.max(rc.counts.fluid - p.count(Kind::Fluid));
-    }
+    let (gaps, lost) = bed_gaps(&dir, &rc, 0.2..=0.8);
     let elev = read_rows(&dir.gauges_dir().join("elevation.csv"));
     let surf: Vec<f64> = elev
         .iter()
@@ -245,19 +255,7 @@ geometry:
         tmp.path(),
     );
     let wall = t0.elapsed().as_secs_f64();
-    let dp = rc.dp;
-    let (mut gaps, mut lost) = (Vec::new(), 0);
-    for (t, f) in frames(&dir) {
-        let p = &f.particles;
-        let z: Vec<f64> = (0..p.len())
-            .filter(|&i| p.kind[i] == Kind::Fluid && (0.1..=0.4).contains(&p.pos[i][0]))
-            .map(|i| p.pos[i][1])
-            .collect();
-        let zmin = z.iter().cloned().fold(f64::MAX, f64::min);
-        let row: Vec<f64> = z.into_iter().filter(|&z| z < zmin + 0.5 * dp).collect();
-        gaps.push((t, mean(&row) / dp));
-        lost = lost.max(rc.counts.fluid - p.count(Kind::Fluid));
-    }
+    let (gaps, lost) = bed_gaps(&dir, &rc, 0.1..=0.4);
     let series: Vec<String> = gaps.iter().map(|(t, g)| format!("{t:.2}:{g:.3}")).collect();
     let settled: Vec<f64> = gaps.iter().filter(|g| g.0 >= 0.5).map(|g| g.1).collect();
     let gap = mean(&settled);
