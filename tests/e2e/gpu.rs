@@ -161,3 +161,32 @@ fn gpu_benchmark_refuses_cpu_adapters() {
         assert!(o.status.success());
     }
 }
+
+/// On a headless machine without `XDG_RUNTIME_DIR` (CI, ssh) the adapter probe of
+/// `--device auto` says nothing that reads like an error: Mesa's Wayland probe used to print
+/// "error: XDG_RUNTIME_DIR is invalid or not set" twice. With an adapter present (lavapipe
+/// in CI) the probe runs; stderr holds only the solver's own lines.
+#[test]
+fn the_adapter_probe_is_quiet_without_a_runtime_dir() {
+    if !adapter_or_skip("the_adapter_probe_is_quiet_without_a_runtime_dir") {
+        return;
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = generate(tmp.path(), "quiet");
+    let out = std::process::Command::new(crate::harness::bin("solver"))
+        .args([dir.root.to_str().unwrap(), "--bench=1", "--device", "auto"])
+        .current_dir(tmp.path())
+        .env_remove("XDG_RUNTIME_DIR")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(err.contains("device auto"), "{err}");
+    assert!(!err.contains("XDG_RUNTIME_DIR"), "{err}");
+    for line in err.lines() {
+        assert!(
+            line.starts_with("solver:") || line.starts_with("bench:"),
+            "a line not from the solver: {line}"
+        );
+    }
+}

@@ -52,7 +52,36 @@ struct Cli {
     force: bool,
 }
 
+/// On a headless Linux machine (no `XDG_RUNTIME_DIR`, as over ssh or in CI), Mesa's Vulkan
+/// drivers probe for a Wayland display while wgpu enumerates adapters and libwayland prints
+/// "error: XDG_RUNTIME_DIR is invalid or not set" twice, which reads as if the solver had
+/// failed. Point the variable at a private empty directory first: the probe then finds no
+/// display quietly. Runs before any thread exists; does nothing where the variable is valid.
+fn quiet_wayland_probe() {
+    #[cfg(target_os = "linux")]
+    {
+        use std::os::unix::fs::{MetadataExt, PermissionsExt};
+        let valid = std::env::var_os("XDG_RUNTIME_DIR")
+            .map(|d| std::path::Path::new(&d).is_dir())
+            .unwrap_or(false);
+        if valid {
+            return;
+        }
+        // One per user: another user's directory of this name fails the chmod and is left alone.
+        let Ok(uid) = std::fs::metadata("/proc/self").map(|m| m.uid()) else {
+            return;
+        };
+        let dir = std::env::temp_dir().join(format!("openflume-runtime-{uid}"));
+        if std::fs::create_dir_all(&dir).is_ok()
+            && std::fs::set_permissions(&dir, std::fs::Permissions::from_mode(0o700)).is_ok()
+        {
+            std::env::set_var("XDG_RUNTIME_DIR", &dir);
+        }
+    }
+}
+
 fn main() -> anyhow::Result<()> {
+    quiet_wayland_probe();
     let cli = Cli::parse();
     let opts = solver::Options {
         case_dir: cli.case_dir,
