@@ -6,7 +6,8 @@
 # each post-processed on its own, then the dp 0.02 report (out/flume/post/report/report.md)
 # again with every run that exists overlaid (cases/lines.yaml's report.compare).
 # The t = 10 s runs are analysed at 10 s (post_t10/), and so is the dp 0.02 run for the
-# DBC-mDBC comparison (out/flume/post_t10/report/report.md).
+# DBC-mDBC comparison (out/flume/post_t10/report/report.md), its frames cut at 10 s
+# (times.to) so that the gauges' windows end where the 10 s runs' do.
 # Time on a 2-core CPU: dp 0.04 about 15 min, dp 0.03 about 40 min, dp 0.02 about 1.5 h,
 # Fourtakas 10 min, mDBC 2 h. ONLY="dp004 fourtakas" runs a subset; a finished run is not
 # rerun (delete its directory to redo it). Extra arguments go to every solver run.
@@ -36,7 +37,7 @@ report() {
         "$bin/post" cases/lines.yaml --case "$dir" --set 'report.compare=[]'
     else
         "$bin/post" cases/lines.yaml --case "$dir" --out "$dir/post_t$t" \
-            --set "report.time=$t" --set "crests.0.time=$t" --set 'report.compare=[]'
+            --set "report.time=$t" --set "crests.0.time=$t" --set "times.to=$t" --set 'report.compare=[]'
     fi
 }
 
@@ -60,7 +61,7 @@ done
 if [ -d out/flume/frames ]; then
     "$bin/post" cases/lines.yaml --case out/flume --set 'report.label=dp 0.02'
     "$bin/post" cases/lines.yaml --case out/flume --out out/flume/post_t10 \
-        --set report.time=10 --set crests.0.time=10 --set 'report.label=DBC dp 0.02, 10 s' \
+        --set report.time=10 --set crests.0.time=10 --set times.to=10 --set 'report.label=DBC dp 0.02, 10 s' \
         --set 'report.compare=[{dir: out/flume_mdbc, report: out/flume_mdbc/post_t10/report, label: "mDBC dp 0.02, 10 s"}, {dir: out/flume_fourtakas, report: out/flume_fourtakas/post_t10/report, label: "Fourtakas dp 0.04, 10 s"}, {dir: out/flume_dp004, report: out/flume_dp004/post_t10/report, label: "dp 0.04, 10 s"}]'
     echo "reports: out/flume/post/report/report.md (convergence), out/flume/post_t10/report/report.md (DBC, mDBC, Fourtakas at 10 s)"
 else
