@@ -238,10 +238,12 @@ fn sigint_checkpoints_and_says_how_to_resume() {
     assert_same_outputs(reference, &dir);
 }
 
-/// Two Ctrl-C in a row: the second exits at once (status 130, no checkpoint message). A bigger
-/// case (about 13,000 particles on one thread, several ms a step) so that the second signal,
-/// sent a few ms after the first as a separate `kill`, arrives before the step has finished
-/// (two signals sent at once would merge into one).
+/// A second stop signal while the first is pending exits at once (status 130, no checkpoint
+/// message). A bigger case (about 13,000 particles on one thread, several ms a step) so that the
+/// second signal arrives before the step has finished. It is SIGTERM after the SIGINT: two
+/// SIGINTs sent before the solver is scheduled merge into one pending signal (seen on a loaded
+/// single core: the run then stopped gracefully), while two different signals are both
+/// delivered, SIGINT first; the handler treats a second SIGINT and a SIGTERM alike.
 #[test]
 fn a_second_ctrl_c_exits_at_once() {
     let tmp = tempfile::tempdir().unwrap();
@@ -252,7 +254,7 @@ fn a_second_ctrl_c_exits_at_once() {
     let mut child = spawn(&dir, &["--threads", "1", "--checkpoint-wall", "0"]);
     wait_for(&mut child, || dir.frame(0).exists());
     signal(&child, "-INT", 1);
-    signal(&child, "-INT", 1);
+    signal(&child, "-TERM", 1);
     let out = child.wait_with_output().unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(130), "{err}");
