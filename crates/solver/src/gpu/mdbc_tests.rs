@@ -2,12 +2,11 @@
 //! random input (a jittered fluid over a 4-layer bed, against a moving paddle and a sloping
 //! wall, in each slip mode), and parity of a whole mDBC dam break with the CPU backend.
 
-use super::tests::{dam_break, gpu_or_skip, lcg};
+use super::tests::{dam_break, gpu_or_skip, lcg, side_by_side, SideBySide};
 use super::{types, GpuBackend};
-use crate::backend::{Backend, HostParticles, Selection};
 use crate::cpu::CpuBackend;
 use crate::mdbc::{extrapolate, slip_velocity, Method, Neighbour, SlipMode};
-use crate::motion::{PaddleKinematics, PaddleState};
+use crate::motion::PaddleKinematics;
 use crate::params::SimParams;
 use flume_core::case::{BoundaryCondition, BoxSpec};
 use flume_core::particles::{Kind, ParticleSet};
@@ -282,44 +281,21 @@ fn parity_with_cpu_mdbc_dam_break() {
     let Some(gpu) = gpu_or_skip("parity_with_cpu_mdbc_dam_break") else {
         return;
     };
-    use crate::timestep::{DtParams, TimeStep};
     let (set, mut p) = dam_break(0.01, 0.2, 0.2, 0.6, 0.4);
     p.boundary = BoundaryCondition::Mdbc;
     let normals = polyline_normals(&set, &[[0.0, 0.4], [0.0, 0.0], [0.6, 0.0], [0.6, 0.4]]);
-    let dtp = DtParams {
-        h: p.h,
-        c0: p.c0,
-        cfl: p.cfl,
-        dt_min: p.dt_min,
-    };
     let mut cpu = CpuBackend::with_normals(&set, Some(&normals), p, Default::default()).unwrap();
     let mut g =
         GpuBackend::with_gpu_normals(gpu, &set, Some(&normals), p, Default::default()).unwrap();
-    let (mut tc, mut tg) = (
-        TimeStep::new(dtp, p.dt_initial),
-        TimeStep::new(dtp, p.dt_initial),
-    );
-    let mut worst_dt = 0.0f64;
-    let t0 = std::time::Instant::now();
-    let steps = 400;
-    for _ in 0..steps {
-        let (dc, dg) = (tc.dt, tg.dt);
-        worst_dt = worst_dt.max((dg / dc - 1.0).abs());
-        let sc = cpu.step(dc, &PaddleState::default());
-        let sg = g.step(dg, &PaddleState::default());
-        assert!(!sg.blow_up && !sc.blow_up);
-        tc.update(&sc);
-        tg.update(&sg);
-    }
-    let el = t0.elapsed();
-    let (mut hc, mut hg) = (HostParticles::default(), HostParticles::default());
-    cpu.download(Selection::All, &mut hc);
-    g.download(Selection::All, &mut hg);
-    assert_eq!(hg.set.len(), hc.set.len());
-    let mut at = vec![usize::MAX; set.len()];
-    for (s, &id) in hg.set.id.iter().enumerate() {
-        at[id as usize] = s;
-    }
+    let SideBySide {
+        worst_dt,
+        steps,
+        time,
+        elapsed: el,
+        cpu: hc,
+        gpu: hg,
+        at,
+    } = side_by_side(&mut cpu, &mut g, &p, set.len(), 400);
     let (mut dx, mut dv, mut dr, mut drb, mut vmax, mut rb_max) =
         (0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64);
     for c in 0..hc.set.len() {
@@ -339,7 +315,7 @@ fn parity_with_cpu_mdbc_dam_break() {
     }
     println!(
         "mdbc parity after {steps} steps (t = {:.4} s, max |v| {vmax:.3} m/s, boundary density up to rho0 + {rb_max:.2}): worst dt ratio {worst_dt:.2e}, |dx| {dx:.2e} m, |dv| {dv:.2e} m/s, |drho| {dr:.2e} kg/m^3 ({drb:.2e} on the boundary) ({:.1} s for both)",
-        steps as f64 * tc.dt,
+        time,
         el.as_secs_f64()
     );
     assert!(vmax > 0.3, "the column must be collapsing: {vmax}");

@@ -687,6 +687,71 @@ pub(crate) fn dam_break(
     (s, p)
 }
 
+/// What [`side_by_side`] leaves: the worst relative dt difference over the steps, the final
+/// states of both backends and, per particle id, its slot in the GPU's (sorted) state.
+pub(crate) struct SideBySide {
+    pub worst_dt: f64,
+    pub steps: usize,
+    /// Simulated time the CPU backend reached [s].
+    pub time: f64,
+    pub elapsed: std::time::Duration,
+    pub cpu: HostParticles,
+    pub gpu: HostParticles,
+    pub at: Vec<usize>,
+}
+
+/// Runs `steps` steps on the CPU and the GPU backend side by side, each choosing its own dt
+/// from its own reductions, without a paddle; panics on a blow-up.
+pub(crate) fn side_by_side(
+    cpu: &mut CpuBackend,
+    g: &mut GpuBackend,
+    p: &SimParams,
+    n_ids: usize,
+    steps: usize,
+) -> SideBySide {
+    use crate::timestep::{DtParams, TimeStep};
+    let dtp = DtParams {
+        h: p.h,
+        c0: p.c0,
+        cfl: p.cfl,
+        dt_min: p.dt_min,
+    };
+    let (mut tc, mut tg) = (
+        TimeStep::new(dtp, p.dt_initial),
+        TimeStep::new(dtp, p.dt_initial),
+    );
+    let (mut worst_dt, mut time) = (0.0f64, 0.0f64);
+    let t0 = Instant::now();
+    for _ in 0..steps {
+        let (dc, dg) = (tc.dt, tg.dt);
+        time += dc;
+        worst_dt = worst_dt.max((dg / dc - 1.0).abs());
+        let sc = cpu.step(dc, &PaddleState::default());
+        let sg = g.step(dg, &PaddleState::default());
+        assert!(!sg.blow_up && !sc.blow_up);
+        tc.update(&sc);
+        tg.update(&sg);
+    }
+    let elapsed = t0.elapsed();
+    let (mut hc, mut hg) = (HostParticles::default(), HostParticles::default());
+    cpu.download(Selection::All, &mut hc);
+    g.download(Selection::All, &mut hg);
+    assert_eq!(hg.set.len(), hc.set.len());
+    let mut at = vec![usize::MAX; n_ids];
+    for (s, &id) in hg.set.id.iter().enumerate() {
+        at[id as usize] = s;
+    }
+    SideBySide {
+        worst_dt,
+        steps,
+        time,
+        elapsed,
+        cpu: hc,
+        gpu: hg,
+        at,
+    }
+}
+
 /// Parity: a small dam break (0.2 m column, dp 0.01, 400 fluid particles) for 400 steps on
 /// both backends, each choosing its own dt: every dt within 1e-4 relative of the CPU's, and at
 /// the end every particle (by id) within 1e-6 m, 1e-4 m/s and 1e-3 kg/m^3 of the CPU's
@@ -697,41 +762,18 @@ fn parity_with_cpu_dam_break() {
     let Some(gpu) = gpu_or_skip("parity_with_cpu_dam_break") else {
         return;
     };
-    use crate::timestep::{DtParams, TimeStep};
     let (set, p) = dam_break(0.01, 0.2, 0.2, 0.6, 0.4);
-    let dtp = DtParams {
-        h: p.h,
-        c0: p.c0,
-        cfl: p.cfl,
-        dt_min: p.dt_min,
-    };
     let mut cpu = CpuBackend::new(&set, p, Default::default()).unwrap();
     let mut g = GpuBackend::with_gpu(gpu, &set, p, Default::default()).unwrap();
-    let (mut tc, mut tg) = (
-        TimeStep::new(dtp, p.dt_initial),
-        TimeStep::new(dtp, p.dt_initial),
-    );
-    let mut worst_dt = 0.0f64;
-    let t0 = Instant::now();
-    let steps = 400;
-    for _ in 0..steps {
-        let (dc, dg) = (tc.dt, tg.dt);
-        worst_dt = worst_dt.max((dg / dc - 1.0).abs());
-        let sc = cpu.step(dc, &PaddleState::default());
-        let sg = g.step(dg, &PaddleState::default());
-        assert!(!sg.blow_up && !sc.blow_up);
-        tc.update(&sc);
-        tg.update(&sg);
-    }
-    let el = t0.elapsed();
-    let (mut hc, mut hg) = (HostParticles::default(), HostParticles::default());
-    cpu.download(Selection::All, &mut hc);
-    g.download(Selection::All, &mut hg);
-    assert_eq!(hg.set.len(), hc.set.len());
-    let mut at = vec![usize::MAX; set.len()];
-    for (s, &id) in hg.set.id.iter().enumerate() {
-        at[id as usize] = s;
-    }
+    let SideBySide {
+        worst_dt,
+        steps,
+        time,
+        elapsed: el,
+        cpu: hc,
+        gpu: hg,
+        at,
+    } = side_by_side(&mut cpu, &mut g, &p, set.len(), 400);
     let (mut dx, mut dv, mut dr, mut vmax) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
     for c in 0..hc.set.len() {
         let s = at[hc.set.id[c] as usize];
@@ -745,7 +787,7 @@ fn parity_with_cpu_dam_break() {
     }
     println!(
         "parity after {steps} steps (t = {:.4} s, max |v| {vmax:.3} m/s): worst dt ratio {worst_dt:.2e}, |dx| {dx:.2e} m, |dv| {dv:.2e} m/s, |drho| {dr:.2e} kg/m^3 ({:.1} s for both)",
-        steps as f64 * tc.dt,
+        time,
         el.as_secs_f64()
     );
     assert!(vmax > 0.3, "the column must be collapsing: {vmax}");
