@@ -1,6 +1,9 @@
 # Probes for the paper's flume (Nguyen, Dinh & Basu 2021; SPEC.md section 1): run `post cases/lines.yaml`.
 # Coordinates: x = 0 at the paddle's face at rest, z = 0 on the flat bed's surface, still water at z = 1.4 m.
 # Without `case:` post uses the case gencase last wrote from the current directory.
+# Times are relative to the run's end (`end`, `end - 0.22`) or `steady` (each gauge's steady
+# part), so this file fits the paper's 17 s run and a short test run (`--tmax 2`) alike: on a
+# short run the sections it cannot support are skipped with one warning each.
 times: {from: 0}                  # every frame; the wave analysis below uses its own window
 interp:
   threshold: 0.5                  # kernel sum below which a point has no fluid (empty CSV cell)
@@ -24,21 +27,22 @@ probes:
     x: [2.56]
     z_range: [0, 1.6]
     spacing: 0.02
-    variables: [u, v, pressure]
+    variables: [u, w, p]
   # bed line at the bed's interface + h from the first crest (2.56 m) to the first trough (3.84 m)
   - name: bed_crest1_trough1
     kind: bed
     x_range: [2.56, 3.84]
     spacing: 0.02
     height_h: 1
-    variables: [u, v, pressure]
+    variables: [u, w, p]
 waves:
   probes: gauges
-  window: [8, 17]                 # after the ramp and the front have passed the gauges
+  window: [8, end]                # after the ramp and the front have passed the gauges (8 to 17 s
+                                  # of the paper's run; a run shorter than 8 s: skipped, warned)
   crossing: down
 crests:
   # the paper's snapshot: crests at 2.56, 5.18, 7.98 m, troughs at 3.84, 6.64, 9.30 m
-  - time: 16.78
+  - time: end - 0.22              # 16.78 s of the paper's 17 s run
     x_range: [0.5, 10.5]
     profile_count: 40
     bed_count: 40
@@ -46,7 +50,7 @@ crests:
 # checks.csv, extrema.csv, gauges.csv. Against the exact steady nonlinear wave (Fourier stream
 # function for the paddle's H, T and d; H nominal and H measured locally) and Stokes-2.
 report:
-  time: 16.78                     # the paper's snapshot (the nearest output time is used)
+  time: end - 0.22                # the paper's snapshot, 16.78 s of 17 (the nearest output time is used)
   x_range: [0.5, 10.5]            # the flat bed: crests, troughs and the phase fit
   gauges: gauges                  # H, T per gauge over its steady window; generation check; reflection
   current: mass_transport         # the exact wave's convention: no net flux (closed flume); or eulerian
@@ -63,7 +67,7 @@ report:
   v_tolerance: 0.1                # v = 0 holds when RMS(v) < 0.1 (H/2) omega
   p_surface_tolerance: 0.1        # surface pressure within 0.1 rho g H of 0
   phase_average:                  # profiles phase-averaged over the steady window at a fixed x
-    x: 5.0                        # window 8.75 to 16.4 s here (5.8 periods, 76 frames at tout 0.1 s)
+    x: 5.0                        # window: steady (default), 8.75 to 16.4 s here (5.8 periods, 76 frames at tout 0.1 s)
     count: 40
   # label: dp 0.02                # this run's label in the comparison (default: its directory's name)
   # Other runs on the same plots and in one table (report.md section 5, compare.csv):

@@ -7,6 +7,9 @@ cd "$(dirname "$0")/.."
 need=()
 [ -x /usr/bin/python3 ] && /usr/bin/python3 -c 'import vtk' 2>/dev/null || need+=(python3-vtk9)
 dpkg -s mesa-vulkan-drivers >/dev/null 2>&1 || need+=(mesa-vulkan-drivers)
+command -v pvbatch >/dev/null && command -v pvpython >/dev/null || need+=(paraview python3-paraview)
+command -v xvfb-run >/dev/null || need+=(xvfb)
+command -v xauth >/dev/null || need+=(xauth)
 if [ ${#need[@]} -gt 0 ]; then
   if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
     echo "installing system packages for the tests: ${need[*]}"

@@ -6,10 +6,14 @@
 
 mod harness;
 
+mod cli_edges;
+
 mod gencase;
 mod mdbc;
+mod paraview;
 mod post;
 mod reliability;
+mod shipped;
 mod solver;
 
 mod gpu;

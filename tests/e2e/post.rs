@@ -41,6 +41,12 @@ struct P {
 
 /// Legacy binary VTK, big-endian, as the solver writes (points as (x, 0, z) doubles).
 fn write_vtk(path: &Path, t: f64, ps: &[P]) {
+    write_vtk_with(path, t, ps, &["Vel", "Rhop", "Press", "Type"]);
+}
+
+/// [`write_vtk`] with only the point `arrays` (of Vel, Rhop, Press, Type), as a run with
+/// `run.output_arrays` writes.
+fn write_vtk_with(path: &Path, t: f64, ps: &[P], arrays: &[&str]) {
     let n = ps.len();
     let mut b: Vec<u8> = Vec::new();
     b.extend_from_slice(format!("# vtk DataFile Version 4.2\nopenflume particles t={t:.9}\nBINARY\nDATASET POLYDATA\nPOINTS {n} double\n").as_bytes());
@@ -54,21 +60,31 @@ fn write_vtk(path: &Path, t: f64, ps: &[P]) {
         b.extend_from_slice(&1i32.to_be_bytes());
         b.extend_from_slice(&i.to_be_bytes());
     }
-    b.extend_from_slice(format!("\nPOINT_DATA {n}\nVECTORS Vel float\n").as_bytes());
-    for p in ps {
-        for c in [p.u, 0.0, p.v] {
-            b.extend_from_slice(&c.to_be_bytes());
+    b.extend_from_slice(format!("\nPOINT_DATA {n}\n").as_bytes());
+    if arrays.contains(&"Vel") {
+        b.extend_from_slice(b"VECTORS Vel float\n");
+        for p in ps {
+            for c in [p.u, 0.0, p.v] {
+                b.extend_from_slice(&c.to_be_bytes());
+            }
         }
+        b.push(b'\n');
     }
     for (name, f) in [("Rhop", 0usize), ("Press", 1)] {
-        b.extend_from_slice(format!("\nSCALARS {name} float 1\nLOOKUP_TABLE default\n").as_bytes());
+        if !arrays.contains(&name) {
+            continue;
+        }
+        b.extend_from_slice(format!("SCALARS {name} float 1\nLOOKUP_TABLE default\n").as_bytes());
         for p in ps {
             b.extend_from_slice(&(if f == 0 { p.rho } else { p.p }).to_be_bytes());
         }
+        b.push(b'\n');
     }
-    b.extend_from_slice(b"\nSCALARS Type unsigned_char 1\nLOOKUP_TABLE default\n");
-    b.extend(ps.iter().map(|p| p.kind));
-    b.push(b'\n');
+    if arrays.contains(&"Type") {
+        b.extend_from_slice(b"SCALARS Type unsigned_char 1\nLOOKUP_TABLE default\n");
+        b.extend(ps.iter().map(|p| p.kind));
+        b.push(b'\n');
+    }
     std::fs::write(path, b).unwrap();
 }
 
@@ -82,7 +98,7 @@ fn write_case_yaml(dir: &Path) {
         "name": "synthetic-wave",
         "source": "synthetic.yaml",
         "dp": DP,
-        "constants": {"coefh": 1.2, "hswl": DEPTH},
+        "constants": {"coefh": 1.2, "hdp": h / DP, "hswl": DEPTH},
         "derived": {
             "h": h, "hdp": h / DP, "support": 2.0 * h, "c0": c0, "b": c0 * c0 * 1000.0 / 7.0,
             "mass": 1000.0 * DP * DP, "dt_initial": 0.1 * h / c0, "dt_min": 0.05 * h / c0, "steps_estimate": 1000
@@ -91,7 +107,7 @@ fn write_case_yaml(dir: &Path) {
         "gauges": {},
         "domain": {"min": [-0.2, -0.2], "max": [X_END + 0.2, 1.2]},
         "still_water_level": DEPTH,
-        "counts": {"fluid": 0, "fixed": 0, "moving": 0, "total": 0},
+        "counts": {"fluid": 1, "fixed": 0, "moving": 0, "total": 1},
         "estimates": {"memory_mb": 0.0, "frame_mb": 0.0, "frames": 0, "disk_mb": 0.0},
         "particles": "initial.vtk",
         "conventions": "synthetic"
@@ -107,11 +123,16 @@ fn write_case_yaml(dir: &Path) {
 /// rows hang from the surface eta(x, t) (so the column's surface, top row + dp/2, is exactly
 /// on it), over three rows of bed particles, with linear u, v, p fields.
 fn synthetic_case(root: &Path) -> PathBuf {
+    synthetic_case_with(root, 60, &["Vel", "Rhop", "Press", "Type"])
+}
+
+/// [`synthetic_case`] with frames 0 to `last` only, holding only the point `arrays`.
+fn synthetic_case_with(root: &Path, last: usize, arrays: &[&str]) -> PathBuf {
     let case = root.join("case");
     std::fs::create_dir_all(case.join("frames")).unwrap();
     write_case_yaml(&case);
     let mut series = Vec::new();
-    for k in 0..=60 {
+    for k in 0..=last {
         let t = k as f64 * 0.05;
         let mut ps = Vec::new();
         let cols = (X_END / DP).round() as usize;
@@ -144,7 +165,7 @@ fn synthetic_case(root: &Path) -> PathBuf {
             }
         }
         let name = format!("part_{k:04}.vtk");
-        write_vtk(&case.join("frames").join(&name), t, &ps);
+        write_vtk_with(&case.join("frames").join(&name), t, &ps, arrays);
         series.push(serde_json::json!({"name": name, "time": t}));
     }
     let idx = serde_json::json!({"file-series-version": "1.0", "files": series});
@@ -194,10 +215,10 @@ fn post_probes_a_synthetic_wave_into_csv() {
         h,
         [
             "time [s]",
-            "eta x=1.000 [m]",
-            "eta x=1.500 [m]",
-            "eta x=2.000 [m]",
-            "eta x=2.250 [m]"
+            "eta at x=1 m [m]",
+            "eta at x=1.5 m [m]",
+            "eta at x=2 m [m]",
+            "eta at x=2.25 m [m]"
         ]
     );
     assert_eq!(rows.len(), 61);
@@ -220,9 +241,12 @@ fn post_probes_a_synthetic_wave_into_csv() {
     // Points: u, v, p, density against the linear fields; a point above the water is empty.
     let (h, rows) = read_csv(&post.join("pts.csv"), b',');
     assert_eq!(h.len(), 1 + 3 * 4);
-    assert_eq!(h[1], "u p0 [m/s]");
-    assert_eq!(h[3], "pressure p0 [Pa]");
-    assert_eq!(h[4], "density p0 [kg/m^3]");
+    // the solver's vocabulary and header style, the point's coordinates in the header
+    assert_eq!(h[1], "u at (x=2 z=0.2) m [m/s]");
+    assert_eq!(h[2], "w at (x=2 z=0.2) m [m/s]");
+    assert_eq!(h[3], "p at (x=2 z=0.2) m [Pa]");
+    assert_eq!(h[4], "density at (x=2 z=0.2) m [kg/m^3]");
+    assert_eq!(h[5], "u at (x=1.37 z=0.31) m [m/s]");
     let pts = [[2.0, 0.2], [1.37, 0.31]];
     for r in &rows {
         for (i, q) in pts.iter().enumerate() {
@@ -258,7 +282,7 @@ fn post_probes_a_synthetic_wave_into_csv() {
 
     // The vertical line: points in the water have values, those above it are empty.
     let (h, rows) = read_csv(&post.join("col.csv"), b',');
-    assert_eq!(h[1], "u z=0.100 [m/s]");
+    assert_eq!(h[1], "u at (x=3 z=0.1) m [m/s]");
     assert_eq!(h.len(), 1 + 7 * 3);
     for r in &rows {
         let t = num(&r[0]);
@@ -346,10 +370,54 @@ fn post_probes_a_synthetic_wave_into_csv() {
     if let Some((n, arrays)) = crate::harness::vtk_summary(&post.join("vtk/pts_0010.vtk")) {
         assert_eq!(n, 3);
         assert!(
-            arrays.contains(&"Vel".to_string()) && arrays.contains(&"pressure".to_string()),
+            arrays.contains(&"Vel".to_string()) && arrays.contains(&"p".to_string()),
             "{arrays:?}"
         );
     }
+}
+
+#[test]
+fn post_plots_every_gauge_with_rounded_times_and_the_solvers_gauges() {
+    let tmp = tempfile::tempdir().unwrap();
+    let case = synthetic_case_with(tmp.path(), 20, &["Vel", "Rhop", "Press", "Type"]);
+    // the solver's own gauges, every 0.005 s, in its header style
+    std::fs::create_dir_all(case.join("gauges")).unwrap();
+    let mut g = String::from("time [s],eta at x=1 m [m],eta at x=2 m [m]\n");
+    for i in 0..=200 {
+        let t = i as f64 * 0.005;
+        g.push_str(&format!("{t:.6},{:.6},{:.6}\n", eta(1.0, t), eta(2.0, t)));
+    }
+    std::fs::write(case.join("gauges/elevation.csv"), g).unwrap();
+    // twelve gauges: more than the palette's ten colours
+    let lines = "case: case\nprobes:\n  - {name: g12, kind: elevation, x: [0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0, 2.25, 2.5, 2.75, 3.0]}\n  - {name: col, kind: vertical, x: [3.0], z_range: [0.1, 0.7], count: 7}\n";
+    std::fs::write(tmp.path().join("lines.yaml"), lines).unwrap();
+    run_ok("post", &["lines.yaml"], tmp.path());
+    let plots = case.join("post/plots");
+    let svg = std::fs::read_to_string(plots.join("g12_eta.svg")).unwrap();
+    for x in [
+        "0.25", "0.5", "0.75", "1", "1.25", "1.5", "1.75", "2", "2.25", "2.5", "2.75", "3",
+    ] {
+        assert!(
+            svg.contains(&format!("\nx={x} m\n")),
+            "gauge x={x} missing from the legend"
+        );
+    }
+    assert!(svg.contains("panel 2 of 2: curves 11 to 12 of 12"));
+    // times in legends rounded to the frames' 0.05 s: three decimals, never more
+    let col = std::fs::read_to_string(plots.join("col_u.svg")).unwrap();
+    let times: Vec<&str> = col
+        .lines()
+        .filter(|l| l.starts_with("t = ") && l.ends_with(" s"))
+        .collect();
+    assert!(!times.is_empty(), "no time in the legend");
+    for t in &times {
+        let num = &t[4..t.len() - 2];
+        assert_eq!(num.split('.').nth(1).map(str::len), Some(3), "{t}");
+    }
+    // the solver's gauges plotted beside
+    let sg = std::fs::read_to_string(plots.join("gauges_solver_eta.svg")).unwrap();
+    assert!(sg.contains("\nx=1 m\n") && sg.contains("\nx=2 m\n"));
+    assert!(plots.join("gauges_solver_eta.png").is_file());
 }
 
 #[test]
@@ -374,14 +442,7 @@ fn post_long_format_with_semicolons() {
     let (h, rows) = read_csv(&tmp.path().join("out/pts.csv"), b';');
     assert_eq!(
         h,
-        [
-            "time [s]",
-            "point",
-            "x [m]",
-            "z [m]",
-            "u [m/s]",
-            "pressure [Pa]"
-        ]
+        ["time [s]", "point", "x [m]", "z [m]", "u [m/s]", "p [Pa]"]
     );
     assert_eq!(rows.len(), 2 * 2);
     assert_eq!(rows[0][0], "0.5");
@@ -487,6 +548,184 @@ fn post_rejects_bad_input_with_one_clear_message() {
     // no case given and none recorded by gencase
     let e = fails(d, ok_probe, &[]);
     assert!(e.contains("gencase"), "{e}");
+}
+
+#[test]
+fn post_refuses_sizes_times_and_missing_arrays_before_writing() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    synthetic_case_with(d, 4, &["Vel", "Rhop", "Press", "Type"]);
+    let probe = "probes:\n  - {name: g, kind: elevation, x: [1.0]}\n";
+    // counts and spacings estimated before anything is built: refused at once
+    for (set, field, want) in [
+        (
+            "{name: l, kind: line, start: [1, 0.2], end: [3, 0.2], count: 1000000000000}",
+            "probes[0].count",
+            "would have 1000000000000 points, more than the 2 000 000 a set may hold",
+        ),
+        (
+            "{name: b, kind: bed, x_range: [1, 3], spacing: 5e-324}",
+            "probes[0].spacing",
+            "would have infinitely many points",
+        ),
+        (
+            "{name: g, kind: grid, min: [1, 0.1], max: [3, 0.5], counts: [18446744073709551615, 2]}",
+            "probes[0].counts",
+            "would have 3.689e19 points",
+        ),
+    ] {
+        let t0 = std::time::Instant::now();
+        let e = fails(d, &format!("case: case\nprobes:\n  - {set}\n"), &[]);
+        assert!(t0.elapsed().as_secs() < 60, "slow refusal of {set}");
+        assert!(
+            e.contains(&format!("lines.yaml:3: field `{field}`")) && e.contains(want),
+            "{e}"
+        );
+    }
+    let e = fails(
+        d,
+        &format!(
+            "case: case\n{probe}crests:\n  - {{time: 0.1, x_range: [0.3, 3.7], profile_count: 1000000000000}}\n"
+        ),
+        &[],
+    );
+    assert!(
+        e.contains("lines.yaml:5: field `crests[0].profile_count`") && e.contains("too many"),
+        "{e}"
+    );
+    let e = fails(
+        d,
+        &format!("case: case\ninterp: {{step_dp: 1e-12}}\n{probe}"),
+        &[],
+    );
+    assert!(
+        e.contains("lines.yaml:2: field `interp.step_dp`") && e.contains("at least 0.001"),
+        "{e}"
+    );
+    // empty and non-finite times: a located message, not a panic after header-only files
+    for (times, field, want) in [
+        (
+            "{list: []}",
+            "times.list",
+            "an empty list selects no output time",
+        ),
+        (
+            "{nearest: []}",
+            "times.nearest",
+            "an empty list selects no output time",
+        ),
+        ("{list: [.nan]}", "times.list", "item 0 is NaN, not a time"),
+        (
+            "{nearest: [.inf]}",
+            "times.nearest",
+            "item 0 is inf, not a time",
+        ),
+    ] {
+        let e = fails(d, &format!("case: case\ntimes: {times}\n{probe}"), &[]);
+        assert!(
+            e.contains(&format!("lines.yaml:2: field `{field}`")) && e.contains(want),
+            "{e}"
+        );
+    }
+    let e = fails(
+        d,
+        &format!("case: case\n{probe}crests:\n  - {{time: .nan, x_range: [0.3, 3.7]}}\n"),
+        &[],
+    );
+    assert!(
+        e.contains("field `crests[0].time`: NaN is not a time"),
+        "{e}"
+    );
+    // a long value is not echoed back whole
+    let long = format!("{}!", "x".repeat(100_000));
+    let e = fails(
+        d,
+        &format!("case: case\n{probe}"),
+        &["--set", &format!("probes.0.name={long}")],
+    );
+    assert!(e.len() < 1000 && e.contains("xxxx…"), "{} bytes", e.len());
+
+    // frames written without Vel (run.output_arrays: [Rhop, Press, Type]): u and v refused,
+    // never read as 0; the elevation (which needs no velocity) still works
+    std::fs::remove_dir_all(d.join("case")).unwrap();
+    synthetic_case_with(d, 4, &["Rhop", "Press", "Type"]);
+    let e = fails(
+        d,
+        "case: case\nprobes:\n  - {name: pts, kind: points, points: [[2.0, 0.2]], variables: [u, pressure]}\n",
+        &[],
+    );
+    assert!(
+        e.contains(
+            "part_0000.vtk: the frame has no `Vel` array, needed for u and v of probe set `pts`"
+        ) && e.contains("rerun the solver with `Vel` in run.output_arrays"),
+        "{e}"
+    );
+    std::fs::write(d.join("lines.yaml"), format!("case: case\n{probe}")).unwrap();
+    run_ok("post", &["lines.yaml", "--quiet", "--no-plots"], d);
+    let (_, rows) = read_csv(&d.join("case/post/g.csv"), b',');
+    assert!(
+        !rows.is_empty() && rows.iter().all(|r| !r[1].is_empty()),
+        "{rows:?}"
+    );
+    // without Type (walls would count as fluid) or Rhop (the volumes m/rho): refused
+    for (arrays, missing) in [
+        (&["Vel", "Rhop", "Press"][..], "`Type`"),
+        (&["Vel", "Type"][..], "`Rhop`"),
+    ] {
+        std::fs::remove_dir_all(d.join("case")).unwrap();
+        synthetic_case_with(d, 2, arrays);
+        let e = fails(d, &format!("case: case\n{probe}"), &[]);
+        assert!(
+            e.contains(&format!("the frame has no {missing} array"))
+                && e.contains("run.output_arrays"),
+            "{e}"
+        );
+    }
+}
+
+#[test]
+fn post_removes_stale_temporaries_and_reports_io_errors_once() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    synthetic_case_with(d, 4, &["Vel", "Rhop", "Press", "Type"]);
+    let post = d.join("case/post");
+    std::fs::create_dir_all(post.join("plots")).unwrap();
+    std::fs::create_dir_all(post.join("report")).unwrap();
+    let stale = [
+        post.join(".summary.txt.a1b2c3.tmp"),
+        post.join("plots/.g_eta.tmp.png"),
+        post.join("report/.report.md.x9.tmp"),
+    ];
+    for f in &stale {
+        std::fs::write(f, "half a file").unwrap();
+    }
+    std::fs::write(post.join(".keep"), "mine").unwrap();
+    std::fs::write(
+        d.join("lines.yaml"),
+        "case: case\nprobes:\n  - {name: g, kind: elevation, x: [1.0]}\n",
+    )
+    .unwrap();
+    run_ok("post", &["lines.yaml", "--quiet"], d);
+    for f in &stale {
+        assert!(!f.exists(), "{} left behind", f.display());
+    }
+    assert!(post.join(".keep").exists() && post.join("summary.txt").is_file());
+    // an output directory that cannot be made: one line, the cause said once
+    std::fs::write(d.join("blocker"), "a file").unwrap();
+    let out = run("post", &["lines.yaml", "--out", "blocker/out"], d);
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(err.contains("blocker/out"), "{err}");
+    assert_eq!(
+        err.matches("(os error").count(),
+        1,
+        "the cause repeated: {err}"
+    );
+    assert!(
+        !err.contains("Os {") && !err.contains("kind:"),
+        "debug text: {err}"
+    );
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -808,12 +1047,94 @@ fn post_report_on_the_exact_nonlinear_wave() {
     let (h, n, cols) = python_csv(&case.join("post/gauges.csv"));
     assert_eq!(h.len(), 7);
     assert_eq!(h[0], "time [s]");
-    assert_eq!(h[1], "eta x=0.600 [m]");
+    assert_eq!(h[1], "eta at x=0.6 m [m]");
     assert_eq!(n, 101);
     assert!(cols.iter().all(|c| *c == 7));
     let (h, n, _) = python_csv(&dir.join("gauges.csv"));
     assert_eq!(h[0], "x [m]");
     assert_eq!(n, 6);
+
+    // Every CSV post writes, the report's included, in one style: a tab, a decimal comma and
+    // a dry text, read back by the csv crate.
+    run_ok(
+        "post",
+        &[
+            "lines.yaml",
+            "--out",
+            "tabbed",
+            "--separator",
+            "tab",
+            "--decimal-comma",
+            "--dry",
+            "nan",
+            "--no-plots",
+        ],
+        tmp.path(),
+    );
+    let mut csvs = Vec::new();
+    let mut stack = vec![tmp.path().join("tabbed")];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.extension().is_some_and(|x| x == "csv") {
+                csvs.push(p);
+            }
+        }
+    }
+    let names: Vec<String> = csvs
+        .iter()
+        .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+        .collect();
+    for want in ["checks.csv", "extrema.csv", "gauges.csv"] {
+        assert!(
+            names.iter().filter(|n| *n == want).count() >= 1,
+            "{want} missing: {names:?}"
+        );
+    }
+    let mut commas = 0;
+    for p in &csvs {
+        let (h, rows) = read_csv(p, b'\t');
+        assert!(h.len() >= 2, "{}: one column: {h:?}", p.display());
+        for r in &rows {
+            assert_eq!(r.len(), h.len(), "{}: {r:?}", p.display());
+            for c in r {
+                assert!(!c.is_empty(), "{}: an empty cell, not `nan`", p.display());
+                assert!(
+                    !(c.contains('.') && c.parse::<f64>().is_ok()),
+                    "{}: `{c}` with a decimal point",
+                    p.display()
+                );
+                if c.contains(',') && c.replace(',', ".").parse::<f64>().is_ok() {
+                    commas += 1;
+                }
+            }
+        }
+    }
+    assert!(commas > 100, "{commas} numbers with a decimal comma");
+    let (h, rows) = read_csv(&tmp.path().join("tabbed/report/gauges.csv"), b'\t');
+    assert_eq!(h[0], "x [m]");
+    assert_eq!(rows[0][0], "0,6");
+    // `,` with a decimal comma is refused, with what to give instead
+    let o = run(
+        "post",
+        &[
+            "lines.yaml",
+            "--out",
+            "x",
+            "--separator",
+            ",",
+            "--decimal-comma",
+        ],
+        tmp.path(),
+    );
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert!(
+        e.contains("--decimal-comma") && e.contains("--separator ';'"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -848,18 +1169,26 @@ fn post_report_rejects_a_bad_section() {
         e.contains("report.x_range") && e.contains("outside the case's domain"),
         "{e}"
     );
-    // a phase-average window holding too few frames (frames every 0.05 s)
-    let e = fails(
-        d,
-        &format!("{base}report:\n  time: 1\n  x_range: [0.5, 3]\n  wave: {{height: 0.06, period: 1}}\n  phase_average: {{x: 2, window: [0.99, 1.21]}}\n"),
-        &[],
-    );
-    assert!(
-        e.contains("lines.yaml:9")
-            && e.contains("report.phase_average")
-            && e.contains("holds 5 output frame(s)"),
-        "{e}"
-    );
+    // a phase-average window holding too few frames (frames every 0.05 s): not an error
+    // (a short run's file stays usable) but the section skipped with one warning, and said so
+    // in report.json
+    std::fs::write(
+        d.join("lines.yaml"),
+        format!("{base}report:\n  time: 1\n  x_range: [0.5, 3]\n  wave: {{height: 0.06, period: 1}}\n  phase_average: {{x: 2, window: [0.99, 1.21]}}\n"),
+    )
+    .unwrap();
+    let out = run("post", &["lines.yaml", "--no-plots"], d);
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(out.status.success(), "{err}");
+    let warned: Vec<&str> = err
+        .lines()
+        .filter(|l| l.starts_with("post: warning: report: phase_average skipped: "))
+        .collect();
+    assert_eq!(warned.len(), 1, "{err}");
+    assert!(warned[0].contains("holds 5 output frame(s)"), "{err}");
+    let json = std::fs::read_to_string(d.join("case/post/report/report.json")).unwrap();
+    assert!(json.contains("\"section\": \"phase_average\""), "{json}");
+    assert!(json.contains("\"phase_average\": null"), "{json}");
 }
 
 #[test]

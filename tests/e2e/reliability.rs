@@ -507,3 +507,205 @@ fn resources_and_options_are_checked_before_running() {
         "{err}"
     );
 }
+
+/// The error lines a program printed on stderr (progress and warnings left out).
+fn error_lines(err: &str) -> Vec<&str> {
+    err.lines().filter(|l| l.contains("error")).collect()
+}
+
+/// Flag values at the edges, a restart that would go backwards, an initial.vtk of another
+/// case, `--threads` beyond the cores, and the temporary files a killed write left: each is
+/// one clear line and a non-zero exit, or a warning and a run, never a panic or a silent exit 0.
+#[test]
+fn bad_flags_restarts_and_leftovers_are_handled() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = generate(tmp.path(), "edges", DAM);
+    let d = dir.root.to_str().unwrap();
+    // negative values reach the solver's own check (not clap's "unexpected argument")
+    for (flag, value) in [
+        ("--tout", "-0.01"),
+        ("--tmax", "-1"),
+        ("--tmax", "nan"),
+        ("--tout", "inf"),
+        ("--tout", "0"),
+        ("--tmax", "1e300"),
+    ] {
+        let o = run("solver", &[d, flag, value, "--device", "cpu"], tmp.path());
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{flag} {value}: {err}");
+        if value != "1e300" {
+            assert!(
+                err.contains(&format!("{flag} must be a positive number")),
+                "{flag} {value}: {err}"
+            );
+        }
+        assert!(
+            !err.contains("unexpected argument") && !err.contains("panicked"),
+            "{err}"
+        );
+        assert_eq!(error_lines(&err).len(), 1, "{err}");
+    }
+    // --threads beyond the machine: capped with a warning on stderr, and the run goes on
+    let stale = dir.root.join(".run_log.csv.Ab12Cd.tmp");
+    std::fs::write(&stale, "half a row").unwrap();
+    let mine = dir.root.join("notes.tmp");
+    std::fs::write(&mine, "the user's").unwrap();
+    let o = run(
+        "solver",
+        &[
+            d,
+            "--threads",
+            "100000",
+            "--tmax",
+            "0.02",
+            "--device",
+            "cpu",
+        ],
+        tmp.path(),
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(
+        err.contains("warning: --threads 100000 is more than this machine's"),
+        "{err}"
+    );
+    assert!(!stale.exists(), "the stale temporary file was left");
+    assert!(mine.exists(), "a file that is not ours was removed");
+    // the text log holds the case line, the warning and the summary
+    let log = std::fs::read_to_string(dir.root.join("run.log")).unwrap();
+    assert!(
+        log.contains("] case dam in ") && log.contains("/edges: 1546 particles"),
+        "{log}"
+    );
+    assert!(log.contains("] warning: --threads 100000"), "{log}");
+    assert!(log.contains("] solver: done: "), "{log}");
+    // a restart counts only its own steps in the throughput, and appends to the log
+    let o = run(
+        "solver",
+        &[d, "--restart", "--tmax", "0.03", "--device", "cpu"],
+        tmp.path(),
+    );
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let steps = |text: &str, pat: &str| -> u64 {
+        let i = text
+            .find(pat)
+            .unwrap_or_else(|| panic!("no `{pat}` in {text}"));
+        let head = text[..i].trim_end();
+        head[head.rfind(' ').map_or(0, |j| j + 1)..]
+            .trim_start_matches('(')
+            .parse()
+            .unwrap()
+    };
+    let total = steps(&out, " steps (");
+    let this_run = steps(&out, " of them in this run)");
+    assert!(this_run > 0 && this_run < total, "{out}");
+    let log = std::fs::read_to_string(dir.root.join("run.log")).unwrap();
+    assert_eq!(log.matches("solver: done: ").count(), 2, "{log}");
+    assert!(log.contains("] restarting from "), "{log}");
+    // a restart whose tmax lies at or before the checkpoint has nothing to continue
+    for tmax in ["0.01", "0.03"] {
+        let o = run(
+            "solver",
+            &[d, "--restart", "--tmax", tmax, "--device", "cpu"],
+            tmp.path(),
+        );
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "--tmax {tmax}: {err}");
+        assert!(
+            err.contains(&format!(
+                "--tmax = {tmax} s is not after the checkpoint's t = 0.03"
+            )),
+            "{err}"
+        );
+    }
+    // a new run over the finished one is refused without --force, and the run is kept
+    let before = std::fs::read(dir.run_log()).unwrap();
+    let o = run("solver", &[d, "--device", "cpu"], tmp.path());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("already holds a run (frames to t = 0.03")
+            && err.contains("--restart --tmax T")
+            && err.contains("--force"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read(dir.run_log()).unwrap(),
+        before,
+        "the run log was touched"
+    );
+    // an initial.vtk that belongs to another case
+    let other = generate(
+        tmp.path(),
+        "other",
+        &DAM.replace("max: [0.1, 0.1]", "max: [0.05, 0.1]"),
+    );
+    std::fs::copy(other.initial_particles(), dir.initial_particles()).unwrap();
+    let o = run("solver", &[d, "--device", "cpu", "--force"], tmp.path());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("initial.vtk: holds 1346 particles, the case's counts.total is 1546")
+            && err.contains("do not belong together"),
+        "{err}"
+    );
+}
+
+/// The case's `run.csv` style (`;` and a decimal comma, as a German-locale spreadsheet reads
+/// CSV) reaches every CSV the solver writes: the gauges, the run log, the removal log.
+#[test]
+fn the_cases_csv_style_reaches_every_solver_file() {
+    let tmp = tempfile::tempdir().unwrap();
+    let yaml = DAM.replace(
+        "run: {tmax: 0.3, tout: 0.02}",
+        "run: {tmax: 0.04, tout: 0.02, csv: {separator: ';', decimal_comma: true}}",
+    );
+    let dir = generate(tmp.path(), "de", &yaml);
+    run_ok(
+        "solver",
+        &[dir.root.to_str().unwrap(), "--device", "cpu", "--quiet"],
+        tmp.path(),
+    );
+    for file in [
+        dir.gauges_dir().join("elevation.csv"),
+        dir.gauges_dir().join("points.csv"),
+        dir.run_log(),
+    ] {
+        let text = std::fs::read_to_string(&file).unwrap();
+        let mut lines = text.lines();
+        let header = lines.next().unwrap();
+        assert!(
+            header.starts_with("time [s];"),
+            "{}: {header}",
+            file.display()
+        );
+        assert!(!header.contains(','), "{header}");
+        let row = lines.nth(1).unwrap();
+        let cells: Vec<&str> = row.split(';').collect();
+        assert_eq!(cells.len(), header.split(';').count(), "{row}");
+        // the time: digits, one decimal comma, no point
+        assert!(
+            cells[0].contains(',') && !cells[0].contains('.'),
+            "{}: {row}",
+            file.display()
+        );
+        let t: f64 = cells[0].replace(',', ".").parse().unwrap();
+        assert!(t > 0.0 && t < 0.05, "{t}");
+    }
+    let removed = std::fs::read_to_string(dir.removed_log()).unwrap();
+    assert!(removed.starts_with("time [s];id;x [m]"), "{removed}");
+    // a decimal comma with `,` between the cells cannot be read back: refused
+    let bad = DAM.replace(
+        "run: {tmax: 0.3, tout: 0.02}",
+        "run: {tmax: 0.04, csv: {decimal_comma: true}}",
+    );
+    std::fs::write(tmp.path().join("bad.yaml"), bad).unwrap();
+    let o = run("gencase", &["bad.yaml", "--out", "bad"], tmp.path());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("run.csv.decimal_comma") && err.contains("another separator"),
+        "{err}"
+    );
+}

@@ -177,7 +177,7 @@ fn still_tank_is_hydrostatic() {
     // Hydrostatic pressure, time-averaged over the second second.
     let (ph, pts) = read_csv(&dir.gauges_dir().join("points.csv"));
     assert_eq!(ph.len(), 10);
-    assert_eq!(ph[3], "p at (0.5 0.0339) m [Pa]");
+    assert_eq!(ph[3], "p at (x=0.5 z=0.0339) m [Pa]");
     for (k, z) in [(3usize, 0.0339), (6, 0.2), (9, 0.4)] {
         let p: Vec<f64> = pts.iter().filter(|r| r[0] >= 1.0).map(|r| r[k]).collect();
         let pm = mean(&p);

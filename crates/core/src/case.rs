@@ -37,7 +37,8 @@ impl fmt::Display for CaseError {
         if !self.field.is_empty() {
             write!(f, ": field `{}`", self.field)?;
         }
-        write!(f, ": {}", self.message)
+        // A value quoted from the input is cut short: a 100 MB field is not echoed back.
+        write!(f, ": {}", crate::message::elide_quoted(&self.message))
     }
 }
 
@@ -112,20 +113,75 @@ impl CaseError {
     }
 }
 
-/// Reads a YAML file into `T`, with located errors.
+/// Reads a YAML file into `T`, with located errors. Files larger than
+/// [`MAX_INPUT_BYTES`](crate::yaml_input::MAX_INPUT_BYTES) are refused before they are read;
+/// a byte order mark is dropped (the returned text is without it, so lines match).
 pub fn read_yaml<T: serde::de::DeserializeOwned>(path: &Path) -> Result<(T, String), CaseError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| CaseError::whole_file(path, format!("cannot read the file: {e}")))?;
+    use crate::yaml_input::MAX_INPUT_BYTES;
+    use std::io::Read;
+    let cannot =
+        |e: std::io::Error| CaseError::whole_file(path, format!("cannot read the file: {e}"));
+    let file = std::fs::File::open(path).map_err(cannot)?;
+    if file.metadata().map_err(cannot)?.is_dir() {
+        return Err(CaseError::whole_file(
+            path,
+            "is a directory, not a YAML file",
+        ));
+    }
+    let mut bytes = Vec::new();
+    file.take(MAX_INPUT_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(cannot)?;
+    if bytes.len() as u64 > MAX_INPUT_BYTES {
+        return Err(CaseError::whole_file(
+            path,
+            format!(
+                "the file is larger than {} MB: not a case or probes file",
+                MAX_INPUT_BYTES >> 20
+            ),
+        ));
+    }
+    let text = String::from_utf8(bytes).map_err(|e| {
+        CaseError::whole_file(
+            path,
+            format!(
+                "the file is not UTF-8 text (byte {} is not valid): save it as UTF-8",
+                e.utf8_error().valid_up_to() + 1
+            ),
+        )
+    })?;
+    let text = crate::yaml_input::strip_bom(&text).to_string();
     let value = parse_yaml(path, &text)?;
     Ok((value, text))
 }
 
-/// Parses YAML `text` (from `path`, for messages) into `T`, with located errors.
+/// Parses YAML `text` (from `path`, for messages) into `T`, with located errors. Refuses input
+/// nested deeper than [`MAX_NESTING`](crate::yaml_input::MAX_NESTING) before parsing; adds a
+/// hint to a parser message about a tab or a decimal comma; long quoted values are elided.
 pub fn parse_yaml<T: serde::de::DeserializeOwned>(path: &Path, text: &str) -> Result<T, CaseError> {
+    use crate::yaml_input::{hint, strip_bom, too_deep, MAX_NESTING};
+    let text = strip_bom(text);
     if text.trim().is_empty() {
         return Err(CaseError::whole_file(path, "the file is empty"));
     }
-    serde_norway::from_str(text).map_err(|e| CaseError::from_yaml(path, &e))
+    if let Some(line) = too_deep(text) {
+        return Err(CaseError {
+            line: Some(line),
+            ..CaseError::whole_file(
+                path,
+                format!("nested more than {MAX_NESTING} levels deep: not a case or probes file"),
+            )
+        });
+    }
+    serde_norway::from_str(text).map_err(|e| {
+        let mut err = CaseError::from_yaml(path, &e);
+        let line_text = err.line.and_then(|l| text.lines().nth(l.saturating_sub(1)));
+        if let Some(h) = hint(&err.message, line_text) {
+            err.message = format!("{} ({h})", err.message);
+        }
+        err.message = crate::message::elide_quoted(&err.message);
+        err
+    })
 }
 
 /// A case file: what to simulate and how.
@@ -361,6 +417,13 @@ pub struct RunSettings {
     /// (0: never).
     #[serde(default = "d_blowup_removed_total")]
     pub blowup_removed_total: f64,
+    /// How the solver writes its CSV files (separator, decimal comma); left out of `case.yaml`
+    /// when it is the default.
+    #[serde(
+        default,
+        skip_serializing_if = "crate::csv_style::CsvSettings::is_default"
+    )]
+    pub csv: crate::csv_style::CsvSettings,
 }
 
 fn d_checkpoint_wall() -> f64 {
@@ -415,6 +478,7 @@ impl Default for RunSettings {
             blowup_dt_floor_steps: d_blowup_dt_floor_steps(),
             blowup_removed_step: d_blowup_removed_step(),
             blowup_removed_total: d_blowup_removed_total(),
+            csv: Default::default(),
         }
     }
 }
@@ -630,79 +694,19 @@ impl CaseFile {
     /// Checks values that parse but make no sense; the first problem is returned.
     pub fn validate(&self, file: &Path, text: &str) -> Result<(), CaseError> {
         let err = |field: &str, msg: String| Err(CaseError::at_field(file, text, field, msg));
-        let positive = |field: &str, v: f64| -> Result<(), CaseError> {
-            if !(v.is_finite() && v > 0.0) {
-                return err(field, format!("must be a positive number, got {v}"));
-            }
-            Ok(())
-        };
-        if self.name.trim().is_empty() {
-            return err("name", "must not be empty".into());
+        let positive = |field: &str, v: f64| check_positive(file, text, field, v);
+        check_name(file, text, &self.name)?;
+        if let Some(o) = &self.output {
+            check_output(file, text, "output", o)?;
         }
         positive("dp", self.dp)?;
         let c = &self.constants;
-        positive("constants.g", c.g)?;
-        positive("constants.rho0", c.rho0)?;
-        positive("constants.gamma", c.gamma)?;
-        positive("constants.coefsound", c.coefsound)?;
-        positive("constants.cfl", c.cfl)?;
         if c.coefh.is_some() && c.hdp.is_some() {
             return err("constants.hdp", "give either coefh or hdp, not both".into());
         }
-        if let Some(v) = c.coefh {
-            positive("constants.coefh", v)?;
-        }
-        if let Some(v) = c.hdp {
-            positive("constants.hdp", v)?;
-        }
-        if let Some(v) = c.hswl {
-            positive("constants.hswl", v)?;
-        }
-        if !(c.alpha.is_finite() && c.alpha >= 0.0) {
-            return err("constants.alpha", format!("must be >= 0, got {}", c.alpha));
-        }
-        if !(c.delta.is_finite() && c.delta >= 0.0) {
-            return err("constants.delta", format!("must be >= 0, got {}", c.delta));
-        }
-        let r = &self.run;
-        positive("run.tmax", r.tmax)?;
-        positive("run.tout", r.tout)?;
-        positive("run.dt_min_factor", r.dt_min_factor)?;
-        for (name, v) in [
-            ("run.checkpoint_wall", r.checkpoint_wall),
-            ("run.checkpoint_every", r.checkpoint_every),
-            ("run.blowup_removed_step", r.blowup_removed_step),
-            ("run.blowup_removed_total", r.blowup_removed_total),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return err(name, format!("must be a number >= 0 (0: off), got {v}"));
-            }
-        }
-        if !(r.rho_min < c.rho0 && c.rho0 < r.rho_max) {
-            return err(
-                "run.rho_min",
-                format!(
-                    "need rho_min < rho0 < rho_max, got {} < {} < {}",
-                    r.rho_min, c.rho0, r.rho_max
-                ),
-            );
-        }
-        for a in &r.output_arrays {
-            if !FRAME_ARRAYS.contains(&a.as_str()) {
-                let hint = nearest(a, &FRAME_ARRAYS)
-                    .map(|n| format!("; did you mean `{n}`?"))
-                    .unwrap_or_default();
-                return err(
-                    "run.output_arrays",
-                    format!(
-                        "unknown array `{a}`{hint} (valid: {})",
-                        FRAME_ARRAYS.join(", ")
-                    ),
-                );
-            }
-        }
-        positive("gauges.interval", self.gauges.interval)?;
-        self.gauges.interp.validate(file, text, "gauges.interp")?;
+        c.validate(file, text)?;
+        self.run.validate(file, text, c.rho0)?;
+        self.gauges.validate(file, text)?;
         match (&self.flume, &self.geometry) {
             (None, None) => {
                 return err(
@@ -764,8 +768,8 @@ impl CaseFile {
                     ),
                 );
             }
-            if f.layers == Some(0) {
-                return err("flume.layers", "must be at least 1".into());
+            if let Some(l) = f.layers {
+                check_layers(file, text, "flume.layers", None, l)?;
             }
             if let Some(b) = f.back_length {
                 positive("flume.back_length", b)?;
@@ -805,11 +809,8 @@ impl CaseFile {
                         )
                     }
                 }
-                if s.layers == Some(0) {
-                    return err(
-                        "geometry.walls.layers",
-                        format!("wall {}: layers must be at least 1", i + 1),
-                    );
+                if let Some(l) = s.layers {
+                    check_layers(file, text, "geometry.walls.layers", Some(i), l)?;
                 }
             }
         }
@@ -820,11 +821,312 @@ impl CaseFile {
     }
 }
 
+/// The most boundary layers a wall may have. Full kernel support takes ceil(2h/dp) layers (4 at
+/// the default h = 1.2 sqrt(2) dp, 7 at h/dp = 3); more than 100 is never needed and only costs
+/// particles (a typo such as `layers: 4000000000` would ask for billions).
+pub const MAX_LAYERS: u32 = 100;
+
+/// A number for messages: as written for ordinary magnitudes, with an exponent for tiny and
+/// huge ones (`1e-300`, not three hundred zeros).
+pub fn show(v: f64) -> String {
+    let a = v.abs();
+    if v.is_finite() && a != 0.0 && !(1e-4..1e15).contains(&a) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
+/// Checks that `v` is a finite number > 0 (the error names `field` and its line in `text`).
+pub fn check_positive(file: &Path, text: &str, field: &str, v: f64) -> Result<(), CaseError> {
+    if !(v.is_finite() && v > 0.0) {
+        return Err(CaseError::at_field(
+            file,
+            text,
+            field,
+            format!("must be a positive number, got {}", show(v)),
+        ));
+    }
+    Ok(())
+}
+
+/// Checks that `v` is a finite number >= 0.
+pub fn check_non_negative(file: &Path, text: &str, field: &str, v: f64) -> Result<(), CaseError> {
+    if !(v.is_finite() && v >= 0.0) {
+        return Err(CaseError::at_field(
+            file,
+            text,
+            field,
+            format!("must be >= 0, got {}", show(v)),
+        ));
+    }
+    Ok(())
+}
+
+/// Why `name` is not a case name, or None: a case name is one folder name (the default output
+/// directory is `out/<name>`), never a path: not empty, not `.` or `..`, without `/`, `\`,
+/// NUL or other control characters, at most 255 bytes.
+pub fn name_problem(name: &str) -> Option<String> {
+    let head: String = name
+        .chars()
+        .take(crate::message::MAX_QUOTED_CHARS + 1)
+        .collect();
+    let shown = format!(
+        "`{}`",
+        crate::message::elide(
+            &head.escape_default().to_string(),
+            crate::message::MAX_QUOTED_CHARS
+        )
+    );
+    if name.trim().is_empty() {
+        Some("must not be empty".into())
+    } else if name == "." || name == ".." {
+        Some(format!(
+            "{shown} is not a case name: the name is one folder name (the output goes to out/<name>); to write elsewhere set `output:` or use --out"
+        ))
+    } else if name.contains(['/', '\\']) {
+        Some(format!(
+            "{shown} must be one folder name, without `/` or `\\` (the output goes to out/<name>); to write elsewhere set `output:` or use --out"
+        ))
+    } else if name.chars().any(char::is_control) {
+        Some(format!("{shown} must not contain control characters"))
+    } else if name.len() > 255 {
+        Some(format!(
+            "is {} bytes long: a folder name has at most 255",
+            name.len()
+        ))
+    } else {
+        None
+    }
+}
+
+/// Checks the case name (see [`name_problem`]); the error names the field `name`.
+pub fn check_name(file: &Path, text: &str, name: &str) -> Result<(), CaseError> {
+    match name_problem(name) {
+        Some(m) => Err(CaseError::at_field(file, text, "name", m)),
+        None => Ok(()),
+    }
+}
+
+/// Why `out` cannot be an output directory, or None: not empty, no NUL or control characters.
+pub fn output_problem(out: &Path) -> Option<String> {
+    let s = out.to_string_lossy();
+    if s.trim().is_empty() {
+        Some("must not be empty (leave it out for out/<name>)".into())
+    } else if s.chars().any(char::is_control) {
+        Some("must not contain control characters".into())
+    } else {
+        None
+    }
+}
+
+/// Checks an output directory (see [`output_problem`]).
+pub fn check_output(file: &Path, text: &str, field: &str, out: &Path) -> Result<(), CaseError> {
+    match output_problem(out) {
+        Some(m) => Err(CaseError::at_field(file, text, field, m)),
+        None => Ok(()),
+    }
+}
+
+/// Checks a wall's number of boundary layers: 1 to [`MAX_LAYERS`] (`wall`: the wall's 0-based
+/// index, for the message).
+pub fn check_layers(
+    file: &Path,
+    text: &str,
+    field: &str,
+    wall: Option<usize>,
+    layers: u32,
+) -> Result<(), CaseError> {
+    let which = wall
+        .map(|i| format!("wall {}: ", i + 1))
+        .unwrap_or_default();
+    if layers == 0 {
+        return Err(CaseError::at_field(
+            file,
+            text,
+            field,
+            format!("{which}layers must be at least 1"),
+        ));
+    }
+    if layers > MAX_LAYERS {
+        return Err(CaseError::at_field(
+            file,
+            text,
+            field,
+            format!(
+                "{which}layers must be at most {MAX_LAYERS}, got {layers}: full kernel support takes ceil(2h/dp) layers (4 at the default h)"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+impl Constants {
+    /// Checks the constants' values (the fields' paths start with `constants.`). Whether both
+    /// `coefh` and `hdp` are given is not checked here: the resolved case holds both.
+    pub fn validate(&self, file: &Path, text: &str) -> Result<(), CaseError> {
+        let positive = |field: &str, v: f64| check_positive(file, text, field, v);
+        positive("constants.g", self.g)?;
+        positive("constants.rho0", self.rho0)?;
+        positive("constants.gamma", self.gamma)?;
+        positive("constants.coefsound", self.coefsound)?;
+        positive("constants.cfl", self.cfl)?;
+        if let Some(v) = self.coefh {
+            positive("constants.coefh", v)?;
+        }
+        if let Some(v) = self.hdp {
+            positive("constants.hdp", v)?;
+        }
+        if let Some(v) = self.hswl {
+            positive("constants.hswl", v)?;
+        }
+        check_non_negative(file, text, "constants.alpha", self.alpha)?;
+        check_non_negative(file, text, "constants.delta", self.delta)?;
+        Ok(())
+    }
+}
+
+impl RunSettings {
+    /// Checks the run settings (paths `run.*`) against the reference density `rho0`.
+    pub fn validate(&self, file: &Path, text: &str, rho0: f64) -> Result<(), CaseError> {
+        let err = |field: &str, msg: String| Err(CaseError::at_field(file, text, field, msg));
+        check_positive(file, text, "run.tmax", self.tmax)?;
+        check_positive(file, text, "run.tout", self.tout)?;
+        check_positive(file, text, "run.dt_min_factor", self.dt_min_factor)?;
+        self.csv.validate(file, text, "run.csv")?;
+        for (name, v) in [
+            ("run.checkpoint_wall", self.checkpoint_wall),
+            ("run.checkpoint_every", self.checkpoint_every),
+            ("run.blowup_removed_step", self.blowup_removed_step),
+            ("run.blowup_removed_total", self.blowup_removed_total),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return err(name, format!("must be a number >= 0 (0: off), got {v}"));
+            }
+        }
+        if !(self.rho_min.is_finite() && self.rho_max.is_finite()) {
+            return err(
+                "run.rho_min",
+                format!(
+                    "rho_min and rho_max must be finite numbers, got {} and {}",
+                    self.rho_min, self.rho_max
+                ),
+            );
+        }
+        if !(self.rho_min < rho0 && rho0 < self.rho_max) {
+            return err(
+                "run.rho_min",
+                format!(
+                    "need rho_min < rho0 < rho_max, got {} < {} < {}",
+                    self.rho_min, rho0, self.rho_max
+                ),
+            );
+        }
+        for a in &self.output_arrays {
+            if !FRAME_ARRAYS.contains(&a.as_str()) {
+                let hint = nearest(a, &FRAME_ARRAYS)
+                    .map(|n| format!("; did you mean `{n}`?"))
+                    .unwrap_or_default();
+                return err(
+                    "run.output_arrays",
+                    format!(
+                        "unknown array `{a}`{hint} (valid: {})",
+                        FRAME_ARRAYS.join(", ")
+                    ),
+                );
+            }
+        }
+        Ok(())
+    }
+}
+
+impl GaugeSpec {
+    /// Checks the interval, the interpolation settings and that every gauge position is a
+    /// finite number (paths `gauges.*`).
+    pub fn validate(&self, file: &Path, text: &str) -> Result<(), CaseError> {
+        check_positive(file, text, "gauges.interval", self.interval)?;
+        self.interp.validate(file, text, "gauges.interp")?;
+        for (i, x) in self.elevation.iter().enumerate() {
+            if !x.is_finite() {
+                return Err(CaseError::at_field(
+                    file,
+                    text,
+                    "gauges.elevation",
+                    format!("gauge {}: x must be a finite number, got {x}", i + 1),
+                ));
+            }
+        }
+        for (i, p) in self.points.iter().enumerate() {
+            if !finite2(p) {
+                return Err(CaseError::at_field(
+                    file,
+                    text,
+                    "gauges.points",
+                    format!(
+                        "gauge {}: [x, z] must be finite numbers, got [{}, {}]",
+                        i + 1,
+                        p[0],
+                        p[1]
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Checks that every gauge lies in the domain `d` (elevation gauges: their x within the
+    /// domain's x range): a gauge outside it has no particle near and would record nothing.
+    pub fn check_in_domain(&self, file: &Path, text: &str, d: &BoxSpec) -> Result<(), CaseError> {
+        let range = |k: usize| format!("[{}, {}]", d.min[k], d.max[k]);
+        for (i, &x) in self.elevation.iter().enumerate() {
+            if !(x >= d.min[0] && x <= d.max[0]) {
+                return Err(CaseError::at_field(
+                    file,
+                    text,
+                    "gauges.elevation",
+                    format!(
+                        "gauge {} at x = {x} m is outside the domain (x in {} m): it would record nothing",
+                        i + 1,
+                        range(0)
+                    ),
+                ));
+            }
+        }
+        for (i, p) in self.points.iter().enumerate() {
+            let inside = (0..2).all(|k| p[k] >= d.min[k] && p[k] <= d.max[k]);
+            if !inside {
+                return Err(CaseError::at_field(
+                    file,
+                    text,
+                    "gauges.points",
+                    format!(
+                        "gauge {} at [{}, {}] m is outside the domain (x in {}, z in {} m): it would record nothing",
+                        i + 1,
+                        p[0],
+                        p[1],
+                        range(0),
+                        range(1)
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
 fn finite2(p: &[f64; 2]) -> bool {
     p[0].is_finite() && p[1].is_finite()
 }
 
-fn check_box(file: &Path, text: &str, field: &str, i: usize, b: &BoxSpec) -> Result<(), CaseError> {
+/// Checks that `b` is a box: finite corners with min < max in x and z (`i`: the item's
+/// 0-based index in its list, for the message).
+pub fn check_box(
+    file: &Path,
+    text: &str,
+    field: &str,
+    i: usize,
+    b: &BoxSpec,
+) -> Result<(), CaseError> {
     if !finite2(&b.min) || !finite2(&b.max) || b.max[0] <= b.min[0] || b.max[1] <= b.min[1] {
         return Err(CaseError::at_field(
             file,
@@ -952,5 +1254,61 @@ mod tests {
             e.to_string(),
             "case.yaml:2: field `dp`: must be a positive number, got 0"
         );
+    }
+
+    #[test]
+    fn the_name_is_one_folder_name() {
+        for bad in [
+            "/",
+            "..",
+            ".",
+            "../../x",
+            "a/b",
+            "a\\\\b",
+            "\"\"",
+            "\"a\\0b\"",
+            "\" \"",
+        ] {
+            let e = parse(&MIN.replace("name: t", &format!("name: {bad}"))).unwrap_err();
+            assert_eq!((e.field.as_str(), e.line), ("name", Some(1)), "{bad}: {e}");
+        }
+        let e = parse(&MIN.replace("name: t", "name: ../../x")).unwrap_err();
+        assert!(
+            e.message.contains("one folder name") && e.message.contains("--out"),
+            "{e}"
+        );
+        for good in ["flume_dp002", "my case", "a.b", "..x"] {
+            parse(&MIN.replace("name: t", &format!("name: {good}"))).unwrap();
+        }
+        let e = parse(&format!("{MIN}output: \"\"\n")).unwrap_err();
+        assert_eq!(e.field, "output", "{e}");
+    }
+
+    #[test]
+    fn layers_are_bounded_with_the_reason() {
+        let e = parse(&format!("{MIN}  layers: 4000000000\n")).unwrap_err();
+        assert_eq!(
+            (e.field.as_str(), e.line),
+            ("flume.layers", Some(10)),
+            "{e}"
+        );
+        assert!(
+            e.message.contains("at most 100") && e.message.contains("2h/dp"),
+            "{e}"
+        );
+        parse(&format!("{MIN}  layers: 100\n")).unwrap();
+        let e = parse(&format!("{MIN}  layers: 0\n")).unwrap_err();
+        assert!(e.message.contains("at least 1"), "{e}");
+    }
+
+    #[test]
+    fn tiny_and_huge_numbers_are_shown_with_an_exponent() {
+        assert_eq!(show(1e-300), "1e-300");
+        assert_eq!(show(-2.5e20), "-2.5e20");
+        assert_eq!(show(0.02), "0.02");
+        assert_eq!(show(0.0), "0");
+        assert_eq!(show(f64::NAN), "NaN");
+        let e = parse(&MIN.replace("dp: 0.02", "dp: -1e-300")).unwrap_err();
+        assert!(e.message.ends_with("got -1e-300"), "{e}");
     }
 }

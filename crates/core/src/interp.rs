@@ -31,13 +31,21 @@ pub struct InterpSettings {
     /// surface (top row + dp/2) on a perfect lattice; MeasureTool's 0.4 lies about 0.22 dp above.
     #[serde(default = "d_threshold")]
     pub surface_threshold: f64,
-    /// Vertical step of the elevation search as a fraction of dp (default 0.25).
+    /// Vertical step of the elevation search as a fraction of dp (default 0.25; at least
+    /// [`MIN_STEP_DP`]).
     #[serde(default = "d_step")]
     pub step_dp: f64,
     /// Which crossing is the surface.
     #[serde(default)]
     pub crossing: Crossing,
 }
+
+/// The smallest `step_dp`. The search costs one kernel sum per step, (z range) / (step_dp dp)
+/// of them per gauge and frame: at the default 0.25 a 2.4 m search at dp 0.02 takes 480 steps,
+/// at 1e-3 120 000. A finer step gains nothing: the linear interpolation between steps is
+/// already within 0.002 dp of its limit at dp/4 (SPEC.md 5), and f32 frame positions resolve no
+/// finer than about 1e-6 m. A step of 1e-12 dp would take 1e14 steps (days per gauge).
+pub const MIN_STEP_DP: f64 = 1e-3;
 
 fn d_threshold() -> f64 {
     0.5
@@ -73,6 +81,17 @@ impl InterpSettings {
                     format!("must be a positive number, got {v}"),
                 ));
             }
+        }
+        if self.step_dp < MIN_STEP_DP {
+            return Err(CaseError::at_field(
+                file,
+                text,
+                &format!("{prefix}.step_dp"),
+                format!(
+                    "{:e} dp is too fine a step: at least {MIN_STEP_DP} (the search takes one kernel sum per step, and below 1e-3 dp the surface it finds no longer changes; the default is 0.25)",
+                    self.step_dp
+                ),
+            ));
         }
         Ok(())
     }
@@ -178,7 +197,12 @@ impl<'a> Sampler<'a> {
     pub fn elevation(&self, x: f64, z_from: f64, z_to: f64) -> Option<f64> {
         let step = self.settings.step_dp * self.dp;
         let thr = self.settings.surface_threshold;
-        let n = ((z_to - z_from) / step).ceil().max(1.0) as usize;
+        let steps = ((z_to - z_from) / step).ceil().max(1.0);
+        if !steps.is_finite() {
+            // a NaN or infinite range or step: nothing to search (and no endless loop)
+            return None;
+        }
+        let n = steps as usize;
         let mut prev: Option<(f64, f64)> = None;
         let mut seen_fluid = false;
         let mut found = None;
@@ -347,5 +371,49 @@ mod tests {
             set,
         );
         assert!(s.elevation(0.5, 0.1, 1.2).unwrap() > 0.9);
+    }
+
+    #[test]
+    fn settings_bound_the_step_and_a_bad_range_searches_nothing() {
+        let file = Path::new("lines.yaml");
+        let text = "interp:\n  step_dp: 1e-12\n";
+        let set = InterpSettings {
+            step_dp: 1e-12,
+            ..Default::default()
+        };
+        let e = set.validate(file, text, "interp").unwrap_err();
+        assert_eq!(
+            (e.field.as_str(), e.line),
+            ("interp.step_dp", Some(2)),
+            "{e}"
+        );
+        assert!(e.message.contains("at least 0.001"), "{e}");
+        for bad in [0.0, -1.0, f64::NAN, f64::INFINITY, 5e-324] {
+            let s = InterpSettings {
+                step_dp: bad,
+                ..Default::default()
+            };
+            assert!(s.validate(file, text, "interp").is_err(), "{bad}");
+        }
+        InterpSettings {
+            step_dp: MIN_STEP_DP,
+            ..Default::default()
+        }
+        .validate(file, text, "interp")
+        .unwrap();
+        // an infinite or NaN search range ends at once
+        let l = lattice(0.02, 5);
+        let s = Sampler::new(
+            &l.pos,
+            &l.vel,
+            &l.rho,
+            &l.press,
+            0.4,
+            0.034,
+            0.02,
+            InterpSettings::default(),
+        );
+        assert!(s.elevation(0.5, 0.0, f64::INFINITY).is_none());
+        assert!(s.elevation(0.5, f64::NAN, 1.0).is_none());
     }
 }

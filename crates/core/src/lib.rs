@@ -11,6 +11,7 @@
 //! the bed's surface, SI units throughout (m, s, kg/m^3, Pa).
 
 pub mod case;
+pub mod csv_style;
 pub mod eos;
 pub mod fsio;
 pub mod grid;
@@ -18,11 +19,14 @@ pub mod interp;
 pub mod kernel;
 pub mod layout;
 pub mod locate;
+pub mod manifest;
+pub mod message;
 pub mod particles;
 pub mod resolve;
 pub mod streamfn;
 pub mod vtk;
 pub mod waves;
+pub mod yaml_input;
 
 pub use case::{CaseError, CaseFile};
 pub use particles::{Kind, ParticleSet};

@@ -11,6 +11,10 @@ pub const RESOLVED_FORMAT: &str = "openflume-resolved-case";
 /// Version of `case.yaml`'s layout; readers reject other versions.
 pub const RESOLVED_VERSION: u32 = 1;
 
+/// The most particles a case may have: ids are 32-bit, and a count above 2^31 is a mistake
+/// (a dp far too small for the geometry), not a simulation this toolkit can run.
+pub const MAX_PARTICLES: usize = 1 << 31;
+
 /// Constants derived from the case (SPEC.md sections 1b and 2).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -121,7 +125,8 @@ impl Estimates {
         let memory_mb = n * 120.0 / 1e6;
         let per_particle = 12.0 + 8.0 + 8.0 + 12.0 + 4.0 + 4.0 + 1.0 + 4.0;
         let frame_mb = n * per_particle / 1e6;
-        let frames = (run.tmax / run.tout).floor() as u64 + 1;
+        // saturates (as u64 does) rather than overflow for an absurd tmax / tout
+        let frames = ((run.tmax / run.tout).floor() as u64).saturating_add(1);
         Self {
             memory_mb,
             frame_mb,
@@ -196,7 +201,195 @@ impl ResolvedCase {
                 format!("this program reads version {RESOLVED_VERSION}, the file is version {}: run gencase again", rc.version),
             ));
         }
+        rc.validate(path, &text)?;
         Ok(rc)
+    }
+
+    /// Checks every value of a resolved case (as read from `path`, whose text `text` locates
+    /// the fields): the case file's own checks (the name, dp, constants, run settings and
+    /// gauges, through the same functions [`CaseFile::validate`] uses), plus what gencase
+    /// derived: finite positive h, hdp, c0, B, mass and time steps that agree with dp and the
+    /// constants, counts that add up, a domain that is a box holding every gauge, a finite
+    /// paddle law, and the particles' file inside the case directory. gencase calls it before
+    /// saving, [`ResolvedCase::load`] after reading, so a hand-edited `case.yaml` is refused
+    /// with its line and field.
+    pub fn validate(&self, path: &Path, text: &str) -> Result<(), CaseError> {
+        use crate::case::{check_box, check_name, check_non_negative, check_positive};
+        let err = |field: &str, msg: String| Err(CaseError::at_field(path, text, field, msg));
+        let positive = |field: &str, v: f64| check_positive(path, text, field, v);
+        check_name(path, text, &self.name)?;
+        positive("dp", self.dp)?;
+        let c = &self.constants;
+        c.validate(path, text)?;
+        for (field, v) in [
+            ("constants.coefh", c.coefh),
+            ("constants.hdp", c.hdp),
+            ("constants.hswl", c.hswl),
+        ] {
+            if v.is_none() {
+                return err(
+                    field,
+                    "missing: gencase fills it in; run gencase again".into(),
+                );
+            }
+        }
+        self.run.validate(path, text, c.rho0)?;
+        self.gauges.validate(path, text)?;
+        let d = &self.derived;
+        for (field, v) in [
+            ("derived.h", d.h),
+            ("derived.hdp", d.hdp),
+            ("derived.support", d.support),
+            ("derived.c0", d.c0),
+            ("derived.b", d.b),
+            ("derived.mass", d.mass),
+            ("derived.dt_initial", d.dt_initial),
+            ("derived.dt_min", d.dt_min),
+        ] {
+            positive(field, v)?;
+        }
+        // What follows from dp and the constants must agree with them (a hand edit of dp alone
+        // leaves h and the mass of another spacing).
+        let agree = |a: f64, b: f64| (a - b).abs() <= 1e-6 * a.abs().max(b.abs());
+        let coefh = c.coefh.unwrap_or(f64::NAN);
+        for (field, have, want, what) in [
+            (
+                "derived.h",
+                d.h,
+                crate::kernel::smoothing_length(coefh, self.dp),
+                "coefh sqrt(2) dp",
+            ),
+            ("derived.hdp", d.hdp, d.h / self.dp, "h / dp"),
+            ("derived.support", d.support, 2.0 * d.h, "2 h"),
+            (
+                "derived.mass",
+                d.mass,
+                c.rho0 * self.dp * self.dp,
+                "rho0 dp^2",
+            ),
+            (
+                "derived.c0",
+                d.c0,
+                crate::eos::sound_speed(c.coefsound, c.g, c.hswl.unwrap_or(f64::NAN)),
+                "coefsound sqrt(g hswl)",
+            ),
+            (
+                "derived.b",
+                d.b,
+                crate::eos::tait_b(d.c0, c.rho0, c.gamma),
+                "c0^2 rho0 / gamma",
+            ),
+            (
+                "derived.dt_initial",
+                d.dt_initial,
+                c.cfl * d.h / d.c0,
+                "cfl h / c0",
+            ),
+        ] {
+            if !agree(have, want) {
+                return err(
+                    field,
+                    format!("{have} does not match {what} = {want}: edit the source case and run gencase again instead of editing case.yaml"),
+                );
+            }
+        }
+        check_box(path, text, "domain", 0, &self.domain)?;
+        self.gauges.check_in_domain(path, text, &self.domain)?;
+        if let Some(p) = &self.paddle {
+            for (field, v) in [
+                ("paddle.x0", p.x0),
+                ("paddle.law.stroke", p.law.stroke),
+                ("paddle.law.e2", p.law.e2),
+                ("paddle.law.omega", p.law.omega),
+                ("paddle.law.phase", p.law.phase),
+            ] {
+                if !v.is_finite() {
+                    return err(field, format!("must be a finite number, got {v}"));
+                }
+            }
+            check_non_negative(path, text, "paddle.law.ramp_time", p.law.ramp_time)?;
+            for (field, v) in [
+                ("paddle.wave_height", p.wave_height),
+                ("paddle.period", p.period),
+                ("paddle.depth", p.depth),
+                ("paddle.wavelength", p.wavelength),
+                ("paddle.k", p.k),
+            ] {
+                positive(field, v)?;
+            }
+        }
+        if let Some(z) = self.still_water_level {
+            if !z.is_finite() {
+                return err(
+                    "still_water_level",
+                    format!("must be a finite number, got {z}"),
+                );
+            }
+        }
+        let e = &self.estimates;
+        for (field, v) in [
+            ("estimates.memory_mb", e.memory_mb),
+            ("estimates.frame_mb", e.frame_mb),
+            ("estimates.disk_mb", e.disk_mb),
+        ] {
+            check_non_negative(path, text, field, v)?;
+        }
+        let n = &self.counts;
+        let sum = n
+            .fluid
+            .checked_add(n.fixed)
+            .and_then(|s| s.checked_add(n.moving));
+        if sum != Some(n.total) {
+            return err(
+                "counts.total",
+                format!(
+                    "{} is not fluid + fixed + moving = {} + {} + {}",
+                    n.total, n.fluid, n.fixed, n.moving
+                ),
+            );
+        }
+        if n.fluid == 0 {
+            return err("counts.fluid", "the case has no fluid particle".into());
+        }
+        if n.total > MAX_PARTICLES {
+            return err(
+                "counts.total",
+                format!(
+                    "{} particles: at most {MAX_PARTICLES} are supported",
+                    n.total
+                ),
+            );
+        }
+        let inside = !self.particles.as_os_str().is_empty()
+            && self
+                .particles
+                .components()
+                .all(|c| matches!(c, std::path::Component::Normal(_)));
+        if !inside {
+            return err(
+                "particles",
+                format!(
+                    "`{}` must be a file name inside the case directory (initial.vtk)",
+                    self.particles.display()
+                ),
+            );
+        }
+        Ok(())
+    }
+
+    /// Checks that the initial particles file (`path`, for the message) holds `n` particles,
+    /// as `counts.total` says.
+    pub fn check_particle_count(&self, n: usize, path: &Path) -> Result<(), CaseError> {
+        if n != self.counts.total {
+            return Err(CaseError::whole_file(
+                path,
+                format!(
+                    "holds {n} particles, the case's counts.total is {}: the files do not belong together; run gencase again",
+                    self.counts.total
+                ),
+            ));
+        }
+        Ok(())
     }
 
     /// Writes `case.yaml` atomically.

@@ -32,6 +32,44 @@ pub enum VtkError {
         /// What is wrong.
         message: String,
     },
+    /// The frame lacks point arrays that are needed (it was written with `run.output_arrays`
+    /// leaving them out); see [`Frame::require`].
+    #[error("{}", missing_message(path, missing, needed_for))]
+    MissingArrays {
+        /// The file.
+        path: PathBuf,
+        /// The arrays it lacks (`Vel`, `Rhop`, ...).
+        missing: Vec<String>,
+        /// What needs them ("u and v of probe set `g`"), or empty.
+        needed_for: String,
+    },
+}
+
+fn missing_message(path: &Path, missing: &[String], needed_for: &str) -> String {
+    let many = missing.len() > 1;
+    let list = quoted_list(missing);
+    let what = if needed_for.is_empty() {
+        String::new()
+    } else {
+        format!(", needed for {needed_for}")
+    };
+    format!(
+        "{}: the frame has no {list} array{}{what}: the run was written with `run.output_arrays` lacking {}; rerun the solver with {list} in run.output_arrays (or leave the key out: the default writes all of {})",
+        path.display(),
+        if many { "s" } else { "" },
+        if many { "them" } else { "it" },
+        crate::case::FRAME_ARRAYS.join(", ")
+    )
+}
+
+/// `` `a`, `b` and `c` ``.
+fn quoted_list(names: &[String]) -> String {
+    let q: Vec<String> = names.iter().map(|n| format!("`{n}`")).collect();
+    match q.len() {
+        0 => String::new(),
+        1 => q[0].clone(),
+        n => format!("{} and {}", q[..n - 1].join(", "), q[n - 1]),
+    }
 }
 
 fn format_err(path: &Path, message: impl Into<String>) -> VtkError {
@@ -41,9 +79,50 @@ fn format_err(path: &Path, message: impl Into<String>) -> VtkError {
     }
 }
 
+/// Which point arrays a frame file holds. A frame written with `run.output_arrays` leaving
+/// some out lacks them; [`read_frame`] then puts placeholders in the [`ParticleSet`] (velocity
+/// 0, density 1000, all fluid, ids by index) that must not be used as data: check with
+/// [`Frame::require`] first.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct FrameArrays {
+    /// `Vel`: the velocities.
+    pub vel: bool,
+    /// `Rhop`: the densities.
+    pub rhop: bool,
+    /// `Press`: the pressures.
+    pub press: bool,
+    /// `Type`: fluid, fixed or moving.
+    pub kind: bool,
+    /// `Idp`: the particle ids.
+    pub idp: bool,
+    /// `Normal`: the boundary normals.
+    pub normal: bool,
+}
+
+impl FrameArrays {
+    /// Whether the array named `name` (`Vel`, `Rhop`, `Press`, `Type`, `Idp`, `Normal`) is
+    /// present; false for any other name.
+    pub fn has(&self, name: &str) -> bool {
+        match name {
+            "Vel" => self.vel,
+            "Rhop" => self.rhop,
+            "Press" => self.press,
+            "Type" => self.kind,
+            "Idp" => self.idp,
+            "Normal" => self.normal,
+            _ => false,
+        }
+    }
+}
+
 /// A frame read back: particles, pressure (if present) and time (if in the title).
 #[derive(Debug, Clone)]
 pub struct Frame {
+    /// The file it was read from.
+    pub path: PathBuf,
+    /// Which point arrays the file holds; the particles' fields of a missing one are
+    /// placeholders, not data.
+    pub arrays: FrameArrays,
     /// The particles.
     pub particles: ParticleSet,
     /// Pressure per particle [Pa], if the file has `Press`.
@@ -53,6 +132,34 @@ pub struct Frame {
     /// Boundary normals (vector from a boundary particle to its wall's interface), if the
     /// file has `Normal` (gencase's initial.vtk does).
     pub normals: Option<Vec<[f32; 2]>>,
+}
+
+impl Frame {
+    /// Ok when the file holds every array in `arrays` (of `Vel`, `Rhop`, `Press`, `Type`,
+    /// `Idp`, `Normal`); else [`VtkError::MissingArrays`] naming the file, the missing arrays and
+    /// how to write them (`run.output_arrays`).
+    pub fn require(&self, arrays: &[&str]) -> Result<(), VtkError> {
+        self.require_for(arrays, "")
+    }
+
+    /// [`Frame::require`], the message saying what the arrays are needed for (`needed_for`,
+    /// e.g. "u and v of probe set `g`"; empty for nothing said).
+    pub fn require_for(&self, arrays: &[&str], needed_for: &str) -> Result<(), VtkError> {
+        let mut missing: Vec<String> = Vec::new();
+        for a in arrays {
+            if !self.arrays.has(a) && !missing.iter().any(|m| m == a) {
+                missing.push(a.to_string());
+            }
+        }
+        if missing.is_empty() {
+            return Ok(());
+        }
+        Err(VtkError::MissingArrays {
+            path: self.path.clone(),
+            missing,
+            needed_for: needed_for.to_string(),
+        })
+    }
 }
 
 /// What to write into a frame.
@@ -164,18 +271,29 @@ pub fn write_frame_with_normals(
             ..Default::default()
         }),
     };
-    write_atomic(path, |w| {
-        vtk.write_legacy(w)
-            .map_err(|e| std::io::Error::other(e.to_string()))
-    })
-    .map_err(|source| VtkError::Io {
+    write_atomic(path, |w| encode_legacy(vtk, w)).map_err(|source| VtkError::Io {
         path: path.to_path_buf(),
         source,
     })
 }
 
+/// Writes `vtk` as legacy VTK into `w`. vtkio wraps an I/O failure in its own error and loses
+/// its kind (a full disk read `Write error: ... Some(StorageFull)`): the first I/O error is
+/// kept and returned as it was, so a full disk is reported as one.
+fn encode_legacy(vtk: Vtk, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+    let mut rec = crate::fsio::KeepFirstError::new(w);
+    match vtk.write_legacy(&mut rec) {
+        Ok(()) => Ok(()),
+        Err(e) => Err(rec
+            .take_error()
+            .unwrap_or_else(|| std::io::Error::other(format!("cannot encode the frame: {e}")))),
+    }
+}
+
 /// Reads a particle frame written by [`write_frame`] (or any legacy VTK POLYDATA with the same
-/// arrays). Missing `Type` means all fluid; missing `Idp` means ids by index.
+/// arrays). [`Frame::arrays`] records which arrays the file holds; for a missing one the
+/// particles carry placeholders (velocity 0, density 1000, all fluid, ids by index) that are
+/// not data: callers that use a field check it with [`Frame::require`].
 pub fn read_frame(path: &Path) -> Result<Frame, VtkError> {
     let bytes = std::fs::read(path).map_err(|source| VtkError::Io {
         path: path.to_path_buf(),
@@ -229,6 +347,7 @@ pub fn read_frame(path: &Path) -> Result<Frame, VtkError> {
     }
     let mut press = None;
     let mut normals = None;
+    let mut arrays = FrameArrays::default();
     for attr in piece.data.point {
         let Attribute::DataArray(a) = attr else {
             continue;
@@ -245,26 +364,31 @@ pub fn read_frame(path: &Path) -> Result<Frame, VtkError> {
         };
         match a.name.as_str() {
             "Vel" => {
+                arrays.vel = true;
                 let v: Vec<f32> = a.data.cast_into().unwrap_or_default();
                 check(v.len(), 3)?;
                 set.vel = v.chunks_exact(3).map(|c| [c[0], c[2]]).collect();
             }
             "Rhop" => {
+                arrays.rhop = true;
                 let v: Vec<f32> = a.data.cast_into().unwrap_or_default();
                 check(v.len(), 1)?;
                 set.rho = v;
             }
             "Normal" => {
+                arrays.normal = true;
                 let v: Vec<f32> = a.data.cast_into().unwrap_or_default();
                 check(v.len(), 3)?;
                 normals = Some(v.chunks_exact(3).map(|c| [c[0], c[2]]).collect());
             }
             "Press" => {
+                arrays.press = true;
                 let v: Vec<f32> = a.data.cast_into().unwrap_or_default();
                 check(v.len(), 1)?;
                 press = Some(v);
             }
             "Type" => {
+                arrays.kind = true;
                 let v: Vec<u8> = a.data.cast_into().unwrap_or_default();
                 check(v.len(), 1)?;
                 set.kind = v
@@ -276,6 +400,7 @@ pub fn read_frame(path: &Path) -> Result<Frame, VtkError> {
                     .collect::<Result<_, _>>()?;
             }
             "Idp" => {
+                arrays.idp = true;
                 let v: Vec<u32> = a.data.cast_into().unwrap_or_default();
                 check(v.len(), 1)?;
                 set.id = v;
@@ -284,6 +409,8 @@ pub fn read_frame(path: &Path) -> Result<Frame, VtkError> {
         }
     }
     Ok(Frame {
+        path: path.to_path_buf(),
+        arrays,
         particles: set,
         press,
         time,
@@ -384,6 +511,7 @@ pub fn read_series(path: &Path) -> Result<Vec<SeriesEntry>, VtkError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::case::FRAME_ARRAYS;
 
     fn sample() -> ParticleSet {
         let mut s = ParticleSet::default();
@@ -435,6 +563,56 @@ mod tests {
     }
 
     #[test]
+    fn a_frame_records_its_arrays_and_refuses_the_missing_ones() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("part_0003.vtk");
+        // all arrays: all present, and the values read back as written
+        write_frame(&p, &sample(), &[0.0; 3], 0.0, &FrameOptions::default()).unwrap();
+        let f = read_frame(&p).unwrap();
+        assert!(
+            FRAME_ARRAYS.iter().all(|a| f.arrays.has(a)),
+            "{:?}",
+            f.arrays
+        );
+        assert!(!f.arrays.normal && !f.arrays.has("Bogus"));
+        f.require(&FRAME_ARRAYS).unwrap();
+        assert_eq!(f.path, p);
+        // written without Vel, Rhop and Type (run.output_arrays: [Press, Idp])
+        let opts = FrameOptions {
+            arrays: vec!["Press".into(), "Idp".into()],
+            f64_points: true,
+        };
+        write_frame(&p, &sample(), &[1.0, 2.0, 3.0], 0.0, &opts).unwrap();
+        let f = read_frame(&p).unwrap();
+        assert!(!f.arrays.vel && !f.arrays.rhop && !f.arrays.kind);
+        assert!(f.arrays.press && f.arrays.idp);
+        f.require(&["Press", "Idp"]).unwrap();
+        let e = f.require(&["Vel"]).unwrap_err();
+        assert!(matches!(&e, VtkError::MissingArrays { missing, .. } if missing == &["Vel"]));
+        let m = e.to_string();
+        assert!(
+            m.starts_with(&format!("{}: the frame has no `Vel` array: ", p.display())),
+            "{m}"
+        );
+        assert!(
+            m.contains(
+                "`run.output_arrays` lacking it; rerun the solver with `Vel` in run.output_arrays"
+            ),
+            "{m}"
+        );
+        let m = f
+            .require_for(&["Type", "Rhop", "Type", "Press"], "post's sums")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            m.contains("no `Type` and `Rhop` arrays, needed for post's sums: ")
+                && m.contains("lacking them; rerun the solver with `Type` and `Rhop` in"),
+            "{m}"
+        );
+        assert!(!m.contains('\n'));
+    }
+
+    #[test]
     fn rejects_garbage_and_truncation() {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("c.vtk");
@@ -444,6 +622,29 @@ mod tests {
         let bytes = std::fs::read(&p).unwrap();
         std::fs::write(&p, &bytes[..bytes.len() / 2]).unwrap();
         assert!(read_frame(&p).is_err());
+    }
+
+    /// A full disk under the VTK encoder is reported as a full disk (ENOSPC), not as the
+    /// encoder's own text (`Write error: ... Some(StorageFull)`), so the solver can name the
+    /// intact checkpoint.
+    #[test]
+    fn a_full_disk_keeps_its_kind_through_the_encoder() {
+        struct Full;
+        impl std::io::Write for Full {
+            fn write(&mut self, _: &[u8]) -> std::io::Result<usize> {
+                Err(std::io::Error::from_raw_os_error(28))
+            }
+            fn flush(&mut self) -> std::io::Result<()> {
+                Ok(())
+            }
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("f.vtk");
+        write_frame(&path, &sample(), &[0.0; 3], 0.5, &FrameOptions::default()).unwrap();
+        let vtk = Vtk::parse_legacy_be(&std::fs::read(&path).unwrap()[..]).unwrap();
+        let e = encode_legacy(vtk, &mut Full).unwrap_err();
+        assert_eq!(e.raw_os_error(), Some(28), "{e}");
+        assert!(!e.to_string().contains("Some("), "{e}");
     }
 
     #[test]

@@ -3,14 +3,18 @@
 //! [`generate`] turns a validated [`CaseFile`] into particles and a [`ResolvedCase`] without
 //! touching the disk; [`write_case`] writes them; [`run`] is the program.
 
+pub mod estimate;
 pub mod fill;
 pub mod flume;
 pub mod geometry;
 pub mod primitives;
+pub mod runtime;
 
 use anyhow::Context;
-use flume_core::case::{BoxSpec, CaseError, CaseFile};
+use estimate::Estimate;
+use flume_core::case::{BoxSpec, CaseError, CaseFile, MAX_LAYERS};
 use flume_core::layout::CaseDir;
+use flume_core::manifest::{Manifest, ROOT_ENTRY};
 use flume_core::particles::{Kind, ParticleSet};
 use flume_core::resolve::{
     Counts, Derived, Estimates, ResolvedCase, CONVENTIONS, RESOLVED_FORMAT, RESOLVED_VERSION,
@@ -29,6 +33,28 @@ pub struct Overrides {
     pub tmax: Option<f64>,
     /// Any other key, as (dotted key, YAML value): `constants.density_diffusion=fourtakas`.
     pub set: Vec<String>,
+    /// Generate even when the memory estimate exceeds the available memory (never beyond the
+    /// hard bounds of [`estimate`]).
+    pub force: bool,
+}
+
+/// What the generation may use: the memory available, and whether to go beyond it.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Limits {
+    /// Bytes of memory available (None: unknown, not checked).
+    pub available: Option<u64>,
+    /// Generate even when the estimate exceeds `available`.
+    pub force: bool,
+}
+
+impl Limits {
+    /// The machine's available memory (`MemAvailable`), with `force`.
+    pub fn from_system(force: bool) -> Self {
+        Self {
+            available: estimate::available_memory(),
+            force,
+        }
+    }
 }
 
 /// Applies `--set key=value` overrides to a parsed case. The value is YAML (`0.2`, `fourtakas`,
@@ -82,15 +108,33 @@ pub struct Generated {
     pub warnings: Vec<String>,
     /// Seconds spent filling.
     pub fill_seconds: f64,
+    /// The estimate made before filling.
+    pub estimate: Estimate,
+    /// The memory available when it was made [bytes], if known.
+    pub available: Option<u64>,
 }
 
-/// Boundary layers for full kernel support: ceil(2h / dp).
+/// Boundary layers for full kernel support: ceil(2h / dp) (saturating: an absurd h/dp gives
+/// `u32::MAX`, which [`generate`] refuses).
 pub fn default_layers(h: f64, dp: f64) -> u32 {
     ((2.0 * h / dp) - 1e-9).ceil() as u32
 }
 
-/// Generates the case in memory. `text` is the case file's text, for locating errors.
+/// Generates the case in memory, with the machine's available memory as the limit. `text` is
+/// the case file's text, for locating errors.
 pub fn generate(case: &CaseFile, file: &Path, text: &str) -> Result<Generated, CaseError> {
+    generate_with(case, file, text, Limits::from_system(false))
+}
+
+/// Generates the case in memory. Before any particle is placed, the particle count and memory
+/// are estimated from the geometry ([`Estimate`]): beyond the hard bounds the case is refused,
+/// beyond `limits.available` unless `limits.force`.
+pub fn generate_with(
+    case: &CaseFile,
+    file: &Path,
+    text: &str,
+    limits: Limits,
+) -> Result<Generated, CaseError> {
     let c = &case.constants;
     let coefh = match (c.coefh, c.hdp) {
         (Some(v), _) => v,
@@ -100,6 +144,31 @@ pub fn generate(case: &CaseFile, file: &Path, text: &str) -> Result<Generated, C
     let dp = case.dp;
     let h = flume_core::kernel::smoothing_length(coefh, dp);
     let start = Instant::now();
+    let uses_default_layers = match (&case.flume, &case.geometry) {
+        (Some(f), _) => f.layers.is_none(),
+        (_, Some(g)) => g
+            .walls
+            .iter()
+            .any(|w| w.polyline.is_some() && w.layers.is_none()),
+        _ => false,
+    };
+    if uses_default_layers && default_layers(h, dp) > MAX_LAYERS {
+        let field = if c.hdp.is_some() {
+            "constants.hdp"
+        } else {
+            "constants.coefh"
+        };
+        return Err(CaseError::at_field(
+            file,
+            text,
+            field,
+            format!(
+                "h/dp = {:.4} asks for {} boundary layers (ceil(2h/dp)), more than {MAX_LAYERS}: use a smaller h/dp, or give the walls' `layers`",
+                h / dp,
+                estimate::count(2.0 * h / dp)
+            ),
+        ));
+    }
     let (scene, hswl_geom, paddle, extent, mut warnings, still) = if let Some(f) = &case.flume {
         let layers = f.layers.unwrap_or_else(|| default_layers(h, dp));
         let fl = flume::compile(f, dp, layers, c.g, h, file, text)?;
@@ -133,6 +202,27 @@ pub fn generate(case: &CaseFile, file: &Path, text: &str) -> Result<Generated, C
         b: derived.b,
         gamma: c.gamma,
     };
+    let est = Estimate::of(&scene);
+    let too_big = |why: String, hint: &str| {
+        CaseError::at_field(
+            file,
+            text,
+            "dp",
+            format!(
+                "refusing to generate at dp = {} m: {why}: {hint}",
+                flume_core::case::show(dp)
+            ),
+        )
+    };
+    if let Some(why) = est.hard_limit() {
+        return Err(too_big(why, "use a larger dp"));
+    }
+    if let Some(why) = est.memory_limit(limits.available) {
+        if !limits.force {
+            return Err(too_big(why, "use a larger dp (--force generates anyway)"));
+        }
+        warnings.push(format!("{why}; generating anyway (--force)"));
+    }
     let fill::Filled { particles, normals } = fill::fill(&scene, law);
     let fill_seconds = start.elapsed().as_secs_f64();
 
@@ -164,6 +254,7 @@ pub fn generate(case: &CaseFile, file: &Path, text: &str) -> Result<Generated, C
         }
         None => default_domain(&particles, extent, h),
     };
+    case.gauges.check_in_domain(file, text, &domain)?;
     let resolved = ResolvedCase {
         format: RESOLVED_FORMAT.into(),
         version: RESOLVED_VERSION,
@@ -182,12 +273,16 @@ pub fn generate(case: &CaseFile, file: &Path, text: &str) -> Result<Generated, C
         particles: CaseDir::initial_particles_rel().to_path_buf(),
         conventions: CONVENTIONS.into(),
     };
+    // The check the solver makes when it reads case.yaml, here against the source file.
+    resolved.validate(file, text)?;
     Ok(Generated {
         resolved,
         particles,
         normals,
         warnings,
         fill_seconds,
+        estimate: est,
+        available: limits.available,
     })
 }
 
@@ -235,31 +330,117 @@ fn check_domain_holds(
     Ok(())
 }
 
+/// What gencase found at the output directory before writing anything.
+#[derive(Debug, Clone, PartialEq)]
+pub enum DirState {
+    /// Nothing there: gencase creates the directory (and records it as its own).
+    Missing,
+    /// An empty directory: written into, nothing to remove.
+    Empty,
+    /// A case directory with a manifest: the entries it lists are an earlier run's.
+    Ours(Manifest),
+    /// A case directory of an older gencase (a resolved `case.yaml`, no manifest): written
+    /// into, nothing removed.
+    OldCase,
+}
+
+/// Looks at the output directory, touching nothing, and refuses one that is not ours: a file,
+/// or a non-empty directory with neither a manifest nor a gencase `case.yaml`.
+pub fn inspect_dir(dir: &CaseDir) -> anyhow::Result<DirState> {
+    let root = &dir.root;
+    let meta = match std::fs::metadata(root) {
+        Ok(m) => m,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(DirState::Missing),
+        Err(e) => return Err(e).with_context(|| format!("cannot read {}", root.display())),
+    };
+    if !meta.is_dir() {
+        anyhow::bail!(
+            "the output directory {} exists and is not a directory: choose another `output` (or --out)",
+            root.display()
+        );
+    }
+    if let Some(m) = Manifest::load(root)
+        .with_context(|| format!("cannot read {}", Manifest::path(root).display()))?
+    {
+        return Ok(DirState::Ours(m));
+    }
+    let mut entries =
+        std::fs::read_dir(root).with_context(|| format!("cannot read {}", root.display()))?;
+    if entries.next().is_none() {
+        return Ok(DirState::Empty);
+    }
+    let old_case = std::fs::read_to_string(dir.case_file())
+        .map(|t| {
+            t.lines()
+                .any(|l| l.trim() == format!("format: {RESOLVED_FORMAT}"))
+        })
+        .unwrap_or(false);
+    if old_case {
+        return Ok(DirState::OldCase);
+    }
+    anyhow::bail!(
+        "the output directory {} is not empty and is not a case directory gencase wrote (it has no {}): gencase writes only into its own folders; choose another `output` (or --out), or empty it",
+        root.display(),
+        flume_core::manifest::MANIFEST_FILE
+    )
+}
+
+/// What [`write_case`] did besides writing the case.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Written {
+    /// The earlier run's entries it removed (those the manifest listed).
+    pub removed: Vec<PathBuf>,
+    /// Warnings (an older case directory left as it was).
+    pub warnings: Vec<String>,
+}
+
 /// Writes the case directory: `initial.vtk`, then `case.yaml` (last, so a case.yaml always
-/// has its particles). Outputs of an earlier run in the same directory are removed.
-pub fn write_case(g: &Generated, dir: &CaseDir) -> anyhow::Result<Vec<PathBuf>> {
-    std::fs::create_dir_all(&dir.root)
-        .with_context(|| format!("cannot create the case directory {}", dir.root.display()))?;
-    let mut removed = Vec::new();
-    if dir.case_file().is_file() {
-        for stale in [
-            dir.frames_dir(),
-            dir.gauges_dir(),
-            dir.post_dir(),
-            dir.checkpoint_dir(),
-            dir.run_log(),
-        ] {
-            if stale.is_dir() {
-                std::fs::remove_dir_all(&stale)
-                    .with_context(|| format!("cannot remove {}", stale.display()))?;
-                removed.push(stale);
-            } else if stale.is_file() {
-                std::fs::remove_file(&stale)
-                    .with_context(|| format!("cannot remove {}", stale.display()))?;
-                removed.push(stale);
+/// has its particles), recording both (and the directory, when it creates it) in the
+/// directory's manifest. Of an earlier run only what the manifest lists is removed; a
+/// directory that is not ours is refused before anything is written ([`inspect_dir`]).
+pub fn write_case(g: &Generated, dir: &CaseDir) -> anyhow::Result<Written> {
+    let state = inspect_dir(dir)?;
+    let root = &dir.root;
+    let mut written = Written::default();
+    let mut manifest = Manifest::default();
+    match state {
+        DirState::Missing => {
+            std::fs::create_dir_all(root)
+                .with_context(|| format!("cannot create the case directory {}", root.display()))?;
+            manifest.insert(ROOT_ENTRY, true)?;
+        }
+        DirState::Empty => {}
+        DirState::OldCase => written.warnings.push(format!(
+            "{} holds a case of an older gencase (no {}): the new case is written into it and nothing is removed; delete the earlier run's frames/, gauges/, checkpoints/, post/ and run_log.csv yourself if they are stale",
+            root.display(),
+            flume_core::manifest::MANIFEST_FILE
+        )),
+        DirState::Ours(m) => {
+            manifest = m;
+            let keep = [dir.case_file(), dir.initial_particles()];
+            for e in manifest.entries() {
+                let p = root.join(&e.rel);
+                if keep.contains(&p) {
+                    continue;
+                }
+                if flume_core::manifest::remove_entry(root, &e)
+                    .with_context(|| format!("cannot remove {}", p.display()))?
+                {
+                    written.removed.push(p);
+                }
+                if let Some(rel) = e.rel.to_str() {
+                    manifest.forget(rel);
+                }
             }
         }
     }
+    flume_core::fsio::remove_stale_tmp(root)
+        .with_context(|| format!("cannot remove stale temporary files in {}", root.display()))?;
+    manifest.insert("case.yaml", false)?;
+    manifest.insert("initial.vtk", false)?;
+    manifest
+        .save(root)
+        .with_context(|| format!("cannot write {}", Manifest::path(root).display()))?;
     let rc = &g.resolved;
     let press: Vec<f32> = g
         .particles
@@ -284,7 +465,7 @@ pub fn write_case(g: &Generated, dir: &CaseDir) -> anyhow::Result<Vec<PathBuf>> 
     )?;
     rc.save(&dir.case_file())
         .with_context(|| format!("cannot write {}", dir.case_file().display()))?;
-    Ok(removed)
+    Ok(written)
 }
 
 /// A short summary of the generated case for the terminal.
@@ -303,6 +484,8 @@ pub fn summary(g: &Generated, dir: &CaseDir) -> String {
         "  dt estimate = {:.3e} s (CFL {}), about {} steps to tmax = {} s\n",
         d.dt_initial, rc.constants.cfl, d.steps_estimate, rc.run.tmax
     );
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    s += &format!("  {}\n", runtime::summary_line(rc, threads));
     if let Some(p) = &rc.paddle {
         s += &format!(
             "  paddle: stroke S0 = {:.5} m, e2 = {:.6} m, wavelength {:.3} m (linear), ramp {:.2} s\n",
@@ -318,16 +501,27 @@ pub fn summary(g: &Generated, dir: &CaseDir) -> String {
         "  memory about {:.0} MB; {} frames of {:.1} MB ({:.0} MB of disk)\n",
         e.memory_mb, e.frames, e.frame_mb, e.disk_mb
     );
-    for w in &g.warnings {
-        s += &format!("  warning: {w}\n");
+    let avail = g
+        .available
+        .map(|a| format!(", {} available", estimate::bytes(a as f64)))
+        .unwrap_or_default();
+    s += &format!(
+        "  estimated before filling: about {} particles, {} of memory to generate{avail}\n",
+        estimate::count(g.estimate.particles),
+        estimate::bytes(g.estimate.bytes)
+    );
+    if !g.warnings.is_empty() {
+        s += &format!("  {} warning(s), on stderr\n", g.warnings.len());
     }
     s
 }
 
-/// The program: read, override, validate, generate, write, record as the last case.
+/// The program: read, override, validate, estimate, generate, write, record as the last case.
+/// Warnings go to stderr (`gencase: warning: ...`), also with `quiet`; the summary to stdout.
 pub fn run(case_path: &Path, ov: &Overrides, quiet: bool) -> anyhow::Result<()> {
     let (mut case, text) = flume_core::case::read_yaml::<CaseFile>(case_path)?;
     // Overrides change the case, not the file: errors about them name the flag.
+    check_overrides(ov)?;
     if let Some(dp) = ov.dp {
         case.dp = dp;
     }
@@ -338,10 +532,11 @@ pub fn run(case_path: &Path, ov: &Overrides, quiet: bool) -> anyhow::Result<()> 
         case.run.tmax = t;
     }
     let case = apply_sets(&case, &ov.set)?;
-    case.validate(case_path, &text)?;
-    let g = generate(&case, case_path, &text)?;
+    let blame = |e: CaseError| blame_overrides(e, ov);
+    case.validate(case_path, &text).map_err(blame)?;
+    let g = generate_with(&case, case_path, &text, Limits::from_system(ov.force)).map_err(blame)?;
     let dir = CaseDir::new(case.output_dir());
-    let removed = write_case(&g, &dir)?;
+    let written = write_case(&g, &dir)?;
     let cwd = std::env::current_dir().context("cannot read the current directory")?;
     dir.record_last(&cwd).with_context(|| {
         format!(
@@ -349,9 +544,12 @@ pub fn run(case_path: &Path, ov: &Overrides, quiet: bool) -> anyhow::Result<()> 
             flume_core::layout::LAST_CASE_FILE
         )
     })?;
+    for w in g.warnings.iter().chain(&written.warnings) {
+        eprintln!("gencase: warning: {w}");
+    }
     if !quiet {
         let mut text = summary(&g, &dir);
-        for r in removed {
+        for r in &written.removed {
             text += &format!("  removed the earlier run's {}\n", r.display());
         }
         text += &format!(
@@ -364,6 +562,69 @@ pub fn run(case_path: &Path, ov: &Overrides, quiet: bool) -> anyhow::Result<()> 
         let _ = std::io::stdout().write_all(text.as_bytes());
     }
     Ok(())
+}
+
+/// Checks the command-line values themselves, naming the flag: `--dp: must be a positive
+/// number, got 0`.
+pub fn check_overrides(ov: &Overrides) -> anyhow::Result<()> {
+    for (flag, v) in [("--dp", ov.dp), ("--tmax", ov.tmax)] {
+        if let Some(v) = v {
+            if !(v.is_finite() && v > 0.0) {
+                anyhow::bail!(
+                    "{flag}: must be a positive number, got {}",
+                    flume_core::case::show(v)
+                );
+            }
+        }
+    }
+    if let Some(out) = &ov.out {
+        if let Some(m) = flume_core::case::output_problem(out) {
+            anyhow::bail!("--out: {m}");
+        }
+    }
+    Ok(())
+}
+
+/// Blames an error about a field that a flag set on the flag instead of the file's line:
+/// `--dp 1e-7: refusing to generate ...`, `--set run.tout=0: field `run.tout`: ...`.
+pub fn blame_overrides(e: CaseError, ov: &Overrides) -> anyhow::Error {
+    let related = |key: &str| {
+        e.field == key
+            || e.field.starts_with(&format!("{key}."))
+            || key.starts_with(&format!("{}.", e.field))
+    };
+    // The last --set of a key wins, as when they are applied.
+    for s in ov.set.iter().rev() {
+        if let Some((key, _)) = s.split_once('=') {
+            if related(key.trim()) {
+                let s = flume_core::message::elide(s, flume_core::message::MAX_QUOTED_CHARS);
+                return anyhow::anyhow!("--set {s}: field `{}`: {}", e.field, e.message);
+            }
+        }
+    }
+    let flags = [
+        (
+            "dp",
+            ov.dp.map(|v| format!("--dp {}", flume_core::case::show(v))),
+        ),
+        (
+            "run.tmax",
+            ov.tmax
+                .map(|v| format!("--tmax {}", flume_core::case::show(v))),
+        ),
+        (
+            "output",
+            ov.out.as_ref().map(|v| format!("--out {}", v.display())),
+        ),
+    ];
+    for (key, flag) in flags {
+        if let Some(flag) = flag {
+            if related(key) {
+                return anyhow::anyhow!("{flag}: {}", e.message);
+            }
+        }
+    }
+    e.into()
 }
 
 #[cfg(test)]
@@ -564,5 +825,314 @@ mod tests {
             .map(|(p, _)| p[0])
             .fold(f64::NEG_INFINITY, f64::max);
         assert!(fmax < 16.0);
+    }
+    const TANK: &str = "name: t\ndp: 0.02\ngeometry:\n  fluid:\n    - box: {min: [0, 0], max: [1, 0.5]}\n  walls:\n    - polyline: [[0, 0.8], [0, 0], [1, 0], [1, 0.8]]\n";
+
+    #[test]
+    fn absurd_spacings_are_refused_before_filling() {
+        for (dp, words) in [
+            ("1e-6", "particles"),
+            ("1e-300", "particle spacings"),
+            ("5e-324", "particle spacings"),
+        ] {
+            let t = std::time::Instant::now();
+            let e = err_of(&FLUME.replace("dp: 0.02", &format!("dp: {dp}")));
+            assert_eq!((e.field.as_str(), e.line), ("dp", Some(5)), "{e}");
+            assert!(e.message.contains("larger dp"), "{e}");
+            assert!(t.elapsed().as_secs_f64() < 5.0, "took {:?}", t.elapsed());
+            let e = err_of(&TANK.replace("dp: 0.02", &format!("dp: {dp}")));
+            assert_eq!(e.field, "dp", "{e}");
+            assert!(e.message.contains(words), "{e}");
+        }
+        // beyond the available memory: refused unless forced (a 1 m x 0.5 m tank at dp 0.5 mm
+        // is 2 million particles, about 0.8 GB)
+        let text = TANK.replace("dp: 0.02", "dp: 0.0005");
+        let p = Path::new("case.yaml");
+        let case: CaseFile = parse_yaml(p, &text).unwrap();
+        let small = Limits {
+            available: Some(100 << 20),
+            force: false,
+        };
+        let e = generate_with(&case, p, &text, small).unwrap_err();
+        assert!(
+            e.message.contains("105 MB are available") && e.message.contains("--force"),
+            "{e}"
+        );
+        let text = TANK.replace("dp: 0.02", "dp: 0.01");
+        let case: CaseFile = parse_yaml(p, &text).unwrap();
+        let tiny = Limits {
+            available: Some(1 << 20),
+            force: true,
+        };
+        let g = generate_with(&case, p, &text, tiny).unwrap();
+        assert!(g.warnings.iter().any(|w| w.contains("--force")));
+        // and the estimate is close to the count
+        let n = g.resolved.counts.total as f64;
+        assert!(
+            g.estimate.particles >= n && g.estimate.particles < 1.2 * n,
+            "{} vs {n}",
+            g.estimate.particles
+        );
+    }
+
+    #[test]
+    fn layers_are_bounded() {
+        let e = err_of(&FLUME.replace(
+            "flat_length: 11.0",
+            "flat_length: 11.0\n  layers: 4000000000",
+        ));
+        assert_eq!(e.field, "flume.layers");
+        assert!(e.message.contains("at most 100"), "{e}");
+        let e = err_of(&TANK.replace("0.8]]", "0.8]]\n      layers: 101"));
+        assert_eq!(
+            (e.field.as_str(), e.line),
+            ("geometry.walls.layers", Some(8))
+        );
+        // a default of ceil(2h/dp) layers from an absurd h/dp
+        let e = err_of(&format!("{TANK}constants: {{hdp: 1e9}}\n"));
+        assert_eq!(e.field, "constants.hdp");
+        assert!(e.message.contains("boundary layers"), "{e}");
+    }
+
+    #[test]
+    fn gauges_outside_the_domain_or_at_nan_are_rejected() {
+        let e = err_of(&format!(
+            "{TANK}gauges: {{points: [[0.5, 0.2], [5.0, 0.2]]}}\n"
+        ));
+        assert_eq!(
+            (e.field.as_str(), e.line),
+            ("gauges.points", Some(8)),
+            "{e}"
+        );
+        assert!(
+            e.message.contains("gauge 2") && e.message.contains("outside the domain"),
+            "{e}"
+        );
+        let e = err_of(&format!("{TANK}gauges: {{elevation: [.nan]}}\n"));
+        assert_eq!(e.field, "gauges.elevation", "{e}");
+        assert!(e.message.contains("finite"), "{e}");
+        let e = err_of(&format!("{TANK}gauges:\n  elevation: [-3]\n"));
+        assert_eq!(
+            (e.field.as_str(), e.line),
+            ("gauges.elevation", Some(9)),
+            "{e}"
+        );
+        // an explicit domain too
+        let e = err_of(&format!(
+            "{TANK}domain: {{min: [-0.2, -0.2], max: [1.2, 1.0]}}\ngauges: {{points: [[0.5, 1.1]]}}\n"
+        ));
+        assert_eq!(e.field, "gauges.points", "{e}");
+        assert!(gen(&format!(
+            "{TANK}gauges: {{points: [[0.5, 0.2]], elevation: [0.5]}}\n"
+        ))
+        .is_ok());
+    }
+
+    #[test]
+    fn water_outside_the_tank_is_rejected() {
+        for fluid in [
+            "[[-0.5, 0], [1, 0.5]]",
+            "[[0, 0], [1.5, 0.5]]",
+            "[[0, -0.3], [1, 0.5]]",
+        ] {
+            let (lo, hi) = fluid[1..fluid.len() - 1].split_once("], [").unwrap();
+            let text = TANK.replace(
+                "min: [0, 0], max: [1, 0.5]",
+                &format!("min: {lo}], max: [{hi}"),
+            );
+            let e = err_of(&text);
+            assert_eq!(
+                (e.field.as_str(), e.line),
+                ("geometry.fluid", Some(4)),
+                "{e}"
+            );
+            assert!(e.message.contains("outside the walls"), "{e}");
+        }
+    }
+
+    #[test]
+    fn overrides_are_blamed_on_their_flag() {
+        let ov = Overrides {
+            dp: Some(0.0),
+            ..Default::default()
+        };
+        assert_eq!(
+            check_overrides(&ov).unwrap_err().to_string(),
+            "--dp: must be a positive number, got 0"
+        );
+        let ov = Overrides {
+            tmax: Some(f64::NAN),
+            ..Default::default()
+        };
+        assert!(check_overrides(&ov)
+            .unwrap_err()
+            .to_string()
+            .starts_with("--tmax: "));
+        let ov = Overrides {
+            out: Some(PathBuf::new()),
+            ..Default::default()
+        };
+        assert!(check_overrides(&ov)
+            .unwrap_err()
+            .to_string()
+            .starts_with("--out: "));
+        // a --set value refused by validation names the --set, not the file's line
+        let p = Path::new("case.yaml");
+        let case: CaseFile = parse_yaml(p, FLUME).unwrap();
+        let ov = Overrides {
+            set: vec!["run.tout=0".into()],
+            ..Default::default()
+        };
+        let c = apply_sets(&case, &ov.set).unwrap();
+        let e = c.validate(p, FLUME).unwrap_err();
+        assert_eq!(
+            blame_overrides(e, &ov).to_string(),
+            "--set run.tout=0: field `run.tout`: must be a positive number, got 0"
+        );
+        // --dp blamed for the estimate's refusal
+        let ov = Overrides {
+            dp: Some(1e-7),
+            ..Default::default()
+        };
+        let mut c = case.clone();
+        c.dp = 1e-7;
+        let e = generate(&c, p, FLUME).unwrap_err();
+        let m = blame_overrides(e, &ov).to_string();
+        assert!(m.starts_with("--dp 1e-7: refusing to generate"), "{m}");
+        // an error about another field keeps the file's line
+        let e = CaseError::at_field(p, FLUME, "flume.depth", "x");
+        assert!(blame_overrides(e, &ov)
+            .to_string()
+            .starts_with("case.yaml:"));
+    }
+
+    fn write_tank(dir: &Path) -> anyhow::Result<Written> {
+        let g = gen(TANK).unwrap();
+        write_case(&g, &CaseDir::new(dir))
+    }
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .collect();
+        v.sort();
+        v
+    }
+
+    /// A user's folder holding what a case directory holds (frames/, gauges/, ...).
+    fn users_folder(d: &Path) {
+        for sub in ["frames", "gauges", "post", "checkpoints"] {
+            std::fs::create_dir_all(d.join(sub)).unwrap();
+            std::fs::write(d.join(sub).join("mine.txt"), sub).unwrap();
+        }
+        std::fs::write(d.join("run_log.csv"), "my log").unwrap();
+    }
+
+    #[test]
+    fn a_users_directory_is_never_written_into_or_deleted() {
+        let t = tempfile::tempdir().unwrap();
+        let d = t.path().join("data");
+        users_folder(&d);
+        let before = names(&d);
+        let e = write_tank(&d).unwrap_err().to_string();
+        assert!(
+            e.contains("not a case directory") && e.contains("data") && e.contains("--out"),
+            "{e}"
+        );
+        assert_eq!(names(&d), before);
+        // even with a case.yaml that is not gencase's
+        std::fs::write(d.join("case.yaml"), "my: notes\n").unwrap();
+        assert!(write_tank(&d).is_err());
+        assert!(d.join("frames/mine.txt").is_file());
+        // a file where the directory should be
+        std::fs::write(t.path().join("file"), "x").unwrap();
+        let e = write_tank(&t.path().join("file")).unwrap_err().to_string();
+        assert!(e.contains("not a directory"), "{e}");
+    }
+
+    #[test]
+    fn an_old_case_directory_is_written_into_and_nothing_removed() {
+        let t = tempfile::tempdir().unwrap();
+        let d = t.path().join("old");
+        write_tank(&d).unwrap();
+        std::fs::remove_file(Manifest::path(&d)).unwrap();
+        users_folder(&d);
+        let w = write_tank(&d).unwrap();
+        assert!(w.removed.is_empty());
+        assert!(w.warnings[0].contains("older gencase"), "{:?}", w.warnings);
+        for sub in ["frames", "gauges", "post", "checkpoints"] {
+            assert!(d.join(sub).join("mine.txt").is_file(), "{sub} removed");
+        }
+        assert!(d.join("run_log.csv").is_file());
+        // from now on it has a manifest listing only gencase's files
+        let m = Manifest::load(&d).unwrap().unwrap();
+        assert!(m.contains("case.yaml") && !m.contains("frames") && !m.created_root());
+        assert!(write_tank(&d).unwrap().removed.is_empty());
+        assert!(d.join("frames/mine.txt").is_file());
+    }
+
+    #[test]
+    fn a_rerun_removes_the_earlier_runs_outputs_and_only_those() {
+        let t = tempfile::tempdir().unwrap();
+        let d = t.path().join("c");
+        let w = write_tank(&d).unwrap();
+        assert!(w.removed.is_empty() && w.warnings.is_empty());
+        // what the solver and post record
+        for dir in ["frames", "gauges", "checkpoints", "post"] {
+            std::fs::create_dir_all(d.join(dir).join("sub")).unwrap();
+            std::fs::write(d.join(dir).join("sub/x"), "x").unwrap();
+            Manifest::record_dir(&d, dir).unwrap();
+        }
+        for f in ["run_log.csv", "removed.csv"] {
+            std::fs::write(d.join(f), "x").unwrap();
+            Manifest::record(&d, f).unwrap();
+        }
+        // and what the user added
+        std::fs::write(d.join("notes.txt"), "mine").unwrap();
+        std::fs::create_dir(d.join("analysis")).unwrap();
+        // a stale temporary of a killed write
+        std::fs::write(d.join(".case.yaml.AbC123.tmp"), "x").unwrap();
+        let w = write_tank(&d).unwrap();
+        let mut removed: Vec<String> = w
+            .removed
+            .iter()
+            .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+            .collect();
+        removed.sort();
+        assert_eq!(
+            removed,
+            [
+                "checkpoints",
+                "frames",
+                "gauges",
+                "post",
+                "removed.csv",
+                "run_log.csv"
+            ]
+        );
+        assert_eq!(
+            names(&d),
+            [
+                ".openflume-manifest",
+                "analysis",
+                "case.yaml",
+                "initial.vtk",
+                "notes.txt"
+            ]
+        );
+        let m = Manifest::load(&d).unwrap().unwrap();
+        assert!(m.created_root() && m.contains("case.yaml") && !m.contains("frames"));
+        // the written case is the one the solver reads
+        let rc = ResolvedCase::load(&CaseDir::new(&d).case_file()).unwrap();
+        assert_eq!(rc.counts.total, gen(TANK).unwrap().resolved.counts.total);
+    }
+
+    #[test]
+    fn an_empty_directory_is_written_into_but_not_claimed() {
+        let t = tempfile::tempdir().unwrap();
+        write_tank(t.path()).unwrap();
+        let m = Manifest::load(t.path()).unwrap().unwrap();
+        assert!(!m.created_root() && m.contains("initial.vtk"));
     }
 }

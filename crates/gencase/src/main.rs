@@ -8,26 +8,40 @@ use std::path::PathBuf;
 /// Writes <output>/case.yaml (every default and derived constant), <output>/initial.vtk (the
 /// particles, for ParaView) and records the directory in ./.openflume-last-case, so `solver`
 /// and `post` with no case directory use it. The output directory is the case's `output`
-/// key, default out/<name>, relative to the current directory.
+/// key, default out/<name>, relative to the current directory; `name` is one folder name.
+///
+/// Before filling, the particle count and the memory are estimated from the geometry (printed
+/// in the summary): a case beyond the available memory is refused (--force generates anyway),
+/// one beyond 2^31 particles or 1e7 spacings along an axis always.
+///
+/// gencase writes only into its own folders: <output>/.openflume-manifest lists what gencase,
+/// solver and post created there, and a rerun removes those entries (the earlier run's
+/// frames/, gauges/, checkpoints/, post/, logs) and nothing else. An existing non-empty
+/// directory that is not a case directory is refused. Warnings go to stderr, also with --quiet.
 #[derive(Parser, Debug)]
 #[command(name = "gencase", version)]
 struct Cli {
     /// The case file (YAML).
     case: PathBuf,
-    /// Override the particle spacing dp [m].
-    #[arg(long)]
+    /// Override the particle spacing dp [m] (a positive number).
+    #[arg(long, allow_negative_numbers = true)]
     dp: Option<f64>,
     /// Override the output (case) directory.
     #[arg(long)]
     out: Option<PathBuf>,
-    /// Override the simulated time run.tmax [s].
-    #[arg(long)]
+    /// Override the simulated time run.tmax [s] (a positive number).
+    #[arg(long, allow_negative_numbers = true)]
     tmax: Option<f64>,
     /// Override any key of the case file: `--set constants.density_diffusion=fourtakas`
-    /// (dotted key, YAML value; repeatable). For variants without copying the file.
-    #[arg(long = "set", value_name = "KEY=VALUE")]
+    /// (dotted key, YAML value; repeatable). For variants without copying the file. Errors
+    /// about a key set this way name the --set.
+    #[arg(long = "set", value_name = "KEY=VALUE", allow_hyphen_values = true)]
     set: Vec<String>,
-    /// Print nothing but errors.
+    /// Generate even when the memory estimate exceeds the available memory (MemAvailable);
+    /// the hard bounds (2^31 particles, 1e7 spacings along an axis) still apply.
+    #[arg(long)]
+    force: bool,
+    /// Print nothing but errors and warnings.
     #[arg(long, short)]
     quiet: bool,
 }
@@ -39,9 +53,9 @@ fn main() {
         out: cli.out,
         tmax: cli.tmax,
         set: cli.set,
+        force: cli.force,
     };
     if let Err(e) = gencase::run(&cli.case, &ov, cli.quiet) {
-        eprintln!("gencase: error: {e:#}");
-        std::process::exit(1);
+        flume_core::message::exit_on_error("gencase", e.as_ref());
     }
 }

@@ -31,10 +31,18 @@ pub fn compile(
     }
     let mut walls = Vec::new();
     let mut wall_top = f64::NEG_INFINITY;
+    let (mut wlo, mut whi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    let mut grow = |(a, b): ([f64; 2], [f64; 2])| {
+        for k in 0..2 {
+            wlo[k] = wlo[k].min(a[k]);
+            whi[k] = whi[k].max(b[k]);
+        }
+    };
     for s in &g.walls {
         match (&s.box_, &s.polyline) {
             (Some(b), _) => {
                 wall_top = wall_top.max(b.max[1]);
+                grow((b.min, b.max));
                 walls.push(Wall::Solid(Region::Box(b.min, b.max), Kind::Fixed, None));
             }
             (_, Some(p)) => {
@@ -43,6 +51,7 @@ pub fn compile(
                     side: s.side,
                 };
                 wall_top = wall_top.max(line.bounds().1[1]);
+                grow(line.bounds());
                 walls.push(Wall::Line(line, s.layers.unwrap_or(default_layers)));
             }
             _ => unreachable!("validated: exactly one shape"),
@@ -63,6 +72,32 @@ pub fn compile(
             "geometry.fluid",
             format!("the water (up to z = {top} m) is above the walls (top z = {wall_top} m)"),
         ));
+    }
+    if !g.walls.is_empty() {
+        // Water beside or below every wall has nothing to hold it: it would flow out of the
+        // tank (and the domain) at once.
+        let tol = 1e-9 * dp;
+        for (i, f) in fluid.iter().enumerate() {
+            let (lo, hi) = f.region.bounds();
+            if lo[0] < wlo[0] - tol || hi[0] > whi[0] + tol || lo[1] < wlo[1] - tol {
+                return Err(CaseError::at_field(
+                    file,
+                    text,
+                    "geometry.fluid",
+                    format!(
+                        "fluid region {} (x [{}, {}], z [{}, {}] m) reaches outside the walls (x [{}, {}] m, bottom z = {} m): the water would flow out of the tank",
+                        i + 1,
+                        lo[0],
+                        hi[0],
+                        lo[1],
+                        hi[1],
+                        wlo[0],
+                        whi[0],
+                        wlo[1]
+                    ),
+                ));
+            }
+        }
     }
     Ok((Scene { dp, fluid, walls }, (top - bottom).max(dp)))
 }

@@ -319,6 +319,10 @@ fn sample_uvp(s: &Sampler, x: f64, z: f64) -> (f64, f64, f64) {
 /// under them (from the bed's interface + height_h h to the local surface) and the bed lines
 /// from each crest to the following trough. `depth` is the still-water depth (eta = z - depth),
 /// `h` the smoothing length, `z_top` the top of the elevation search.
+///
+/// Errs (before building them) when the profiles or the bed lines under the extrema found
+/// would hold more than [`crate::probes::MAX_POINTS`] points, naming the count to lower
+/// (`profile_count` or `bed_count`) and the total.
 pub fn crest_analysis(
     s: &Sampler,
     spec: &CrestSpec,
@@ -327,13 +331,35 @@ pub fn crest_analysis(
     h: f64,
     spacing: f64,
     z_top: f64,
-) -> CrestResult {
+) -> Result<CrestResult, (&'static str, String)> {
     let xs = crate::probes::spaced(spec.x_range[0], spec.x_range[1], None, Some(spacing));
     let eta: Vec<f64> = xs
         .par_iter()
         .map(|&x| s.elevation(x, 0.0, z_top).map_or(f64::NAN, |z| z - depth))
         .collect();
     let extrema = crests_and_troughs(&xs, &eta);
+    let segments = extrema
+        .windows(2)
+        .filter(|w| w[0].crest && !w[1].crest)
+        .count();
+    for (key, lines, n, what) in [
+        (
+            "profile_count",
+            extrema.len(),
+            spec.profile_count,
+            "profiles under the crests and troughs",
+        ),
+        (
+            "bed_count",
+            segments,
+            spec.bed_count,
+            "bed lines from a crest to the next trough",
+        ),
+    ] {
+        let total = lines as f64 * n as f64;
+        crate::probes::check_count(total, &format!("the {lines} {what} ({n} points each)"))
+            .map_err(|m| (key, format!("{m}: lower it")))?;
+    }
     let z0 = spec.height_h * h;
     let mut profiles = Vec::new();
     for (g, e) in extrema.iter().enumerate() {
@@ -369,14 +395,14 @@ pub fn crest_analysis(
             });
         }
     }
-    CrestResult {
+    Ok(CrestResult {
         time,
         surface: xs.into_iter().zip(eta).collect(),
         extrema,
         profiles,
         bed,
         bed_z: z0,
-    }
+    })
 }
 
 #[cfg(test)]

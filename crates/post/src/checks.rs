@@ -441,7 +441,7 @@ pub fn constantin(f: &Field, s: &Settings) -> Vec<Check> {
 
     // 4. v = 0 on the crest lines, the trough lines and the bed
     let v_rule = format!(
-        "RMS(v) / ((H/2) omega = {:.4} m/s); passes below {}",
+        "RMS(w) / ((H/2) omega = {:.4} m/s); passes below {}",
         s.vel_scale, s.v_tolerance
     );
     let v_item = |label: &str, v: &[f64]| {
@@ -452,7 +452,7 @@ pub fn constantin(f: &Field, s: &Settings) -> Vec<Check> {
             slope: f64::NAN,
             slope_se: f64::NAN,
             detail: format!(
-                "RMS(v) = {:.5} m/s over {} samples",
+                "RMS(w) = {:.5} m/s over {} samples",
                 rms(v),
                 v.iter().filter(|x| x.is_finite()).count()
             ),
@@ -460,8 +460,8 @@ pub fn constantin(f: &Field, s: &Settings) -> Vec<Check> {
         }
     };
     for (id, statement, profs) in [
-        ("v_zero_crest", "v = 0 on the crest line", &f.crests),
-        ("v_zero_trough", "v = 0 on the trough line", &f.troughs),
+        ("v_zero_crest", "w = 0 on the crest line", &f.crests),
+        ("v_zero_trough", "w = 0 on the trough line", &f.troughs),
     ] {
         let items = profs.iter().map(|p| v_item(&p.label, &p.v)).collect();
         let curves = profs
@@ -495,7 +495,7 @@ pub fn constantin(f: &Field, s: &Settings) -> Vec<Check> {
         .collect();
     out.push(check(
         "v_zero_bed",
-        "v = 0 on the bed",
+        "w = 0 on the bed",
         format!("{v_rule} (on the bed line, interface + h, where the exact v is not quite 0)"),
         items,
         curves,

@@ -756,7 +756,7 @@ fn table(c: &Comparison) -> String {
             _ => "–".into(),
         },
     );
-    line("bed line: RMS(v) / ((H/2) omega)", &|r| f4o(r.bed_v_rms));
+    line("bed line: RMS(w) / ((H/2) omega)", &|r| f4o(r.bed_v_rms));
     line(
         "phase-averaged bed u, crest to trough: fraction decreasing",
         &|r| match (r.pa_bed_u_fraction, r.pa_x) {
@@ -765,19 +765,20 @@ fn table(c: &Comparison) -> String {
             _ => "–".into(),
         },
     );
-    line("phase-averaged bed line: RMS(v) / ((H/2) omega)", &|r| {
+    line("phase-averaged bed line: RMS(w) / ((H/2) omega)", &|r| {
         f4o(r.pa_bed_v_rms)
     });
     m
 }
 
 /// Writes the comparison's plots (with `plots`) under `dir/plots` and `dir/compare.csv`;
-/// returns the markdown section and the files written.
+/// returns the markdown section and the files written (compare.csv in `style`).
 pub fn write(
     dir: &Path,
     c: &Comparison,
     plots: bool,
     heading: &str,
+    style: &crate::csv_out::CsvStyle,
 ) -> Result<(String, Vec<PathBuf>), PostError> {
     let mut files = Vec::new();
     let mut m = String::new();
@@ -899,8 +900,8 @@ pub fn write(
             ),
             (
                 "compare_bed_v",
-                "v along the bed line, crest 1 to the next trough",
-                "v [m/s]",
+                "w along the bed line, crest 1 to the next trough",
+                "w [m/s]",
                 |k: &Curves| &k.bed_v,
                 rf.bed.as_ref().map(|b| b.v.clone()),
             ),
@@ -978,10 +979,10 @@ pub fn write(
             "checks applicable",
             "bed line",
             "bed u fraction decreasing [-]",
-            "bed RMS v / ((H/2) omega) [-]",
+            "bed RMS w / ((H/2) omega) [-]",
             "bed numbers from",
             "phase-averaged bed u fraction decreasing [-]",
-            "phase-averaged bed RMS v / ((H/2) omega) [-]",
+            "phase-averaged bed RMS w / ((H/2) omega) [-]",
             "missing",
         ]
         .iter()
@@ -1030,7 +1031,7 @@ pub fn write(
         })
         .collect();
     let p = dir.join("compare.csv");
-    write_table(&p, b',', &header, &rows)?;
+    write_table(&p, style, &header, &rows)?;
     files.push(p);
     Ok((m, files))
 }
@@ -1144,7 +1145,7 @@ mod tests {
             "{t}"
         );
         assert!(
-            t.contains("| bed line: RMS(v) / ((H/2) omega) | 0.1000 | 0.2000 |"),
+            t.contains("| bed line: RMS(w) / ((H/2) omega) | 0.1000 | 0.2000 |"),
             "{t}"
         );
         // the curves are on the crest-to-trough coordinate
@@ -1178,7 +1179,7 @@ mod tests {
             "{t}"
         );
         assert!(
-            t.contains("| phase-averaged bed line: RMS(v) / ((H/2) omega) | 0.0123 | – |"),
+            t.contains("| phase-averaged bed line: RMS(w) / ((H/2) omega) | 0.0123 | – |"),
             "{t}"
         );
     }
@@ -1220,7 +1221,14 @@ mod tests {
             .notes
             .iter()
             .any(|n| n.starts_with("`dp 0.02` is missing")));
-        let (md, files) = write(tmp.path(), &c, false, "5. Runs compared").unwrap();
+        let (md, files) = write(
+            tmp.path(),
+            &c,
+            false,
+            "5. Runs compared",
+            &crate::csv_out::CsvStyle::default(),
+        )
+        .unwrap();
         assert!(md.contains("1 of 2 runs found"), "{md}");
         assert!(
             md.contains("- `dp 0.02`: missing: no case directory"),
@@ -1233,6 +1241,30 @@ mod tests {
             csv.lines().nth(2).unwrap().starts_with("dp 0.02,false,"),
             "{csv}"
         );
+        // the same table with `;`, a decimal comma and a dry text: parsed back by the csv crate
+        let style = crate::csv_out::CsvStyle {
+            separator: b';',
+            decimal_comma: true,
+            dry: "NA".into(),
+            ..Default::default()
+        };
+        let (_, files) = write(tmp.path(), &c, false, "5. Runs compared", &style).unwrap();
+        let mut rd = csv::ReaderBuilder::new()
+            .delimiter(b';')
+            .from_path(&files[0])
+            .unwrap();
+        let width = rd.headers().unwrap().len();
+        assert!(width > 5);
+        let rows: Vec<csv::StringRecord> = rd.records().map(|r| r.unwrap()).collect();
+        assert_eq!(rows.len(), 2);
+        let first: Vec<&str> = rows[0].iter().collect();
+        assert_eq!(first.len(), width);
+        assert!(first.iter().all(|c| !c.is_empty()), "{first:?}");
+        assert!(first.contains(&"NA"), "{first:?}");
+        assert!(first.iter().any(|c| c.contains(',')), "{first:?}");
+        assert!(first
+            .iter()
+            .all(|c| !(c.contains('.') && c.parse::<f64>().is_ok())));
     }
 
     #[test]

@@ -1,7 +1,9 @@
 //! CSV files a spreadsheet opens: a header row with units, one file per probe set, rows per
 //! output time and columns per point (or the long format: one row per time and point), an
-//! empty cell where a probe has no fluid (never a fake 0), and a points file giving each
-//! probe's coordinates. Every file is written atomically (temp + rename).
+//! empty cell where a probe has no fluid (never a fake 0; `--dry VALUE` writes another text),
+//! and a points file giving each probe's coordinates. Every CSV post writes, the report's
+//! included, goes through [`write_table`] with one [`CsvStyle`] (separator, decimal comma,
+//! dry text, column limit). Every file is written atomically (temp + rename).
 
 use crate::probes::{ProbeKind, ProbeSet};
 use crate::PostError;
@@ -32,18 +34,148 @@ pub fn fmt_coord(v: f64) -> String {
     }
 }
 
-/// Writes a table to `path` atomically with separator `sep`.
+/// The most columns a spreadsheet opens (LibreOffice Calc and Excel: 16,384); a wide file that
+/// would have more is written in the long format instead.
+pub const MAX_COLUMNS: usize = 16_384;
+
+/// How every CSV is written: the field separator, the decimal mark, the text of a cell without
+/// a value (a probe without fluid) and the column limit past which a wide probe file is written
+/// in the long format.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct CsvStyle {
+    /// Field separator: `,`, `;` or tab.
+    pub separator: u8,
+    /// Numbers with a decimal comma (`3,927`), for spreadsheets in locales that read `3.927`
+    /// as 3927; never with `,` as separator.
+    pub decimal_comma: bool,
+    /// Text written for a cell without a value: a point without fluid, or a figure that could
+    /// not be computed (default empty; ParaView's CSV reader reads an empty cell as 0, so give
+    /// e.g. `nan` there).
+    pub dry: String,
+    /// Column limit of the wide format ([`MAX_COLUMNS`]).
+    pub max_columns: usize,
+}
+
+impl Default for CsvStyle {
+    fn default() -> Self {
+        Self {
+            separator: b',',
+            decimal_comma: false,
+            dry: String::new(),
+            max_columns: MAX_COLUMNS,
+        }
+    }
+}
+
+impl CsvStyle {
+    /// The style for separator `sep` and the rest by default.
+    pub fn with_separator(sep: u8) -> Self {
+        Self {
+            separator: sep,
+            ..Self::default()
+        }
+    }
+
+    /// Checks the combination: a decimal comma with `,` as separator is refused.
+    pub fn check(&self) -> Result<(), String> {
+        if self.decimal_comma && self.separator == b',' {
+            return Err(
+                "--decimal-comma with `,` as separator would make every number two cells: give --separator ';' or tab"
+                    .into(),
+            );
+        }
+        if self.dry.bytes().any(|b| b == self.separator || b == b'\n') {
+            return Err(format!(
+                "--dry `{}`: the dry text may not hold the separator or a line break",
+                self.dry
+            ));
+        }
+        Ok(())
+    }
+
+    /// A data cell as written: empty becomes the dry text; a number gets a decimal comma when
+    /// asked.
+    pub fn cell(&self, s: &str) -> String {
+        if s.is_empty() {
+            return self.dry.clone();
+        }
+        if self.decimal_comma && s.contains('.') && s.parse::<f64>().is_ok() {
+            return s.replace('.', ",");
+        }
+        s.to_string()
+    }
+
+    /// The separator's name for messages (`,`, `;` or `tab`).
+    pub fn separator_name(&self) -> String {
+        match self.separator {
+            b'\t' => "tab".into(),
+            b => (b as char).to_string(),
+        }
+    }
+}
+
+/// Parses a separator as the probes file or `--separator` gives it: `,`, `;`, or a tab (a tab
+/// character, `\t` or `tab`).
+pub fn parse_separator(s: &str) -> Result<u8, String> {
+    match s {
+        "," => Ok(b','),
+        ";" => Ok(b';'),
+        "\t" | "\\t" | "tab" | "TAB" => Ok(b'\t'),
+        _ => Err(format!(
+            "expected `,`, `;` or tab (`\\t` or `tab`), got `{s}`"
+        )),
+    }
+}
+
+/// A number for a message: at most 6 significant digits, trailing zeros removed (`-0.495765`,
+/// `1.5e-7`), never the 16 digits of `{}` of an f64.
+pub fn fmt_num(v: f64) -> String {
+    if !v.is_finite() {
+        return format!("{v}");
+    }
+    if v == 0.0 {
+        return "0".into();
+    }
+    let mag = v.abs().log10().floor() as i32;
+    if !(-4..6).contains(&mag) {
+        let s = format!("{v:.5e}");
+        let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
+        let m = if m.contains('.') {
+            m.trim_end_matches('0').trim_end_matches('.')
+        } else {
+            m
+        };
+        return format!("{m}e{e}");
+    }
+    let decimals = (5 - mag).max(0) as usize;
+    let s = format!("{v:.decimals$}");
+    let s = if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    };
+    if s == "-0" {
+        "0".into()
+    } else {
+        s
+    }
+}
+
+/// Writes a table to `path` atomically in `style`: the header as given, every data cell
+/// through [`CsvStyle::cell`].
 pub fn write_table(
     path: &Path,
-    sep: u8,
+    style: &CsvStyle,
     header: &[String],
     rows: &[Vec<String>],
 ) -> Result<(), PostError> {
     write_atomic(path, |w| {
-        let mut cw = csv::WriterBuilder::new().delimiter(sep).from_writer(w);
+        let mut cw = csv::WriterBuilder::new()
+            .delimiter(style.separator)
+            .from_writer(w);
         cw.write_record(header)?;
         for r in rows {
-            cw.write_record(r)?;
+            cw.write_record(r.iter().map(|c| style.cell(c)))?;
         }
         cw.flush()?;
         Ok(())
@@ -54,12 +186,24 @@ pub fn write_table(
     })
 }
 
-/// Header of a set's wide CSV: `time [s]`, then `var label [unit]` per point and variable.
+/// Where a probe is, as the headers say it (the solver's gauge files alike): `x=1 m` for an
+/// elevation gauge, `(x=1 z=0.5) m` for a point.
+pub fn at(kind: ProbeKind, x: f64, z: f64) -> String {
+    if kind == ProbeKind::Elevation {
+        format!("x={} m", fmt_coord(x))
+    } else {
+        format!("(x={} z={}) m", fmt_coord(x), fmt_coord(z))
+    }
+}
+
+/// Header of a set's wide CSV: `time [s]`, then `var at WHERE [unit]` per point and variable
+/// (`eta at x=1 m [m]`, `u at (x=1 z=0.5) m [m/s]`: the solver's gauge files' style).
 pub fn wide_header(set: &ProbeSet) -> Vec<String> {
     let mut h = vec!["time [s]".to_string()];
     for p in &set.points {
+        let at = at(set.kind, p.x, p.z);
         for v in &set.vars {
-            h.push(format!("{} {} [{}]", v.name(), p.label, v.unit()));
+            h.push(format!("{} at {at} [{}]", v.name(), v.unit()));
         }
     }
     h
@@ -76,16 +220,31 @@ pub fn long_header(set: &ProbeSet) -> Vec<String> {
     h
 }
 
-/// Writes one probe set's values (`values[time][point * vars + var]`) to `path`.
+/// Writes one probe set's values (`values[time][point * vars + var]`) to `path`; a wide file
+/// whose columns would pass `style.max_columns` is written in the long format, with a note on
+/// stderr. Returns whether the file is in the long format.
 pub fn write_set(
     path: &Path,
     set: &ProbeSet,
     times: &[f64],
     values: &[Vec<f64>],
-    sep: u8,
+    style: &CsvStyle,
     long: bool,
-) -> Result<(), PostError> {
+) -> Result<bool, PostError> {
     let nv = set.vars.len();
+    let columns = 1 + set.points.len() * nv;
+    let long = long
+        || {
+            let over = columns > style.max_columns;
+            if over {
+                eprintln!(
+                "post: note: {}: {columns} columns in the wide format would pass the {} a spreadsheet opens: written in the long format (one row per time and point)",
+                path.display(),
+                style.max_columns
+            );
+            }
+            over
+        };
     let mut rows = Vec::new();
     if long {
         for (t, vals) in times.iter().zip(values) {
@@ -98,20 +257,21 @@ pub fn write_set(
                 rows.push(r);
             }
         }
-        write_table(path, sep, &long_header(set), &rows)
+        write_table(path, style, &long_header(set), &rows)?;
     } else {
         for (t, vals) in times.iter().zip(values) {
             let mut r = vec![fmt_coord(*t)];
             r.extend(vals.iter().map(|&v| fmt_value(v)));
             rows.push(r);
         }
-        write_table(path, sep, &wide_header(set), &rows)
+        write_table(path, style, &wide_header(set), &rows)?;
     }
+    Ok(long)
 }
 
 /// Writes a set's points file: index, label, coordinates (and, for elevation gauges, the
 /// vertical range searched).
-pub fn write_points(path: &Path, set: &ProbeSet, sep: u8) -> Result<(), PostError> {
+pub fn write_points(path: &Path, set: &ProbeSet, style: &CsvStyle) -> Result<(), PostError> {
     let elev = set.kind == ProbeKind::Elevation;
     let header: Vec<String> = if elev {
         vec![
@@ -146,7 +306,35 @@ pub fn write_points(path: &Path, set: &ProbeSet, sep: u8) -> Result<(), PostErro
             r
         })
         .collect();
-    write_table(path, sep, &header, &rows)
+    write_table(path, style, &header, &rows)
+}
+
+/// A note per set naming its probes without fluid at every output time (`values[set][time]
+/// [point * vars + var]`), by their coordinates; their plots' legends mark them too.
+pub fn dry_notes(sets: &[ProbeSet], values: &[Vec<Vec<f64>>]) -> Vec<String> {
+    let mut out = Vec::new();
+    for (set, vals) in sets.iter().zip(values) {
+        let nv = set.vars.len();
+        let dry: Vec<String> = (0..set.points.len())
+            .filter(|&i| {
+                !vals.is_empty()
+                    && vals
+                        .iter()
+                        .all(|row| row[i * nv..(i + 1) * nv].iter().all(|v| v.is_nan()))
+            })
+            .map(|i| at(set.kind, set.points[i].x, set.points[i].z))
+            .collect();
+        if !dry.is_empty() {
+            out.push(format!(
+                "set `{}`: {} of {} probes have no fluid at any output time (empty cells, `(dry: no fluid)` in the plots' legends): {}",
+                set.name,
+                dry.len(),
+                set.points.len(),
+                dry.join("; ")
+            ));
+        }
+    }
+    out
 }
 
 #[cfg(test)]
@@ -176,6 +364,20 @@ mod tests {
         }
     }
 
+    /// Reads a CSV back with the csv crate: header and rows.
+    pub(crate) fn read_back(p: &Path, sep: u8) -> (Vec<String>, Vec<Vec<String>>) {
+        let mut r = csv::ReaderBuilder::new()
+            .delimiter(sep)
+            .from_path(p)
+            .unwrap();
+        let h = r.headers().unwrap().iter().map(String::from).collect();
+        let rows = r
+            .records()
+            .map(|x| x.unwrap().iter().map(String::from).collect())
+            .collect();
+        (h, rows)
+    }
+
     #[test]
     fn no_fluid_is_an_empty_cell_not_zero() {
         let dir = tempfile::tempdir().unwrap();
@@ -184,12 +386,13 @@ mod tests {
             vec![0.25, 1000.5, f64::NAN, f64::NAN],
             vec![0.0, 0.0, f64::NAN, 7.0],
         ];
-        write_set(&p, &set(), &[0.1, 0.2], &vals, b',', false).unwrap();
+        let long = write_set(&p, &set(), &[0.1, 0.2], &vals, &CsvStyle::default(), false).unwrap();
+        assert!(!long);
         let text = std::fs::read_to_string(&p).unwrap();
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(
             lines[0],
-            "time [s],u p0 [m/s],pressure p0 [Pa],u p1 [m/s],pressure p1 [Pa]"
+            "time [s],u at (x=1 z=0.5) m [m/s],p at (x=1 z=0.5) m [Pa],u at (x=2 z=3) m [m/s],p at (x=2 z=3) m [Pa]"
         );
         assert_eq!(lines[1], "0.1,0.25,1000.5,,");
         // a true zero stays 0; only NaN (no fluid) is empty
@@ -198,16 +401,150 @@ mod tests {
     }
 
     #[test]
+    fn headers_name_the_variable_and_the_coordinates_like_the_solver() {
+        let mut s = set();
+        s.vars = vec![Variable::U, Variable::V, Variable::Pressure];
+        let h = wide_header(&s);
+        assert_eq!(h[1], "u at (x=1 z=0.5) m [m/s]");
+        assert_eq!(h[2], "w at (x=1 z=0.5) m [m/s]");
+        assert_eq!(h[3], "p at (x=1 z=0.5) m [Pa]");
+        assert!(h.iter().all(|c| !c.contains("p0") && !c.contains("p1")));
+        s.kind = ProbeKind::Elevation;
+        s.vars = vec![Variable::Elevation];
+        s.points[0].x = 2.7;
+        // the solver's elevation.csv writes `eta at x=2.7 m [m]`
+        assert_eq!(wide_header(&s)[1], "eta at x=2.7 m [m]");
+    }
+
+    #[test]
     fn long_format_and_semicolons() {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("a.csv");
         let vals = vec![vec![0.25, 1000.5, f64::NAN, f64::NAN]];
-        write_set(&p, &set(), &[16.78], &vals, b';', true).unwrap();
+        let st = CsvStyle::with_separator(b';');
+        write_set(&p, &set(), &[16.78], &vals, &st, true).unwrap();
         let text = std::fs::read_to_string(&p).unwrap();
         let lines: Vec<&str> = text.lines().collect();
-        assert_eq!(lines[0], "time [s];point;x [m];z [m];u [m/s];pressure [Pa]");
+        assert_eq!(lines[0], "time [s];point;x [m];z [m];u [m/s];p [Pa]");
         assert_eq!(lines[1], "16.78;0;1;0.5;0.25;1000.5");
         assert_eq!(lines[2], "16.78;1;2;3;;");
+    }
+
+    #[test]
+    fn tab_decimal_comma_and_dry_value_parse_back() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("a.csv");
+        let vals = vec![vec![0.25, 1000.5, f64::NAN, -3.5]];
+        let st = CsvStyle {
+            separator: b'\t',
+            decimal_comma: true,
+            dry: "nan".into(),
+            ..CsvStyle::default()
+        };
+        st.check().unwrap();
+        write_set(&p, &set(), &[16.78], &vals, &st, false).unwrap();
+        let (h, rows) = read_back(&p, b'\t');
+        assert_eq!(h.len(), 5);
+        assert_eq!(h[1], "u at (x=1 z=0.5) m [m/s]");
+        assert_eq!(rows, vec![vec!["16,78", "0,25", "1000,5", "nan", "-3,5"]]);
+        // the points file too
+        let q = dir.path().join("a_points.csv");
+        write_points(&q, &set(), &st).unwrap();
+        let (h, rows) = read_back(&q, b'\t');
+        assert_eq!(h, vec!["point", "label", "x [m]", "z [m]"]);
+        assert_eq!(rows[0], vec!["0", "p0", "1", "0,5"]);
+    }
+
+    #[test]
+    fn decimal_comma_with_comma_separator_is_refused() {
+        let st = CsvStyle {
+            decimal_comma: true,
+            ..CsvStyle::default()
+        };
+        let e = st.check().unwrap_err();
+        assert!(
+            e.contains("--decimal-comma") && e.contains("--separator"),
+            "{e}"
+        );
+        let st = CsvStyle {
+            dry: "a;b".into(),
+            ..CsvStyle::with_separator(b';')
+        };
+        assert!(st.check().is_err());
+    }
+
+    #[test]
+    fn separators_parse() {
+        assert_eq!(parse_separator(",").unwrap(), b',');
+        assert_eq!(parse_separator(";").unwrap(), b';');
+        assert_eq!(parse_separator("\t").unwrap(), b'\t');
+        assert_eq!(parse_separator("\\t").unwrap(), b'\t');
+        assert_eq!(parse_separator("tab").unwrap(), b'\t');
+        assert!(parse_separator("|").unwrap_err().contains("`|`"));
+    }
+
+    #[test]
+    fn a_wide_file_past_the_column_limit_is_written_long() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("g.csv");
+        // 8,192 points with two variables: 16,385 columns, one past the limit
+        let mut s = set();
+        s.points = (0..8192)
+            .map(|i| Probe {
+                label: format!("p{i}"),
+                x: i as f64 * 0.01,
+                z: 0.5,
+            })
+            .collect();
+        let vals = vec![vec![1.0; 2 * 8192]];
+        let long = write_set(&p, &s, &[0.5], &vals, &CsvStyle::default(), false).unwrap();
+        assert!(long);
+        let (h, rows) = read_back(&p, b',');
+        assert_eq!(
+            h,
+            vec!["time [s]", "point", "x [m]", "z [m]", "u [m/s]", "p [Pa]"]
+        );
+        assert_eq!(rows.len(), 8192);
+        // one point fewer fits: wide
+        s.points.pop();
+        let vals = vec![vec![1.0; 2 * 8191]];
+        let long = write_set(&p, &s, &[0.5], &vals, &CsvStyle::default(), false).unwrap();
+        assert!(!long);
+        let (h, rows) = read_back(&p, b',');
+        assert_eq!(h.len(), 16_383);
+        assert_eq!(rows.len(), 1);
+    }
+
+    #[test]
+    fn one_vocabulary_with_the_old_names_still_read() {
+        let v: Vec<Variable> =
+            serde_norway::from_str("[u, w, p, eta, density, kernel_sum, v, pressure]").unwrap();
+        let names: Vec<&str> = v.iter().map(|x| x.name()).collect();
+        assert_eq!(
+            names,
+            ["u", "w", "p", "eta", "density", "kernel_sum", "w", "p"]
+        );
+        assert_eq!(Variable::V.header(), "w [m/s]");
+        assert_eq!(Variable::Pressure.header(), "p [Pa]");
+    }
+
+    #[test]
+    fn probes_dry_at_every_time_are_named_by_their_coordinates() {
+        let s = set();
+        // point 1 (x=2 z=3) dry at both times; point 0 wet once
+        let vals = vec![vec![
+            vec![f64::NAN, f64::NAN, f64::NAN, f64::NAN],
+            vec![0.1, f64::NAN, f64::NAN, f64::NAN],
+        ]];
+        let n = dry_notes(std::slice::from_ref(&s), &vals);
+        assert_eq!(n.len(), 1);
+        assert!(
+            n[0].contains("set `a`: 1 of 2 probes") && n[0].ends_with("(x=2 z=3) m"),
+            "{}",
+            n[0]
+        );
+        let wet = vec![vec![vec![0.1, 1.0, 0.2, 2.0]]];
+        assert!(dry_notes(std::slice::from_ref(&s), &wet).is_empty());
     }
 
     #[test]
@@ -217,5 +554,18 @@ mod tests {
         assert_eq!(fmt_coord(2.56), "2.56");
         assert_eq!(fmt_value(f64::NAN), "");
         assert_eq!(fmt_value(0.4), "0.4");
+    }
+
+    #[test]
+    fn numbers_in_messages_have_at_most_six_digits() {
+        assert_eq!(fmt_num(-0.4957645019878171), "-0.495765");
+        assert_eq!(fmt_num(16.78), "16.78");
+        assert_eq!(fmt_num(0.1 + 0.2), "0.3");
+        assert_eq!(fmt_num(123456.789), "123457");
+        assert_eq!(fmt_num(1234567.0), "1.23457e6");
+        assert_eq!(fmt_num(1.5e-7), "1.5e-7");
+        assert_eq!(fmt_num(0.0), "0");
+        assert_eq!(fmt_num(28.0), "28");
+        assert_eq!(fmt_num(-1e-9 * 0.0), "0");
     }
 }

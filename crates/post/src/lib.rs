@@ -26,11 +26,12 @@ pub mod reflection;
 pub mod report;
 pub mod sample;
 pub mod sets;
+pub mod solver_gauges;
 #[cfg(test)]
 pub(crate) mod testutil;
 
 use analysis::{CrestResult, WaveStats};
-use csv_out::{fmt_coord, fmt_value, write_table};
+use csv_out::{fmt_coord, fmt_num, fmt_value, write_table, CsvStyle};
 use flume_core::case::CaseError;
 use flume_core::interp::Crossing;
 use flume_core::layout::CaseDir;
@@ -80,8 +81,13 @@ pub struct Options {
     pub out: Option<PathBuf>,
     /// Long CSV format (overrides `csv.long`).
     pub long: Option<bool>,
-    /// CSV separator (overrides `csv.separator`).
+    /// CSV separator (overrides `csv.separator`): `,`, `;` or `\t`.
     pub separator: Option<char>,
+    /// Numbers with a decimal comma in every CSV (`--decimal-comma`; with `,` as separator
+    /// refused, with the default separator switched to `;`).
+    pub decimal_comma: bool,
+    /// Text for a cell without a value, e.g. a probe without fluid (`--dry`; default empty).
+    pub dry: Option<String>,
     /// Draw plots (overrides `plots:`).
     pub plots: Option<bool>,
     /// `--set KEY=VALUE` overrides of any key of the probes file ([`sets`]).
@@ -120,6 +126,32 @@ pub struct Summary {
     pub crests: Vec<CrestResult>,
     /// The report text (also in `summary.txt`).
     pub report: String,
+}
+
+/// The CSV style of this run: the probes file's separator (or `--separator`), `--decimal-comma`
+/// (refused with an explicit `,`; with the default `,` the separator becomes `;`, with a note)
+/// and `--dry`.
+fn csv_style(opts: &Options, lf: &probes::LinesFile) -> Result<CsvStyle, PostError> {
+    let mut style = CsvStyle::with_separator(
+        csv_out::parse_separator(&lf.csv.separator).map_err(PostError::msg)?,
+    );
+    style.decimal_comma = opts.decimal_comma;
+    if let Some(d) = &opts.dry {
+        style.dry = d.clone();
+    }
+    if style.decimal_comma && style.separator == b',' {
+        if opts.separator == Some(',') {
+            return Err(PostError::msg(
+                "--decimal-comma with --separator ',': every number would become two cells; give --separator ';' or tab",
+            ));
+        }
+        eprintln!(
+            "post: note: --decimal-comma: the CSV separator is `;` (a comma is the decimal mark)"
+        );
+        style.separator = b';';
+    }
+    style.check().map_err(PostError::msg)?;
+    Ok(style)
 }
 
 fn resolve_case_dir(
@@ -186,11 +218,8 @@ fn run_lines(opts: &Options, lines_path: &Path) -> Result<Summary, PostError> {
         lf.csv.long = l;
     }
     if let Some(s) = opts.separator {
-        if s != ',' && s != ';' {
-            return Err(PostError::msg(format!(
-                "--separator: expected `,` or `;`, got `{s}`"
-            )));
-        }
+        csv_out::parse_separator(&s.to_string())
+            .map_err(|m| PostError::msg(format!("--separator: {m}")))?;
         lf.csv.separator = s.to_string();
     }
     if let Some(p) = opts.plots {
@@ -209,27 +238,43 @@ fn run_lines(opts: &Options, lines_path: &Path) -> Result<Summary, PostError> {
         &src,
     )?;
     let case = ResolvedCase::load(&dir.case_file())?;
+    probes::check_sizes(&lf, &case, &src)?;
     let sets: Vec<ProbeSet> = lf
         .probes
         .iter()
         .enumerate()
         .map(|(i, p)| probes::expand(p, i, &case, &lf.interp, &src))
         .collect::<Result<_, _>>()?;
+    let needs = sample::Needs::of(&lf, &sets);
     let all_frames = sample::list_frames(&dir)?;
     let frames = sample::select_times(&all_frames, &lf.times, &src)?;
-    let sampled = sample::sample_all(&frames, &sets, &case, lf.interp, lf.include_boundary)?;
+    let sampled = sample::sample_all(
+        &frames,
+        &sets,
+        &case,
+        lf.interp,
+        lf.include_boundary,
+        &needs,
+    )?;
     let depth = sample::eta_reference(&case);
+    // `end` in the probes file: the run's last output time; every relative time and window is
+    // resolved against it once, and the resolved times are listed in the summary.
+    let run_end = all_frames.last().map_or(0.0, |f| f.time);
+    let mut warnings: Vec<String> = Vec::new();
+    let mut resolved: Vec<String> = Vec::new();
 
     // Crests and troughs at chosen times.
     let mut crests = Vec::new();
     for (i, c) in lf.crests.iter().enumerate() {
         let spec = probes::TimesSpec {
-            nearest: Some(vec![c.time]),
+            nearest: Some(vec![c.time.resolve(run_end)]),
             ..Default::default()
         };
         let fr = sample::select_times(&all_frames, &spec, &src)
             .map_err(|e| src.item_err("crests", i, Some("time"), e.message))?
-            .remove(0);
+            .into_iter()
+            .next()
+            .ok_or_else(|| src.item_err("crests", i, Some("time"), "no output frame"))?;
         let dom = case.domain;
         if c.x_range[0] < dom.min[0] || c.x_range[1] > dom.max[0] {
             return Err(src
@@ -239,15 +284,16 @@ fn run_lines(opts: &Options, lines_path: &Path) -> Result<Summary, PostError> {
                     Some("x_range"),
                     format!(
                         "outside the case's domain (x {} to {} m)",
-                        dom.min[0], dom.max[0]
+                        fmt_num(dom.min[0]),
+                        fmt_num(dom.max[0])
                     ),
                 )
                 .into());
         }
-        let ff = sample::FluidFrame::read(&fr, &case, lf.include_boundary)?;
+        let ff = sample::FluidFrame::read(&fr, &case, lf.include_boundary, &needs)?;
         let s = ff.sampler(&case, lf.interp);
         let spacing = c.spacing.unwrap_or(case.dp);
-        crests.push(analysis::crest_analysis(
+        let result = analysis::crest_analysis(
             &s,
             c,
             fr.time,
@@ -255,7 +301,23 @@ fn run_lines(opts: &Options, lines_path: &Path) -> Result<Summary, PostError> {
             case.derived.h,
             spacing,
             case.domain.max[1],
+        )
+        .map_err(|(key, m)| src.item_err("crests", i, Some(key), m))?;
+        resolved.push(format!(
+            "crests[{i}].time = {} -> frame t = {} s",
+            c.time.describe(),
+            fmt_coord(fr.time)
         ));
+        if result.extrema.is_empty() {
+            warnings.push(format!(
+                "crests[{i}] at t = {} s: no crest or trough found along x = {} to {} m: skipped (no crests file)",
+                fmt_coord(fr.time),
+                fmt_coord(c.x_range[0]),
+                fmt_coord(c.x_range[1])
+            ));
+            continue;
+        }
+        crests.push(result);
     }
 
     // The report: its own crest analysis at its time, the gauges' series, the theories.
@@ -269,12 +331,33 @@ fn run_lines(opts: &Options, lines_path: &Path) -> Result<Summary, PostError> {
             &lf,
             &src,
             depth,
+            &needs,
+            run_end,
         )?),
         None => None,
     };
+    if let Some(rd) = &report_data {
+        resolved.push(format!(
+            "report.time = {} -> frame t = {} s",
+            rd.time_spec,
+            fmt_coord(rd.time)
+        ));
+        if let Some(pa) = &rd.phase_average {
+            resolved.push(format!(
+                "report.phase_average.window -> {} to {} s ({} frames)",
+                fmt_coord(pa.window[0]),
+                fmt_coord(pa.window[1]),
+                pa.frames
+            ));
+        }
+        for sk in &rd.skipped {
+            warnings.push(format!("report: {} skipped: {}", sk.section, sk.reason));
+        }
+    }
 
     // Wave statistics at elevation gauges.
     let mut waves = Vec::new();
+    let mut wave_windows: Vec<(f64, [f64; 2])> = Vec::new();
     if let Some(w) = &lf.waves {
         for (k, set) in sets.iter().enumerate() {
             if set.kind != ProbeKind::Elevation || w.probes.as_ref().is_some_and(|n| n != &set.name)
@@ -283,13 +366,66 @@ fn run_lines(opts: &Options, lines_path: &Path) -> Result<Summary, PostError> {
             }
             for (i, p) in set.points.iter().enumerate() {
                 let eta: Vec<f64> = sampled.values[k].iter().map(|v| v[i]).collect();
-                let stats = analysis::zero_crossing(&sampled.times, &eta, w.window, w.crossing);
+                let window = waves_window(w, &lf, &case, &src, p.x, &sampled.times, run_end)?;
+                if let Some(win) = window {
+                    wave_windows.push((p.x, win));
+                }
+                let stats = analysis::zero_crossing(&sampled.times, &eta, window, w.crossing);
                 waves.push(GaugeWaves {
                     set: set.name.clone(),
                     x: p.x,
                     stats,
                 });
             }
+        }
+    }
+
+    if let Some(w) = &lf.waves {
+        if let Some(win) = w.window {
+            resolved.push(
+                match (
+                    win.range(run_end),
+                    wave_windows.first(),
+                    wave_windows.last(),
+                ) {
+                    (Some(r), _, _) => format!(
+                        "waves.window = {} -> {} to {} s",
+                        win.describe(),
+                        fmt_coord(r[0]),
+                        fmt_coord(r[1])
+                    ),
+                    (None, Some(a), Some(b)) => format!(
+                    "waves.window = steady -> {} to {} s at x = {} m ... {} to {} s at x = {} m",
+                    fmt_coord(a.1[0]),
+                    fmt_coord(a.1[1]),
+                    fmt_coord(a.0),
+                    fmt_coord(b.1[0]),
+                    fmt_coord(b.1[1]),
+                    fmt_coord(b.0)
+                ),
+                    _ => "waves.window = steady".into(),
+                },
+            );
+        }
+        if !waves.is_empty() && waves.iter().all(|g| g.stats.waves == 0) {
+            warnings.push(format!(
+                "waves skipped: no gauge has a whole wave in its window{} (the frames end at t = {} s): no waves file",
+                w.window.map_or(String::new(), |win| format!(" ({})", win.describe())),
+                fmt_coord(run_end)
+            ));
+            waves.clear();
+        } else if waves.iter().any(|g| g.stats.waves == 0) {
+            let empty: Vec<String> = waves
+                .iter()
+                .filter(|g| g.stats.waves == 0)
+                .map(|g| fmt_coord(g.x))
+                .collect();
+            warnings.push(format!(
+                "waves: {} of {} gauges have no whole wave in their window (x = {} m): their cells are empty",
+                empty.len(),
+                waves.len(),
+                empty.join(", ")
+            ));
         }
     }
 
@@ -329,8 +465,31 @@ fn run_lines(opts: &Options, lines_path: &Path) -> Result<Summary, PostError> {
         }
     }
 
-    // Everything is sampled: now write.
-    let sep = lf.csv.separator.as_bytes()[0];
+    // A folder post creates inside the case directory is recorded as ours (gencase's rerun
+    // removes it); one that exists already (perhaps the user's) is not.
+    if !out_dir.exists() {
+        flume_core::manifest::Manifest::record_if_inside(&dir.root, &out_dir, true).map_err(
+            |source| PostError::Io {
+                path: dir.root.clone(),
+                source,
+            },
+        )?;
+    }
+    // Everything is sampled: now write, first removing what killed writes left behind
+    // (`.NAME.XXXX.tmp`, `.NAME.tmp.png`) where this run writes.
+    for d in [
+        out_dir.clone(),
+        out_dir.join("plots"),
+        out_dir.join("vtk"),
+        out_dir.join("report"),
+        out_dir.join("report").join("plots"),
+    ] {
+        flume_core::fsio::remove_stale_tmp(&d).map_err(|source| PostError::Io {
+            path: d.clone(),
+            source,
+        })?;
+    }
+    let sep = &csv_style(opts, &lf)?;
     let mut files = Vec::new();
     let mut overlays = Vec::new();
     for (k, set) in sets.iter().enumerate() {
@@ -369,11 +528,23 @@ fn run_lines(opts: &Options, lines_path: &Path) -> Result<Summary, PostError> {
             )?);
         }
     }
+    // the solver's own gauges, sampled far finer than the frames, where the run has them
+    if lf.plots {
+        files.extend(solver_gauges::plot_all(&dir.gauges_dir(), &out_dir.join("plots"))?.0);
+    }
     if !waves.is_empty() {
         files.extend(write_waves(&out_dir, &waves, &case, sep, lf.plots)?);
     }
     for c in &crests {
-        files.extend(write_crests(&out_dir, c, depth, &case, sep, lf.plots)?);
+        files.extend(write_crests(
+            &out_dir,
+            c,
+            depth,
+            &case,
+            sep,
+            lf.plots,
+            plot::series_digits(&all_frames.iter().map(|f| f.time).collect::<Vec<_>>()),
+        )?);
     }
     if lf.paraview {
         let p = out_dir.join("open_run.py");
@@ -385,10 +556,55 @@ fn run_lines(opts: &Options, lines_path: &Path) -> Result<Summary, PostError> {
         paraview::write(&p, &particles, &overlays)?;
         files.push(p);
     }
+    // A report whose plots compare a wave still ramping up with the steady theory: warned
+    // (stderr, summary and report.md).
+    if let (Some(spec), Some(rd), true) = (&lf.report, report_data.as_mut(), case.paddle.is_some())
+    {
+        let steady = |x: f64| {
+            report::steady_at(
+                &case,
+                rd.wave.period,
+                x,
+                spec.reflection_x,
+                f64::NEG_INFINITY,
+                f64::INFINITY,
+            )[0]
+        };
+        let phase = rd
+            .phase_average
+            .as_ref()
+            .map(|pa| (pa.x, pa.window, steady(pa.x)));
+        if let Some(w) = solver_gauges::unsteady_warning(
+            rd.time,
+            spec.x_range[1],
+            steady(spec.x_range[1]),
+            phase,
+        ) {
+            rd.notes.push(format!("warning: {w}"));
+            warnings.push(w);
+        }
+    }
     if let Some(r) = &report_data {
-        files.extend(report::write(&out_dir.join("report"), r, lf.plots)?);
+        files.extend(report::write(&out_dir.join("report"), r, lf.plots, sep)?);
     }
     let mut report = summary_text(&dir, &case, &lf, &sets, &sampled.times, &waves, &crests);
+    for n in csv_out::dry_notes(&sets, &sampled.values) {
+        let _ = writeln!(report, "note: {n}");
+    }
+    if !resolved.is_empty() {
+        let _ = writeln!(
+            report,
+            "\ntimes resolved against this run (end = {} s):",
+            fmt_coord(run_end)
+        );
+        for r in &resolved {
+            let _ = writeln!(report, "  {r}");
+        }
+    }
+    for w in &warnings {
+        let _ = writeln!(report, "warning: {w}");
+        eprintln!("post: warning: {w}");
+    }
     if let Some(r) = &report_data {
         report.push_str(&report::summary(r));
         let _ = writeln!(
@@ -437,23 +653,15 @@ fn plot_set(
     let nv = set.vars.len();
     let mut files = Vec::new();
     let col = |t: usize, i: usize, k: usize| values[t][i * nv + k];
+    let digits = plot::series_digits(times);
     for (k, var) in set.vars.iter().enumerate() {
         let ylab = var.header();
         match set.kind {
             ProbeKind::Elevation | ProbeKind::Points => {
-                let curves: Vec<Curve> = spread(set.points.len(), 8)
-                    .into_iter()
+                // every probe its curve (split into panels past the palette's size)
+                let curves: Vec<Curve> = (0..set.points.len())
                     .map(|i| Curve {
-                        label: if set.kind == ProbeKind::Points {
-                            format!(
-                                "{} ({}, {})",
-                                set.points[i].label,
-                                fmt_coord(set.points[i].x),
-                                fmt_coord(set.points[i].z)
-                            )
-                        } else {
-                            set.points[i].label.clone()
-                        },
+                        label: csv_out::at(set.kind, set.points[i].x, set.points[i].z),
                         points: times
                             .iter()
                             .enumerate()
@@ -476,7 +684,7 @@ fn plot_set(
                     let curves: Vec<Curve> = spread(times.len(), 4)
                         .into_iter()
                         .map(|t| Curve {
-                            label: format!("t = {} s", fmt_coord(times[t])),
+                            label: format!("t = {} s", plot::fmt_time(times[t], digits)),
                             points: set
                                 .points
                                 .iter()
@@ -514,7 +722,7 @@ fn plot_set(
                 let curves: Vec<Curve> = spread(times.len(), 4)
                     .into_iter()
                     .map(|t| Curve {
-                        label: format!("t = {} s", fmt_coord(times[t])),
+                        label: format!("t = {} s", plot::fmt_time(times[t], digits)),
                         points: set
                             .points
                             .iter()
@@ -563,7 +771,7 @@ fn write_waves(
     out: &Path,
     waves: &[GaugeWaves],
     case: &ResolvedCase,
-    sep: u8,
+    sep: &CsvStyle,
     plots: bool,
 ) -> Result<Vec<PathBuf>, PostError> {
     let mut files = Vec::new();
@@ -656,10 +864,12 @@ fn write_crests(
     c: &CrestResult,
     depth: f64,
     case: &ResolvedCase,
-    sep: u8,
+    sep: &CsvStyle,
     plots: bool,
+    digits: usize,
 ) -> Result<Vec<PathBuf>, PostError> {
     let tag = format!("t{:.3}", c.time);
+    let t_text = plot::fmt_time(c.time, digits);
     let rho_g = case.constants.rho0 * case.constants.g;
     let mut files = Vec::new();
     let ex = &c.extrema;
@@ -702,8 +912,8 @@ fn write_crests(
         "z [m]",
         "z/(d+eta) [-]",
         "u [m/s]",
-        "v [m/s]",
-        "pressure [Pa]",
+        "w [m/s]",
+        "p [Pa]",
         "rho0 g (d+eta-z) [Pa]",
     ]
     .iter()
@@ -735,8 +945,8 @@ fn write_crests(
         "z [m]",
         "(x-x_crest)/(x_trough-x_crest) [-]",
         "u [m/s]",
-        "v [m/s]",
-        "pressure [Pa]",
+        "w [m/s]",
+        "p [Pa]",
     ]
     .iter()
     .map(|s| s.to_string())
@@ -772,7 +982,7 @@ fn write_crests(
                 points: ex.iter().map(|e| (e.x, e.eta)).collect(),
             },
         ];
-        let title = format!("surface at t = {} s", fmt_coord(c.time));
+        let title = format!("surface at t = {t_text} s");
         files.extend(plot::write(
             &pd.join(format!("surface_{tag}")),
             &Chart {
@@ -783,7 +993,7 @@ fn write_crests(
                 markers: false,
             },
         )?);
-        for (name, pick) in [("u", 0usize), ("v", 1), ("pressure", 2)] {
+        for (name, pick) in [("u", 0usize), ("w", 1), ("p", 2)] {
             let val = |q: &analysis::ProfilePoint| [q.u, q.v, q.p][pick];
             let unit = if pick == 2 { "Pa" } else { "m/s" };
             let groups: Vec<usize> = (0..ex.len()).collect();
@@ -799,10 +1009,7 @@ fn write_crests(
                         .collect(),
                 })
                 .collect();
-            let title = format!(
-                "{name} under crests and troughs, t = {} s",
-                fmt_coord(c.time)
-            );
+            let title = format!("{name} under crests and troughs, t = {t_text} s");
             let xl = format!("{name} [{unit}]");
             files.extend(plot::write(
                 &pd.join(format!("profiles_{tag}_{name}")),
@@ -833,9 +1040,8 @@ fn write_crests(
                     })
                     .collect();
                 let title = format!(
-                    "{name} along the bed (z = {:.4} m), crest to trough, t = {} s",
-                    c.bed_z,
-                    fmt_coord(c.time)
+                    "{name} along the bed (z = {:.4} m), crest to trough, t = {t_text} s",
+                    c.bed_z
                 );
                 files.extend(plot::write(
                     &pd.join(format!("bed_{tag}_{name}")),
@@ -931,10 +1137,23 @@ fn summary_text(
         );
         for w in waves {
             let st = &w.stats;
+            // a gauge without a whole wave in its window: `–`, not NaN
+            let f = |v: f64, d: usize| {
+                if v.is_finite() {
+                    format!("{v:.d$}")
+                } else {
+                    "–".into()
+                }
+            };
             let _ = writeln!(
                 s,
-                "{:>9.3} {:>6} {:>10.5} {:>9.5} {:>9.4} {:>9.5}",
-                w.x, st.waves, st.mean_level, st.height, st.period, st.crest
+                "{:>9.3} {:>6} {:>10} {:>9} {:>9} {:>9}",
+                w.x,
+                st.waves,
+                f(st.mean_level, 5),
+                f(st.height, 5),
+                f(st.period, 4),
+                f(st.crest, 5)
             );
         }
         let xs: Vec<f64> = waves.iter().map(|w| w.x).collect();
@@ -995,6 +1214,8 @@ fn build_report(
     lf: &probes::LinesFile,
     src: &Source,
     depth: f64,
+    needs: &sample::Needs,
+    run_end: f64,
 ) -> Result<report::Report, PostError> {
     if report::wave_params(r, case).is_none() {
         return Err(src
@@ -1005,12 +1226,14 @@ fn build_report(
             .into());
     }
     let spec = probes::TimesSpec {
-        nearest: Some(vec![r.time]),
+        nearest: Some(vec![r.time.resolve(run_end)]),
         ..Default::default()
     };
     let fr = sample::select_times(all_frames, &spec, src)
         .map_err(|e| src.err("report.time", e.message))?
-        .remove(0);
+        .into_iter()
+        .next()
+        .ok_or_else(|| src.err("report.time", "no output frame"))?;
     let dom = case.domain;
     if r.x_range[0] < dom.min[0] || r.x_range[1] > dom.max[0] {
         return Err(src
@@ -1018,7 +1241,8 @@ fn build_report(
                 "report.x_range",
                 format!(
                     "outside the case's domain (x {} to {} m)",
-                    dom.min[0], dom.max[0]
+                    fmt_num(dom.min[0]),
+                    fmt_num(dom.max[0])
                 ),
             )
             .into());
@@ -1063,10 +1287,10 @@ fn build_report(
             gauges.push((p.x, sampled.values[k].iter().map(|v| v[i]).collect()));
         }
     }
-    let ff = sample::FluidFrame::read(&fr, case, lf.include_boundary)?;
+    let ff = sample::FluidFrame::read(&fr, case, lf.include_boundary, needs)?;
     let s = ff.sampler(case, lf.interp);
     let cs = probes::CrestSpec {
-        time: r.time,
+        time: probes::TimeRef::At(fr.time),
         x_range: r.x_range,
         spacing: r.spacing,
         profile_count: r.profile_count,
@@ -1081,9 +1305,17 @@ fn build_report(
         case.derived.h,
         r.spacing.unwrap_or(case.dp),
         case.domain.max[1],
-    );
+    )
+    .map_err(|(key, m)| src.err(&format!("report.{key}"), m))?;
+    let mut skipped = Vec::new();
     let phase = match &r.phase_average {
-        Some(pa) => Some(phase_samples(pa, r, all_frames, case, lf, src, depth)?),
+        Some(pa) => match phase_samples(pa, r, all_frames, case, lf, src, depth, needs)? {
+            Ok(ps) => Some(ps),
+            Err(why) => {
+                skipped.push(report::Skipped::new("phase_average", why));
+                None
+            }
+        },
         None => None,
     };
     report::build(&report::Inputs {
@@ -1092,6 +1324,8 @@ fn build_report(
         crests: &crest,
         times: &sampled.times,
         phase,
+        run_end,
+        skipped,
         gauges: gauges
             .iter()
             .map(|(x, e)| report::GaugeSeries { x: *x, eta: e })
@@ -1099,7 +1333,48 @@ fn build_report(
     })
 }
 
-/// Samples the phase-average line on every frame of its window.
+/// The zero-crossing window at a gauge at `x`: `waves.window` resolved against the run's end,
+/// or the gauge's steady window (`steady`; the case's paddle and the report's `reflection_x`,
+/// default the domain's end).
+fn waves_window(
+    w: &probes::WavesSpec,
+    lf: &probes::LinesFile,
+    case: &ResolvedCase,
+    src: &Source,
+    x: f64,
+    times: &[f64],
+    run_end: f64,
+) -> Result<Option<[f64; 2]>, PostError> {
+    let Some(win) = w.window else {
+        return Ok(None);
+    };
+    if let Some(r) = win.range(run_end) {
+        return Ok(Some(r));
+    }
+    let period = lf
+        .report
+        .as_ref()
+        .and_then(|r| report::wave_params(r, case))
+        .map(|p| p.period)
+        .ok_or_else(|| {
+            src.err(
+                "waves.window",
+                "`steady` needs the case's paddle (or report.wave) for the wave's period: give [FROM, TO]",
+            )
+        })
+        .or_else(|e| case.paddle.map(|p| p.period).ok_or(e))?;
+    let x_r = lf.report.as_ref().and_then(|r| r.reflection_x);
+    let (t0, t1) = (
+        times.first().copied().unwrap_or(0.0),
+        times.last().copied().unwrap_or(0.0),
+    );
+    Ok(Some(report::steady_at(case, period, x, x_r, t0, t1)))
+}
+
+/// Samples the phase-average line on every frame of its window; `Ok(Err(why))` when the
+/// window holds fewer than two periods or fewer than 8 frames (a short run: the section is
+/// skipped with a warning).
+#[allow(clippy::too_many_arguments)]
 fn phase_samples(
     pa: &report::PhaseAverageSpec,
     r: &report::ReportSpec,
@@ -1108,7 +1383,8 @@ fn phase_samples(
     lf: &probes::LinesFile,
     src: &Source,
     depth: f64,
-) -> Result<report::PhaseSamples, PostError> {
+    needs: &sample::Needs,
+) -> Result<Result<report::PhaseSamples, String>, PostError> {
     use rayon::prelude::*;
     let dom = case.domain;
     if pa.x < dom.min[0] || pa.x > dom.max[0] {
@@ -1117,7 +1393,8 @@ fn phase_samples(
                 "report.phase_average.x",
                 format!(
                     "outside the case's domain (x {} to {} m)",
-                    dom.min[0], dom.max[0]
+                    fmt_num(dom.min[0]),
+                    fmt_num(dom.max[0])
                 ),
             )
             .into());
@@ -1128,28 +1405,33 @@ fn phase_samples(
         all_frames.first().map_or(0.0, |f| f.time),
         all_frames.last().map_or(0.0, |f| f.time),
     );
-    let window = pa
-        .window
-        .unwrap_or_else(|| report::window_at(r, case, wave, pa.x, t0, t1));
+    let window = match pa.window {
+        Some(probes::WindowSpec::Range(_)) => {
+            pa.window.and_then(|w| w.range(t1)).unwrap_or_default()
+        }
+        Some(probes::WindowSpec::Steady) => {
+            report::steady_at(case, wave.period, pa.x, r.reflection_x, t0, t1)
+        }
+        None => report::window_at(r, case, wave, pa.x, t0, t1),
+    };
     let frames: Vec<&sample::FrameRef> = all_frames
         .iter()
         .filter(|f| f.time >= window[0] && f.time <= window[1])
         .collect();
-    if frames.len() < 8 {
-        return Err(src
-            .err(
-                "report.phase_average",
-                format!(
-                    "the window {} to {} s at x = {} m holds {} output frame(s); the phase average needs at least 8 over a period or more (the frames run from {} to {} s)",
-                    fmt_coord(window[0]),
-                    fmt_coord(window[1]),
-                    pa.x,
-                    frames.len(),
-                    fmt_coord(t0),
-                    fmt_coord(t1)
-                ),
-            )
-            .into());
+    let span = window[1] - window[0];
+    if frames.len() < 8 || span.is_nan() || span < 2.0 * wave.period {
+        return Ok(Err(format!(
+            "the window {} to {} s at x = {} m ({}) holds {} output frame(s) over {} s; the phase average needs two periods (2 T = {} s) and at least 8 frames (the frames run from {} to {} s)",
+            fmt_coord(window[0]),
+            fmt_coord(window[1]),
+            fmt_coord(pa.x),
+            pa.window.map_or("steady".into(), |w| w.describe()),
+            frames.len(),
+            fmt_coord((window[1] - window[0]).max(0.0)),
+            fmt_coord(2.0 * wave.period),
+            fmt_coord(t0),
+            fmt_coord(t1)
+        )));
     }
     let z = probes::spaced(
         r.height_h * case.derived.h,
@@ -1161,7 +1443,7 @@ fn phase_samples(
     let rows: Vec<Row> = frames
         .par_iter()
         .map(|f| {
-            let ff = sample::FluidFrame::read(f, case, lf.include_boundary)?;
+            let ff = sample::FluidFrame::read(f, case, lf.include_boundary, needs)?;
             let s = ff.sampler(case, lf.interp);
             let eta = s
                 .elevation(pa.x, 0.0, dom.max[1])
@@ -1193,5 +1475,5 @@ fn phase_samples(
         out.v.push(v);
         out.p.push(p);
     }
-    Ok(out)
+    Ok(Ok(out))
 }

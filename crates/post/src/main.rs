@@ -22,13 +22,22 @@ use std::process::ExitCode;
 /// overlay in ParaView, PNG and SVG plots, wave height and period by zero crossing, crests
 /// and troughs with the profiles under them, open_run.py for pvpython, and summary.txt.
 ///
+/// One vocabulary with the solver (the x-z plane): u (horizontal velocity [m/s]), w (vertical
+/// velocity [m/s]), p (gauge pressure [Pa]), eta (surface elevation [m]), density, kernel_sum;
+/// the old names v and pressure are still read. Column headers name the variable, where and
+/// the unit as the solver's gauge files do: `eta at x=1 m [m]`, `u at (x=1 z=0.5) m [m/s]`.
+/// A wide file past 16,384 columns (what a spreadsheet opens) is written in the long format,
+/// with a note. Plots draw every curve: past ten (the palette) they are split into panels,
+/// with a note in the title; a probe dry at every time is named in the legend. The solver's
+/// own gauges (<case>/gauges/elevation.csv, points.csv) are plotted too where they exist.
+///
 /// The probes file's keys: `case`, `output`, `times` ({from, to, every} or {list} or
 /// {nearest}), `interp` ({threshold, surface_threshold, step_dp, crossing: first|highest}),
-/// `include_boundary`, `csv` ({separator, long}), `plots`, `paraview`, `probes` (a list of
-/// {name, kind: points|line|vertical|elevation|bed|grid, variables: [u, v, pressure, density,
-/// eta, kernel_sum], and the kind's keys: points; start, end, count|spacing; x, z_range;
-/// x_range; height_h; min, max, spacing|counts}), `waves` ({probes, window, crossing:
-/// down|up}) and `crests` (a list of {time, x_range, spacing, profile_count, bed_count,
+/// `include_boundary`, `csv` ({separator: `,` `;` or `\t`, long}), `plots`, `paraview`,
+/// `probes` (a list of {name, kind: points|line|vertical|elevation|bed|grid, variables: [u, w,
+/// p, density, eta, kernel_sum], and the kind's keys: points; start, end, count|spacing; x, z_range;
+/// x_range; height_h; min, max, spacing|counts}), `waves` ({probes, window: [FROM, TO]|steady,
+/// crossing: down|up}) and `crests` (a list of {time, x_range, spacing, profile_count, bed_count,
 /// height_h}) and `report` (the paper-reproduction report under <out>/report/: report.md with
 /// its plots, report.json, checks.csv, extrema.csv, gauges.csv; keys time, x_range, spacing,
 /// gauges, wave, current, modes, reflection_x, window, paper, profile_count, bed_count,
@@ -39,16 +48,33 @@ use std::process::ExitCode;
 /// run that exists on one plot each (surface, H along the flume, bed u and v from crest 1 to
 /// the next trough on a normalised crest-to-trough position, u under crest 1) and tabulates
 /// them (dp, particles, settings, crests, troughs, spacing, generation, H, checks, bed u
-/// fraction decreasing, bed RMS v) in report.md, report.json and compare.csv; a run not made
+/// fraction decreasing, bed RMS w) in report.md, report.json and compare.csv; a run not made
 /// yet is listed with how to make it.
 /// Bed lines sit at the bed's interface + h, since a probe on the wall itself reads no fluid.
 ///
+/// Times and windows fit any run: a time (`crests[].time`, `report.time`) is seconds
+/// (`16.78`), the run's last output time (`end`) or a time before it (`end - 0.22`: 16.78 s of
+/// a 17 s run, 1.78 s of a 2 s run); the nearest output time is used. A window
+/// (`waves.window`, `report.window`, `report.phase_average.window`) is `[FROM, TO]` with each
+/// end such a time (`[8, 17]`, `[end - 9, end]`) or `steady`: at each gauge (or the phase
+/// average's x) from the paddle's ramp end plus the front's travel at the linear group
+/// velocity and two periods, to the run's end or the earliest return of the reflection from
+/// `report.reflection_x` (the beach's toe), whichever comes first (the default of the report's
+/// windows). They are resolved once against the run's frames and listed in summary.txt.
+///
+/// A report section the run cannot support (a phase average or gauges without two periods of
+/// steady frames, no crest followed by a trough, no gauge pair for the reflection) is skipped
+/// with one `post: warning: ...` line each on stderr and a note in report.md and report.json
+/// (`skipped`), never a table of NaN; so are waves and crests with no wave found.
+///
 /// Any key can be overridden on the command line: `--set report.time=10 --set
-/// crests.0.time=10` (dotted keys, a number indexes a list; YAML values), e.g. for a report at
-/// another time into another directory with --out.
+/// crests.0.time=10` (dotted keys, a number indexes a list; YAML values; `--set
+/// 'report.time=end - 1'`), e.g. for a report at another time into another directory with
+/// --out.
 ///
 /// Without `case:` in the file or --case, the case is the one gencase last wrote from the
-/// current directory. A sample probes file is cases/lines.yaml in the repository.
+/// current directory. Shipped probes files, one per shipped case: cases/lines.yaml (the
+/// flume), cases/dam_break_lines.yaml, cases/still_tank_lines.yaml.
 #[derive(Parser, Debug)]
 #[command(name = "post", version, about, long_about)]
 struct Cli {
@@ -63,9 +89,19 @@ struct Cli {
     /// Long CSV format: one row per time and point (time, point, x, z, variables...).
     #[arg(long)]
     long: bool,
-    /// CSV field separator: `,` (default) or `;` (as DualSPHysics writes).
-    #[arg(long, value_name = "CHAR")]
+    /// CSV field separator of every CSV written (the report's too): `,` (default), `;` (as
+    /// DualSPHysics writes) or a tab (`\t` or `tab`).
+    #[arg(long, value_name = "CHAR", value_parser = separator)]
     separator: Option<char>,
+    /// Numbers with a decimal comma (3,927) in every CSV, for spreadsheets in a locale that
+    /// reads 3.927 as 3927; the separator becomes `;` unless given (refused with `,`).
+    #[arg(long)]
+    decimal_comma: bool,
+    /// Text written in a CSV cell without a value: a probe without fluid (dry), or a figure
+    /// that could not be computed. Default empty (pandas and spreadsheets read an empty cell
+    /// as missing; ParaView's CSV reader reads it as 0, so give e.g. `--dry nan` there).
+    #[arg(long, value_name = "VALUE")]
+    dry: Option<String>,
     /// Override any key of the probes file: `--set report.time=10 --set crests.0.time=10`
     /// (dotted key, a number indexes a list; YAML value; repeatable). For variants without
     /// copying the file.
@@ -79,6 +115,11 @@ struct Cli {
     quiet: bool,
 }
 
+/// `--separator`: `,`, `;`, or a tab (`\t`, `tab` or a tab character).
+fn separator(s: &str) -> Result<char, String> {
+    post::csv_out::parse_separator(s).map(char::from)
+}
+
 fn real_main() -> anyhow::Result<()> {
     let cli = Cli::parse();
     let opts = post::Options {
@@ -87,6 +128,8 @@ fn real_main() -> anyhow::Result<()> {
         out: cli.out,
         long: cli.long.then_some(true),
         separator: cli.separator,
+        decimal_comma: cli.decimal_comma,
+        dry: cli.dry,
         plots: cli.no_plots.then_some(false),
         set: cli.set,
         cwd: std::env::current_dir()?,
@@ -106,9 +149,8 @@ fn real_main() -> anyhow::Result<()> {
 fn main() -> ExitCode {
     match real_main() {
         Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("post: error: {e:#}");
-            ExitCode::from(1)
-        }
+        // one line: the error and those of its causes it does not already say, values
+        // quoted from the input cut to a readable length
+        Err(e) => flume_core::message::exit_on_error("post", e.as_ref()),
     }
 }

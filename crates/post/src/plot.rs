@@ -1,6 +1,12 @@
 //! Plots (PNG and SVG) with plotters: time series at gauges and profiles along lines, so a user
 //! can look rather than read. The font is bundled (DejaVu Sans, `assets/`) and registered at
 //! start, so nothing depends on the system's fonts. Files are written atomically.
+//!
+//! Every curve is drawn: past the palette's ten colours the curves are split into panels of
+//! ten, stacked in one picture, each panel's title saying which curves it holds. A curve
+//! with no finite point (a probe dry at every time) still has its legend entry, marked
+//! `(dry: no fluid)`. Times in titles and legends are rounded to the output interval
+//! ([`time_digits`], [`fmt_time`]).
 
 use crate::PostError;
 use plotters::coord::Shift;
@@ -11,6 +17,49 @@ use std::sync::OnceLock;
 static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 const FAMILY: &str = "sans-serif";
 const SIZE: (u32, u32) = (1000, 600);
+/// Curves a panel holds: one colour each from the palette.
+pub const PER_PANEL: usize = COLOURS.len();
+
+/// Decimals for times `dt` apart: one more than the interval needs (`0.1` s: 2, `t = 0.60
+/// s`; `0.005` s: 4), between 1 and 6.
+pub fn time_digits(dt: f64) -> usize {
+    if !(dt.is_finite() && dt > 0.0) {
+        return 2;
+    }
+    ((-dt.log10() - 1e-9).ceil() + 1.0).clamp(1.0, 6.0) as usize
+}
+
+/// Decimals for a series of output times: from their median interval ([`time_digits`]).
+pub fn series_digits(times: &[f64]) -> usize {
+    let mut d: Vec<f64> = times
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .filter(|d| *d > 0.0)
+        .collect();
+    if d.is_empty() {
+        return 2;
+    }
+    d.sort_by(f64::total_cmp);
+    time_digits(d[d.len() / 2])
+}
+
+/// A time for a title or legend, `digits` decimals (`0.60`, not `0.600133824`).
+pub fn fmt_time(t: f64, digits: usize) -> String {
+    format!("{t:.digits$}")
+}
+
+/// What [`write_counted`] drew.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Drawn {
+    /// The files written (PNG and SVG).
+    pub files: Vec<PathBuf>,
+    /// Curves drawn, each with its legend entry.
+    pub curves: usize,
+    /// Panels in the picture (one unless there are more curves than [`PER_PANEL`]).
+    pub panels: usize,
+    /// Labels of the curves with no finite point (dry at every time).
+    pub dry: Vec<String>,
+}
 
 /// Registers the bundled font as `sans-serif` (once; later calls do nothing).
 pub fn register_font() -> Result<(), PostError> {
@@ -160,7 +209,7 @@ fn legend_size(c: &Chart) -> Option<(f64, f64)> {
     let chars = c
         .curves
         .iter()
-        .map(|k| k.label.chars().count())
+        .map(|k| k.label.chars().count() + if is_dry(k) { 16 } else { 0 })
         .max()
         .unwrap_or(0);
     Some((
@@ -169,11 +218,66 @@ fn legend_size(c: &Chart) -> Option<(f64, f64)> {
     ))
 }
 
+/// The panels of `c`: the curves in groups of [`PER_PANEL`], each with its title.
+fn panels<'a>(c: &Chart<'a>) -> Vec<(String, &'a [Curve])> {
+    if c.curves.len() <= PER_PANEL {
+        return vec![(c.title.to_string(), c.curves)];
+    }
+    let n = c.curves.len().div_ceil(PER_PANEL);
+    c.curves
+        .chunks(PER_PANEL)
+        .enumerate()
+        .map(|(i, chunk)| {
+            let from = i * PER_PANEL + 1;
+            (
+                format!(
+                    "{} (panel {} of {n}: curves {from} to {} of {})",
+                    c.title,
+                    i + 1,
+                    from + chunk.len() - 1,
+                    c.curves.len()
+                ),
+                chunk,
+            )
+        })
+        .collect()
+}
+
+fn is_dry(c: &Curve) -> bool {
+    !c.points.iter().any(|p| p.0.is_finite() && p.1.is_finite())
+}
+
+/// The picture's size: a panel's height per panel.
+fn size_for(c: &Chart) -> (u32, u32) {
+    let n = c.curves.len().div_ceil(PER_PANEL).max(1) as u32;
+    (SIZE.0, SIZE.1 * n)
+}
+
 fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, c: &Chart) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
     root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let ps = panels(c);
+    let areas = root.split_evenly((ps.len(), 1));
+    for ((title, curves), area) in ps.iter().zip(areas) {
+        draw_panel(
+            &area,
+            &Chart {
+                title,
+                curves,
+                ..*c
+            },
+        )?;
+    }
+    root.present().map_err(|e| e.to_string())?;
+    Ok(())
+}
+
+fn draw_panel<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Chart) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
     let (x0, x1) = range(c.curves.iter().flat_map(|k| k.points.iter().map(|p| p.0)));
     let (y0, mut y1) = range(c.curves.iter().flat_map(|k| k.points.iter().map(|p| p.1)));
     let legend = legend_size(c);
@@ -187,7 +291,7 @@ where
             y1 += (l.1 + 10.0) / free * (y1 - y0);
         }
     }
-    let mut chart = ChartBuilder::on(&root)
+    let mut chart = ChartBuilder::on(root)
         .caption(c.title, (FAMILY, 22))
         .margin(12)
         .x_label_area_size(45)
@@ -204,6 +308,20 @@ where
         .map_err(|e| e.to_string())?;
     for (k, curve) in c.curves.iter().enumerate() {
         let color = colour(k);
+        if is_dry(curve) {
+            // nothing to draw, but the legend names it
+            chart
+                .draw_series(LineSeries::new(
+                    Vec::<(f64, f64)>::new(),
+                    color.stroke_width(2),
+                ))
+                .map_err(|e| e.to_string())?
+                .label(format!("{} (dry: no fluid)", curve.label))
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                });
+            continue;
+        }
         // split at NaN: no fluid there, so no line through it
         let mut segs: Vec<Vec<(f64, f64)>> = vec![vec![]];
         for &p in &curve.points {
@@ -248,13 +366,18 @@ where
             .draw()
             .map_err(|e| e.to_string())?;
     }
-    root.present().map_err(|e| e.to_string())?;
     Ok(())
 }
 
 /// Draws `chart` to `<stem>.png` and `<stem>.svg`, atomically; returns the two paths.
 pub fn write(stem: &Path, chart: &Chart) -> Result<Vec<PathBuf>, PostError> {
+    Ok(write_counted(stem, chart)?.files)
+}
+
+/// As [`write`], and says what it drew: every curve, in how many panels, which were dry.
+pub fn write_counted(stem: &Path, chart: &Chart) -> Result<Drawn, PostError> {
     register_font()?;
+    let size = size_for(chart);
     // append (not with_extension: stems like `profiles_t1.000_u` hold dots)
     let with_ext = |e: &str| {
         let mut s = stem.as_os_str().to_owned();
@@ -276,7 +399,7 @@ pub fn write(stem: &Path, chart: &Chart) -> Result<Vec<PathBuf>, PostError> {
         .and_then(|n| n.to_str())
         .unwrap_or("plot.png");
     let tmp = dir.join(format!(".{name}.tmp.png"));
-    let r = draw(BitMapBackend::new(&tmp, SIZE).into_drawing_area(), chart);
+    let r = draw(BitMapBackend::new(&tmp, size).into_drawing_area(), chart);
     if let Err(m) = r {
         let _ = std::fs::remove_file(&tmp);
         return Err(plot_err(&png, m));
@@ -287,7 +410,7 @@ pub fn write(stem: &Path, chart: &Chart) -> Result<Vec<PathBuf>, PostError> {
     })?;
     let mut text = String::new();
     draw(
-        SVGBackend::with_string(&mut text, SIZE).into_drawing_area(),
+        SVGBackend::with_string(&mut text, size).into_drawing_area(),
         chart,
     )
     .map_err(|m| plot_err(&svg, m))?;
@@ -295,7 +418,17 @@ pub fn write(stem: &Path, chart: &Chart) -> Result<Vec<PathBuf>, PostError> {
         path: svg.clone(),
         source,
     })?;
-    Ok(vec![png, svg])
+    Ok(Drawn {
+        files: vec![png, svg],
+        curves: chart.curves.len(),
+        panels: panels(chart).len(),
+        dry: chart
+            .curves
+            .iter()
+            .filter(|c| is_dry(c))
+            .map(|c| c.label.clone())
+            .collect(),
+    })
 }
 
 #[cfg(test)]
@@ -320,6 +453,76 @@ mod tests {
         assert_eq!(at(&[curve(vec![(0.0, 0.0), (1.0, 1.0)])]), "UpperLeft");
         // nothing in the way: upper right
         assert_eq!(at(&[curve(vec![(0.4, 0.5), (0.6, 0.5)])]), "UpperRight");
+    }
+
+    #[test]
+    fn twelve_gauges_give_twelve_curves_in_two_panels() {
+        let dir = tempfile::tempdir().unwrap();
+        let curves: Vec<Curve> = (0..12)
+            .map(|g| Curve {
+                label: format!("gauge{g:02}"),
+                points: if g == 7 {
+                    vec![(0.0, f64::NAN), (1.0, f64::NAN)]
+                } else {
+                    (0..20)
+                        .map(|i| (i as f64 * 0.1, (i as f64 * 0.3 + g as f64).sin()))
+                        .collect()
+                },
+            })
+            .collect();
+        let d = write_counted(
+            &dir.path().join("gauges_eta"),
+            &Chart {
+                title: "gauges: eta against time",
+                x_label: "time [s]",
+                y_label: "eta [m]",
+                curves: &curves,
+                markers: false,
+            },
+        )
+        .unwrap();
+        assert_eq!(d.curves, 12);
+        assert_eq!(d.panels, 2);
+        assert_eq!(d.dry, vec!["gauge07".to_string()]);
+        // every gauge in a legend, the dry one marked; the panels say which curves they hold
+        let svg = std::fs::read_to_string(&d.files[1]).unwrap();
+        for g in 0..12 {
+            // (the SVG writes each text on a line of its own)
+            assert!(
+                svg.contains(&format!("\ngauge{g:02}")),
+                "gauge{g:02} missing"
+            );
+        }
+        assert!(svg.contains("gauge07 (dry: no fluid)"));
+        assert!(svg.contains("panel 1 of 2: curves 1 to 10 of 12"));
+        assert!(svg.contains("panel 2 of 2: curves 11 to 12 of 12"));
+        // ten or fewer: one panel, the title as given
+        let d = write_counted(
+            &dir.path().join("few"),
+            &Chart {
+                title: "few",
+                x_label: "x",
+                y_label: "y",
+                curves: &curves[..10],
+                markers: false,
+            },
+        )
+        .unwrap();
+        assert_eq!((d.curves, d.panels), (10, 1));
+    }
+
+    #[test]
+    fn times_are_rounded_to_the_output_interval() {
+        assert_eq!(time_digits(0.1), 2);
+        assert_eq!(time_digits(0.05), 3);
+        assert_eq!(time_digits(0.005), 4);
+        assert_eq!(time_digits(1.0), 1);
+        assert_eq!(fmt_time(0.600133824, time_digits(0.1)), "0.60");
+        assert_eq!(
+            series_digits(&[0.0, 0.100002, 0.2000131, 0.300001, 0.600133824]),
+            2
+        );
+        assert_eq!(fmt_time(16.78, series_digits(&[16.7, 16.8])), "16.78");
     }
 
     #[test]

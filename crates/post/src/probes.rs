@@ -11,12 +11,17 @@
 //!   - {name: crest_line, kind: vertical, x: [2.56], spacing: 0.02}
 //!   - {name: bed, kind: bed, x_range: [2.56, 3.84], spacing: 0.02}
 //!   - {name: section, kind: line, start: [1, 0.5], end: [3, 0.5], count: 21}
-//!   - {name: pts, kind: points, points: [[2, 1.0], [4, 1.2]], variables: [u, v, pressure]}
+//!   - {name: pts, kind: points, points: [[2, 1.0], [4, 1.2]], variables: [u, w, p]}
 //!   - {name: field, kind: grid, min: [1, 0.1], max: [4, 1.5], spacing: 0.05}
-//! waves: {probes: gauges, window: [10, 17]}
-//! crests: [{time: 16.78, x_range: [0.5, 10.5]}]
-//! report: {time: 16.78, x_range: [0.5, 10.5], gauges: gauges, reflection_x: 11}
+//! waves: {probes: gauges, window: [end - 7, end]}   # or [10, 17], or `steady` per gauge
+//! crests: [{time: end - 0.22, x_range: [0.5, 10.5]}]  # or 16.78, or `end`
+//! report: {time: end - 0.22, x_range: [0.5, 10.5], gauges: gauges, reflection_x: 11}
 //! ```
+//!
+//! Times ([`TimeRef`]) and windows ([`WindowSpec`]) can be relative to the run's end (`end`,
+//! `end - 0.22`) or, for windows, `steady` (the part of the run where the wave at each gauge
+//! is steady), so one file fits a 17 s run and a 2 s test run; post resolves them once against
+//! the run's frames and lists the resolved times in summary.txt.
 
 // `!(b > a)` also rejects NaN, on purpose.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -79,12 +84,12 @@ fn yes() -> bool {
 #[derive(Debug, Clone, PartialEq, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TimesSpec {
-    /// First time of a range [s].
+    /// First time of a range: seconds, `end` or `end - SECONDS` ([`TimeRef`]).
     #[serde(default)]
-    pub from: Option<f64>,
-    /// Last time of a range [s].
+    pub from: Option<TimeRef>,
+    /// Last time of a range: seconds, `end` or `end - SECONDS`.
     #[serde(default)]
-    pub to: Option<f64>,
+    pub to: Option<TimeRef>,
     /// Every n-th frame of the range.
     #[serde(default)]
     pub every: Option<usize>,
@@ -94,6 +99,217 @@ pub struct TimesSpec {
     /// The output time nearest to each of these [s].
     #[serde(default)]
     pub nearest: Option<Vec<f64>>,
+}
+
+/// A time in the probes file: seconds since the run's start (`16.78`), the run's last output
+/// time (`end`), or a time before it (`end - 0.22`). Resolved once against the run's frames
+/// ([`TimeRef::resolve`]), so one probes file fits a run of any length.
+///
+/// ```yaml
+/// crests: [{time: end - 0.22, x_range: [0.5, 10.5]}]   # 16.78 s of a 17 s run, 1.78 s of a 2 s run
+/// report: {time: end}
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TimeRef {
+    /// Seconds since the run's start.
+    At(f64),
+    /// Seconds before the run's last output time (`end` is `end - 0`).
+    FromEnd(f64),
+}
+
+impl TimeRef {
+    /// The time [s] for a run whose last output time is `end` [s].
+    pub fn resolve(self, end: f64) -> f64 {
+        match self {
+            Self::At(t) => t,
+            Self::FromEnd(d) => end - d,
+        }
+    }
+    /// The number in it is finite.
+    pub fn is_finite(self) -> bool {
+        match self {
+            Self::At(t) | Self::FromEnd(t) => t.is_finite(),
+        }
+    }
+    /// As written in the file: `16.78`, `end`, `end - 0.22`.
+    pub fn describe(self) -> String {
+        match self {
+            Self::At(t) => num(t),
+            Self::FromEnd(0.0) => "end".into(),
+            Self::FromEnd(d) => format!("end - {}", num(d)),
+        }
+    }
+    /// Parses `end`, `end - SECONDS` (spaces optional) or a number.
+    pub fn parse(text: &str) -> Result<Self, String> {
+        let t = text.trim();
+        let bad = || {
+            format!("expected a time: seconds (`16.78`), `end` (the run's last output time) or `end - SECONDS` (`end - 0.22`), got `{text}`")
+        };
+        if let Ok(v) = t.parse::<f64>() {
+            return Ok(Self::At(v));
+        }
+        let Some(rest) = t.strip_prefix("end") else {
+            return Err(bad());
+        };
+        let rest = rest.trim();
+        if rest.is_empty() {
+            return Ok(Self::FromEnd(0.0));
+        }
+        if let Some(d) = rest.strip_prefix('+') {
+            if d.trim().parse::<f64>().is_ok() {
+                return Err(format!(
+                    "`{text}` is after the run's end: give `end` or `end - SECONDS`"
+                ));
+            }
+            return Err(bad());
+        }
+        let Some(d) = rest.strip_prefix('-') else {
+            return Err(bad());
+        };
+        match d.trim().parse::<f64>() {
+            Ok(v) if v.is_finite() && v >= 0.0 => Ok(Self::FromEnd(v)),
+            Ok(v) => Err(format!(
+                "`{text}`: the offset before the end must be a finite number of seconds >= 0, got {}",
+                num(v)
+            )),
+            Err(_) => Err(bad()),
+        }
+    }
+}
+
+impl PartialEq<f64> for TimeRef {
+    /// An absolute time equal to `t` [s].
+    fn eq(&self, t: &f64) -> bool {
+        *self == Self::At(*t)
+    }
+}
+
+impl From<f64> for TimeRef {
+    fn from(t: f64) -> Self {
+        Self::At(t)
+    }
+}
+
+impl<'de> Deserialize<'de> for TimeRef {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl serde::de::Visitor<'_> for V {
+            type Value = TimeRef;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a time: seconds, `end` or `end - SECONDS`")
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<TimeRef, E> {
+                Ok(TimeRef::At(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<TimeRef, E> {
+                Ok(TimeRef::At(v as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<TimeRef, E> {
+                Ok(TimeRef::At(v as f64))
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<TimeRef, E> {
+                TimeRef::parse(v).map_err(E::custom)
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+/// A time window in the probes file: `[FROM, TO]` with each end a [`TimeRef`] (`[8, 17]`,
+/// `[end - 9, end]`), or `steady`: at each gauge (or the phase average's x) the part of the
+/// run where the wave there is steady, from the paddle's ramp end plus the front's travel
+/// time at the linear group velocity (plus two periods to settle) to the run's end or the
+/// earliest time the beach's reflection can return, whichever comes first
+/// ([`crate::report::steady_window`]).
+///
+/// ```yaml
+/// waves: {probes: gauges, window: steady}
+/// report: {phase_average: {x: 5, window: [end - 6, end]}}
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum WindowSpec {
+    /// From the first time to the second.
+    Range([TimeRef; 2]),
+    /// The steady part of the run at each position.
+    Steady,
+}
+
+impl WindowSpec {
+    /// `[from, to]` [s] of a range for a run whose last output time is `end`; None for
+    /// `steady` (which depends on the position).
+    pub fn range(self, end: f64) -> Option<[f64; 2]> {
+        match self {
+            Self::Range([a, b]) => Some([a.resolve(end), b.resolve(end)]),
+            Self::Steady => None,
+        }
+    }
+    /// As written in the file.
+    pub fn describe(self) -> String {
+        match self {
+            Self::Range([a, b]) => format!("[{}, {}]", a.describe(), b.describe()),
+            Self::Steady => "steady".into(),
+        }
+    }
+    /// Checks a range's ends: finite, and (when both are of one kind) in order.
+    pub fn check(self) -> Result<(), String> {
+        let Self::Range([a, b]) = self else {
+            return Ok(());
+        };
+        if !(a.is_finite() && b.is_finite()) {
+            return Err(format!("expected finite times, got {}", self.describe()));
+        }
+        let ordered = match (a, b) {
+            (TimeRef::At(x), TimeRef::At(y)) => y > x,
+            (TimeRef::FromEnd(x), TimeRef::FromEnd(y)) => y < x,
+            _ => true,
+        };
+        if !ordered {
+            return Err(format!(
+                "expected [t_from, t_to] with t_to > t_from, got {}",
+                self.describe()
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl From<[f64; 2]> for WindowSpec {
+    fn from(w: [f64; 2]) -> Self {
+        Self::Range([TimeRef::At(w[0]), TimeRef::At(w[1])])
+    }
+}
+
+impl<'de> Deserialize<'de> for WindowSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = WindowSpec;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a window: `steady` or [FROM, TO] (seconds, `end` or `end - SECONDS`)")
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<WindowSpec, E> {
+                if v.trim() == "steady" {
+                    Ok(WindowSpec::Steady)
+                } else {
+                    Err(E::custom(format!("expected `steady` or [FROM, TO] (seconds, `end` or `end - SECONDS`), got `{v}`")))
+                }
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut s: A,
+            ) -> Result<WindowSpec, A::Error> {
+                use serde::de::Error;
+                let msg = "expected two times [FROM, TO]";
+                let a: TimeRef = s.next_element()?.ok_or_else(|| A::Error::custom(msg))?;
+                let b: TimeRef = s.next_element()?.ok_or_else(|| A::Error::custom(msg))?;
+                if s.next_element::<TimeRef>()?.is_some() {
+                    return Err(A::Error::custom(msg));
+                }
+                Ok(WindowSpec::Range([a, b]))
+            }
+        }
+        d.deserialize_any(V)
+    }
 }
 
 /// CSV layout.
@@ -159,11 +375,11 @@ impl ProbeKind {
 pub enum Variable {
     /// Horizontal velocity [m/s].
     U,
-    /// Vertical velocity [m/s].
-    #[serde(alias = "w")]
+    /// Vertical velocity [m/s]: `w` (the old name `v` is still read).
+    #[serde(rename = "w", alias = "v")]
     V,
-    /// Gauge pressure [Pa].
-    #[serde(alias = "p")]
+    /// Gauge pressure [Pa]: `p` (the old name `pressure` is still read).
+    #[serde(rename = "p", alias = "pressure")]
     Pressure,
     /// Density [kg/m^3].
     #[serde(alias = "rho")]
@@ -180,8 +396,8 @@ impl Variable {
     pub fn name(self) -> &'static str {
         match self {
             Self::U => "u",
-            Self::V => "v",
-            Self::Pressure => "pressure",
+            Self::V => "w",
+            Self::Pressure => "p",
             Self::Density => "density",
             Self::Elevation => "eta",
             Self::KernelSum => "kernel_sum",
@@ -211,7 +427,7 @@ pub struct ProbeSpec {
     pub name: String,
     /// What kind of set.
     pub kind: ProbeKind,
-    /// Variables to record (default `[eta]` for elevation sets, `[u, v, pressure]` otherwise).
+    /// Variables to record (default `[eta]` for elevation sets, `[u, w, p]` otherwise; the old names `v` and `pressure` are still read).
     #[serde(default)]
     pub variables: Option<Vec<Variable>>,
     /// Points `[x, z]` [m] (points).
@@ -260,9 +476,10 @@ pub struct WavesSpec {
     /// The elevation set to analyse (default: every elevation set).
     #[serde(default)]
     pub probes: Option<String>,
-    /// `[t_from, t_to]` [s] (default: all selected times).
+    /// `[t_from, t_to]` (seconds, `end` or `end - SECONDS`) or `steady` (each gauge's
+    /// steady window, [`WindowSpec`]); default all selected times.
     #[serde(default)]
-    pub window: Option<[f64; 2]>,
+    pub window: Option<WindowSpec>,
     /// `down` (zero down-crossing, default) or `up`.
     #[serde(default)]
     pub crossing: crate::analysis::ZeroCrossing,
@@ -272,8 +489,8 @@ pub struct WavesSpec {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CrestSpec {
-    /// Time [s]; the nearest output time is used.
-    pub time: f64,
+    /// Time: seconds, `end` or `end - SECONDS` ([`TimeRef`]); the nearest output time is used.
+    pub time: TimeRef,
     /// `[x_from, x_to]` [m] along the flat bed to search.
     pub x_range: [f64; 2],
     /// Spacing of the elevation search along x [m] (default dp).
@@ -376,11 +593,8 @@ pub fn load_with(path: &Path, sets: &[String]) -> Result<(LinesFile, String), Ca
 /// Checks what can be checked without the case.
 pub fn validate(lf: &LinesFile, src: &Source) -> Result<(), CaseError> {
     lf.interp.validate(src.file, src.text, "interp")?;
-    if lf.csv.separator != "," && lf.csv.separator != ";" {
-        return Err(src.err(
-            "csv.separator",
-            format!("expected `,` or `;`, got `{}`", lf.csv.separator),
-        ));
+    if let Err(m) = crate::csv_out::parse_separator(&lf.csv.separator) {
+        return Err(src.err("csv.separator", m));
     }
     let t = &lf.times;
     if t.list.is_some() as u8
@@ -393,16 +607,51 @@ pub fn validate(lf: &LinesFile, src: &Source) -> Result<(), CaseError> {
             "give one of `list`, `nearest`, or a range (`from`/`to`)",
         ));
     }
-    if let (Some(a), Some(b)) = (t.from, t.to) {
-        if b < a {
-            return Err(src.err(
-                "times.to",
-                format!("the range ends ({b} s) before it starts ({a} s)"),
-            ));
-        }
+    let ordered = match (t.from, t.to) {
+        (Some(TimeRef::At(a)), Some(TimeRef::At(b))) => !(b < a),
+        (Some(TimeRef::FromEnd(a)), Some(TimeRef::FromEnd(b))) => !(b > a),
+        _ => true,
+    };
+    if !ordered {
+        return Err(src.err(
+            "times.to",
+            format!(
+                "the range ends ({} s) before it starts ({} s)",
+                t.to.map(|v| v.describe()).unwrap_or_default(),
+                t.from.map(|v| v.describe()).unwrap_or_default()
+            ),
+        ));
     }
     if t.every == Some(0) {
         return Err(src.err("times.every", "must be at least 1"));
+    }
+    for (key, v) in [("from", t.from), ("to", t.to)] {
+        if let Some(v) = v {
+            if !v.is_finite() {
+                return Err(src.err(
+                    &format!("times.{key}"),
+                    format!("{} is not a time: give a finite time in seconds (or `end`, `end - SECONDS`), or leave `{key}` out for no bound", v.describe()),
+                ));
+            }
+        }
+    }
+    for (key, list) in [("list", &t.list), ("nearest", &t.nearest)] {
+        let Some(list) = list else { continue };
+        if list.is_empty() {
+            return Err(src.err(
+                &format!("times.{key}"),
+                "an empty list selects no output time: give at least one time [s], or leave `times` out for every frame",
+            ));
+        }
+        if let Some((i, v)) = list.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(src.err(
+                &format!("times.{key}"),
+                format!(
+                    "item {i} is {}, not a time: give finite times in seconds",
+                    num(*v)
+                ),
+            ));
+        }
     }
     if let Some(r) = &lf.report {
         crate::report::validate(r, src)?;
@@ -460,16 +709,22 @@ pub fn validate(lf: &LinesFile, src: &Source) -> Result<(), CaseError> {
                 "wave analysis needs an elevation probe set (kind: elevation)",
             ));
         }
-        if let Some([a, b]) = w.window {
-            if !(b > a) {
-                return Err(src.err(
-                    "waves.window",
-                    format!("expected [t_from, t_to] with t_to > t_from, got [{a}, {b}]"),
-                ));
-            }
+        if let Some(win) = w.window {
+            win.check().map_err(|m| src.err("waves.window", m))?;
         }
     }
     for (i, c) in lf.crests.iter().enumerate() {
+        if !c.time.is_finite() {
+            return Err(src.item_err(
+                "crests",
+                i,
+                Some("time"),
+                format!(
+                    "{} is not a time: give a finite time in seconds, `end` or `end - SECONDS`",
+                    c.time.describe()
+                ),
+            ));
+        }
         if !(c.x_range[1] > c.x_range[0]) {
             return Err(src.item_err(
                 "crests",
@@ -490,23 +745,178 @@ pub fn validate(lf: &LinesFile, src: &Source) -> Result<(), CaseError> {
                 "must be at least 2",
             ));
         }
-        if let Some(s) = c.spacing {
-            if !(s > 0.0) {
-                return Err(src.item_err("crests", i, Some("spacing"), "must be positive"));
+        for (key, n) in [
+            ("profile_count", c.profile_count),
+            ("bed_count", c.bed_count),
+        ] {
+            if n > MAX_PROFILE_POINTS {
+                return Err(src.item_err("crests", i, Some(key), profile_count_message(n)));
             }
+        }
+        if !(c.height_h.is_finite() && c.height_h >= 0.0) {
+            return Err(src.item_err(
+                "crests",
+                i,
+                Some("height_h"),
+                format!("must be a number >= 0 (in h), got {}", num(c.height_h)),
+            ));
+        }
+        if let Some(s) = c.spacing {
+            if !(s.is_finite() && s > 0.0) {
+                return Err(src.item_err(
+                    "crests",
+                    i,
+                    Some("spacing"),
+                    format!("must be a positive length, got {}", num(s)),
+                ));
+            }
+            let n = spaced_len(c.x_range[0], c.x_range[1], None, Some(s));
+            check_count(
+                n,
+                &format!("the elevation search along x_range (spacing {} m)", num(s)),
+            )
+            .map_err(|m| src.item_err("crests", i, Some("spacing"), format!("{m}: raise it")))?;
         }
     }
     Ok(())
 }
 
+/// Checks, against the case, the sizes that the case's dp decides: the elevation searches
+/// along crests' and the report's `x_range` (spacing default dp) and the surface search
+/// from the bed to the domain's top in steps of `interp.step_dp` dp. Run before anything is
+/// built.
+pub fn check_sizes(lf: &LinesFile, case: &ResolvedCase, src: &Source) -> Result<(), CaseError> {
+    let dp = case.dp;
+    // crests and the report search each position from the bed (z = 0) to the domain's top
+    let steps = case.domain.max[1] / (lf.interp.step_dp * dp);
+    let searches = !lf.crests.is_empty() || lf.report.is_some();
+    if searches && !(steps <= MAX_SEARCH_STEPS) {
+        return Err(src.err(
+            "interp.step_dp",
+            format!(
+                "the surface search up to the domain's top in steps of {} dp ({} m) would take {} steps a position, more than {}: raise it",
+                lf.interp.step_dp,
+                lf.interp.step_dp * dp,
+                fmt_count(steps.ceil()),
+                fmt_count(MAX_SEARCH_STEPS)
+            ),
+        ));
+    }
+    for (i, c) in lf.crests.iter().enumerate() {
+        if c.spacing.is_none() {
+            let n = spaced_len(c.x_range[0], c.x_range[1], None, Some(dp));
+            check_count(
+                n,
+                &format!("the elevation search along x_range at spacing dp = {dp} m"),
+            )
+            .map_err(|m| {
+                src.item_err(
+                    "crests",
+                    i,
+                    Some("x_range"),
+                    format!("{m}: give a `spacing`"),
+                )
+            })?;
+        }
+    }
+    if let Some(r) = &lf.report {
+        let s = r.spacing.unwrap_or(dp);
+        let n = spaced_len(r.x_range[0], r.x_range[1], None, Some(s));
+        let key = if r.spacing.is_some() {
+            "report.spacing"
+        } else {
+            "report.x_range"
+        };
+        check_count(
+            n,
+            &format!(
+                "the elevation search along report.x_range (spacing {} m)",
+                num(s)
+            ),
+        )
+        .map_err(|m| src.err(key, format!("{m}: give a coarser `spacing`")))?;
+    }
+    Ok(())
+}
+
+/// The most points a probe set (or a crest analysis's profiles, or its bed lines) may hold.
+pub const MAX_POINTS: usize = 2_000_000;
+
+/// The most points on one profile under a crest or trough, on one bed line from a crest to
+/// the next trough, or on the phase-averaged vertical (`profile_count`, `bed_count`,
+/// `phase_average.count`; default 40). A profile spans at most the water depth, a few thousand
+/// dp at the finest practical resolution: 10 000 points sample it finer than the kernel can
+/// resolve, and the phase average keeps three values per point for every frame of its window.
+pub const MAX_PROFILE_POINTS: usize = 10_000;
+
+/// The message for a profile count above [`MAX_PROFILE_POINTS`].
+pub fn profile_count_message(n: usize) -> String {
+    format!("{n} points on a profile is too many (at most {MAX_PROFILE_POINTS}; the default is 40)")
+}
+
+/// The most steps one elevation search may take ((z range) / (step_dp dp)).
+pub const MAX_SEARCH_STEPS: f64 = 1e7;
+
+/// How many values [`spaced`] gives for these arguments, computed in f64 without building
+/// them: NaN or infinite for a NaN, zero or denormal spacing or an infinite range.
+pub fn spaced_len(a: f64, b: f64, count: Option<usize>, spacing: Option<f64>) -> f64 {
+    match (count, spacing) {
+        (Some(n), _) => n as f64,
+        (None, Some(s)) => ((b - a).abs() / s + 1e-6).floor() + 1.0,
+        (None, None) => 2.0,
+    }
+}
+
+/// A number as a message repeats it: as written for ordinary sizes (`0.02`, `16.78`), in
+/// exponent form for tiny and huge ones (`5e-324`, `1e300`, not 300 digits), `NaN`, `inf`.
+pub fn num(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() || (1e-4..1e15).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
+/// A count for a message: `1234`, `1e300`, `infinitely many`, `an undefined number of`.
+pub fn fmt_count(n: f64) -> String {
+    if n.is_nan() {
+        "an undefined number of".into()
+    } else if n.is_infinite() {
+        "infinitely many".into()
+    } else if n.abs() < 1e15 {
+        format!("{n:.0}")
+    } else {
+        let s = format!("{n:e}");
+        if s.len() > 10 {
+            format!("{n:.3e}")
+        } else {
+            s
+        }
+    }
+}
+
+/// Ok when `n` points (an estimate from [`spaced_len`]) fit [`MAX_POINTS`]; else what is wrong.
+pub fn check_count(n: f64, what: &str) -> Result<(), String> {
+    if n <= MAX_POINTS as f64 {
+        return Ok(());
+    }
+    Err(format!(
+        "{what} would have {} points, more than the {} a set may hold",
+        fmt_count(n),
+        "2 000 000"
+    ))
+}
+
 /// Evenly spaced values from `a` to `b`: `count` of them, or as many as fit `spacing`
 /// (the last one at `b` when the spacing divides the length to within 1e-6 of a step).
+/// Callers check the size with [`spaced_len`] first; beyond [`MAX_POINTS`] (or for a NaN
+/// size) this gives no values rather than allocate.
 pub fn spaced(a: f64, b: f64, count: Option<usize>, spacing: Option<f64>) -> Vec<f64> {
-    let n = match (count, spacing) {
-        (Some(n), _) => n,
-        (None, Some(s)) => ((b - a).abs() / s + 1e-6).floor() as usize + 1,
-        (None, None) => 2,
-    };
+    let len = spaced_len(a, b, count, spacing);
+    if !(len <= MAX_POINTS as f64) {
+        return Vec::new();
+    }
+    let n = len as usize;
     if n <= 1 {
         return vec![a];
     }
@@ -517,6 +927,15 @@ pub fn spaced(a: f64, b: f64, count: Option<usize>, spacing: Option<f64>) -> Vec
         _ => (0..n)
             .map(|i| a + (b - a) * i as f64 / (n - 1) as f64)
             .collect(),
+    }
+}
+
+/// How to make a set smaller, by the key that sized it.
+fn fix_for(key: &str) -> &'static str {
+    match key {
+        "count" | "counts" => "lower it",
+        "spacing" => "raise it (a length in metres)",
+        _ => "give a coarser `spacing` or a `count`",
     }
 }
 
@@ -535,6 +954,11 @@ pub fn expand(
         } else {
             Err(e(key, format!("a {} set needs `{key}`", spec.kind.name())))
         }
+    };
+    // refuses a set whose size, estimated before anything is built, exceeds MAX_POINTS
+    let cap = |key: &str, n: f64, how: String| -> Result<(), CaseError> {
+        check_count(n, &format!("the set ({how})"))
+            .map_err(|m| e(key, format!("{m}: {}", fix_for(key))))
     };
     let allowed: &[&str] = match spec.kind {
         ProbeKind::Points => &["points"],
@@ -586,7 +1010,10 @@ pub fn expand(
     }
     if let Some(s) = spec.spacing {
         if !(s.is_finite() && s > 0.0) {
-            return Err(e("spacing", format!("must be a positive length, got {s}")));
+            return Err(e(
+                "spacing",
+                format!("must be a positive length, got {}", num(s)),
+            ));
         }
     }
     let vars = match &spec.variables {
@@ -659,6 +1086,19 @@ pub fn expand(
             if len == 0.0 {
                 return Err(e("end", "the line has zero length".into()));
             }
+            let n = spaced_len(0.0, len, spec.count, spec.spacing);
+            match spec.count {
+                Some(c) => cap("count", n, format!("count {c}"))?,
+                None => cap(
+                    "spacing",
+                    n,
+                    format!(
+                        "{} m long, spacing {} m",
+                        num(len),
+                        num(spec.spacing.unwrap_or(0.0))
+                    ),
+                )?,
+            }
             let s = spaced(0.0, len, spec.count, spec.spacing);
             let horizontal = a[1] == b[1];
             let vertical = a[0] == b[0];
@@ -690,8 +1130,20 @@ pub fn expand(
             if !(z1 > z0) {
                 return Err(e(
                     "z_range",
-                    format!("expected [z_from, z_to] with z_to > z_from, got [{z0}, {z1}]"),
+                    format!(
+                        "expected [z_from, z_to] with z_to > z_from, got [{}, {}]",
+                        num(z0),
+                        num(z1)
+                    ),
                 ));
+            }
+            let per = spaced_len(z0, z1, spec.count, spec.spacing.or(Some(dp)));
+            let n = per * xs.len() as f64;
+            let each = format!("{} per vertical at {} x", fmt_count(per), xs.len());
+            match (spec.count, spec.spacing) {
+                (Some(_), _) => cap("count", n, each)?,
+                (None, Some(_)) => cap("spacing", n, each)?,
+                (None, None) => cap("z_range", n, format!("{each}, spacing dp = {dp} m"))?,
             }
             let zs = spaced(z0, z1, spec.count, spec.spacing.or(Some(dp)));
             let multi = xs.len() > 1;
@@ -712,34 +1164,50 @@ pub fn expand(
             out
         }
         ProbeKind::Elevation => {
-            let xs = match (&spec.x, spec.x_range) {
-                (Some(_), Some(_)) => {
-                    return Err(e("x_range", "give `x` or `x_range`, not both".into()))
-                }
-                (Some(x), None) => x.clone(),
-                (None, Some([a, b])) => {
-                    if !(b > a) {
-                        return Err(e(
-                            "x_range",
-                            format!("expected [x_from, x_to] with x_to > x_from, got [{a}, {b}]"),
-                        ));
+            let xs =
+                match (&spec.x, spec.x_range) {
+                    (Some(_), Some(_)) => {
+                        return Err(e("x_range", "give `x` or `x_range`, not both".into()))
                     }
-                    if spec.count.is_none() && spec.spacing.is_none() {
-                        return Err(e(
-                            "x_range",
-                            "an elevation range needs `count` or `spacing`".into(),
-                        ));
+                    (Some(x), None) => x.clone(),
+                    (None, Some([a, b])) => {
+                        if !(b > a) {
+                            return Err(e(
+                                "x_range",
+                                format!(
+                                    "expected [x_from, x_to] with x_to > x_from, got [{}, {}]",
+                                    num(a),
+                                    num(b)
+                                ),
+                            ));
+                        }
+                        if spec.count.is_none() && spec.spacing.is_none() {
+                            return Err(e(
+                                "x_range",
+                                "an elevation range needs `count` or `spacing`".into(),
+                            ));
+                        }
+                        let n = spaced_len(a, b, spec.count, spec.spacing);
+                        match spec.count {
+                            Some(c) => cap("count", n, format!("count {c}"))?,
+                            None => cap(
+                                "spacing",
+                                n,
+                                format!(
+                                    "x_range {} m long, spacing {} m",
+                                    num(b - a),
+                                    num(spec.spacing.unwrap_or(0.0))
+                                ),
+                            )?,
+                        }
+                        spaced(a, b, spec.count, spec.spacing)
                     }
-                    spaced(a, b, spec.count, spec.spacing)
-                }
-                (None, None) => {
-                    return Err(e(
+                    (None, None) => return Err(e(
                         "x",
                         "an elevation set needs `x` (a list) or `x_range` with a count or spacing"
                             .into(),
-                    ))
-                }
-            };
+                    )),
+                };
             if spec.x.is_some() && (spec.count.is_some() || spec.spacing.is_some()) {
                 return Err(e(
                     if spec.count.is_some() {
@@ -757,7 +1225,26 @@ pub fn expand(
             if !(z1 > z0) {
                 return Err(e(
                     "z_range",
-                    format!("expected [z_from, z_to] with z_to > z_from, got [{z0}, {z1}]"),
+                    format!(
+                        "expected [z_from, z_to] with z_to > z_from, got [{}, {}]",
+                        num(z0),
+                        num(z1)
+                    ),
+                ));
+            }
+            let steps = (z1 - z0) / (interp.step_dp * dp);
+            if !(steps <= MAX_SEARCH_STEPS) {
+                return Err(e(
+                    "z_range",
+                    format!(
+                        "the surface search from z = {} to {} m in steps of {} dp ({} m) would take {} steps a gauge, more than {}: narrow `z_range` or raise interp.step_dp",
+                        num(z0),
+                        num(z1),
+                        num(interp.step_dp),
+                        num(interp.step_dp * dp),
+                        fmt_count(steps.ceil()),
+                        fmt_count(MAX_SEARCH_STEPS)
+                    ),
                 ));
             }
             z_top = z1;
@@ -785,15 +1272,32 @@ pub fn expand(
             if !(b > a) {
                 return Err(e(
                     "x_range",
-                    format!("expected [x_from, x_to] with x_to > x_from, got [{a}, {b}]"),
+                    format!(
+                        "expected [x_from, x_to] with x_to > x_from, got [{}, {}]",
+                        num(a),
+                        num(b)
+                    ),
                 ));
             }
             let hh = spec.height_h.unwrap_or(1.0);
             if !(hh.is_finite() && hh > 0.0) {
-                return Err(e("height_h", format!("must be positive, got {hh}")));
+                return Err(e("height_h", format!("must be positive, got {}", num(hh))));
             }
             let z = hh * h;
             note = format!("bed line at z = {z:.5} m = the bed's interface (z = 0) + {hh} h, h = {h:.5} m: a probe on the wall itself reads no fluid (SPEC.md 5)");
+            let n = spaced_len(a, b, spec.count, spec.spacing.or(Some(dp)));
+            match (spec.count, spec.spacing) {
+                (Some(c), _) => cap("count", n, format!("count {c}"))?,
+                (None, s) => cap(
+                    if s.is_some() { "spacing" } else { "x_range" },
+                    n,
+                    format!(
+                        "x_range {} m long, spacing {} m",
+                        num(b - a),
+                        num(s.unwrap_or(dp))
+                    ),
+                )?,
+            }
             spaced(a, b, spec.count, spec.spacing.or(Some(dp)))
                 .into_iter()
                 .map(|x| Probe {
@@ -810,7 +1314,13 @@ pub fn expand(
             if !(hi[0] > lo[0] && hi[1] > lo[1]) {
                 return Err(e(
                     "max",
-                    format!("expected max > min in x and z, got min {lo:?}, max {hi:?}"),
+                    format!(
+                        "expected max > min in x and z, got min [{}, {}], max [{}, {}]",
+                        num(lo[0]),
+                        num(lo[1]),
+                        num(hi[0]),
+                        num(hi[1])
+                    ),
                 ));
             }
             let (xs, zs) = match (spec.counts, spec.spacing) {
@@ -821,15 +1331,34 @@ pub fn expand(
                     if nx < 2 || nz < 2 {
                         return Err(e("counts", "at least 2 points each way".into()));
                     }
+                    cap(
+                        "counts",
+                        nx as f64 * nz as f64,
+                        format!("counts [{nx}, {nz}]"),
+                    )?;
                     (
                         spaced(lo[0], hi[0], Some(nx), None),
                         spaced(lo[1], hi[1], Some(nz), None),
                     )
                 }
-                (None, Some(s)) => (
-                    spaced(lo[0], hi[0], None, Some(s)),
-                    spaced(lo[1], hi[1], None, Some(s)),
-                ),
+                (None, Some(s)) => {
+                    let nx = spaced_len(lo[0], hi[0], None, Some(s));
+                    let nz = spaced_len(lo[1], hi[1], None, Some(s));
+                    cap(
+                        "spacing",
+                        nx * nz,
+                        format!(
+                            "{} by {} points, spacing {} m",
+                            fmt_count(nx),
+                            fmt_count(nz),
+                            num(s)
+                        ),
+                    )?;
+                    (
+                        spaced(lo[0], hi[0], None, Some(s)),
+                        spaced(lo[1], hi[1], None, Some(s)),
+                    )
+                }
                 (None, None) => {
                     return Err(e("spacing", "a grid needs `spacing` or `counts`".into()))
                 }
@@ -847,9 +1376,10 @@ pub fn expand(
             out
         }
     };
-    if points.len() > 2_000_000 {
+    if points.len() > MAX_POINTS {
+        // the points list itself (kind: points), which the file holds
         return Err(e(
-            "spacing",
+            "points",
             format!(
                 "{} points is too many (at most 2 000 000 a set)",
                 points.len()
@@ -882,7 +1412,8 @@ pub fn expand(
                 key,
                 format!(
                     "probe point ({}, {}) is outside the case's domain ({domain_txt})",
-                    p.x, p.z
+                    num(p.x),
+                    num(p.z)
                 ),
             ));
         }
@@ -989,7 +1520,7 @@ mod tests {
             "csv: {separator: '|'}\nprobes:\n  - {name: a, kind: points, points: [[1, 1]]}\n",
         )
         .unwrap_err();
-        assert!(e.message.contains("`,` or `;`"));
+        assert!(e.message.contains("`,`, `;` or tab"));
     }
 
     #[test]
@@ -1048,11 +1579,26 @@ mod tests {
         assert_eq!(sets[2].points.len(), 81);
         assert_eq!(sets[3].points.len(), 65);
         assert!((sets[3].points[0].z - case.derived.h).abs() < 1e-12);
-        assert_eq!(lf.crests[0].time, 16.78);
+        // relative to the run's end: 16.78 s of the paper's 17 s run, 1.78 s of a 2 s run
+        assert_eq!(lf.crests[0].time, TimeRef::FromEnd(0.22));
+        assert!((lf.crests[0].time.resolve(17.0) - 16.78).abs() < 1e-12);
+        assert!((lf.crests[0].time.resolve(2.0) - 1.78).abs() < 1e-12);
+        assert_eq!(
+            lf.waves.as_ref().and_then(|w| w.window),
+            Some(WindowSpec::Range([TimeRef::At(8.0), TimeRef::FromEnd(0.0)]))
+        );
+        assert_eq!(
+            lf.waves
+                .as_ref()
+                .and_then(|w| w.window)
+                .unwrap()
+                .range(17.0),
+            Some([8.0, 17.0])
+        );
         // the report section: the paper's snapshot, its Table 1, gauges that exist
         validate(&lf, &src).unwrap();
         let r = lf.report.as_ref().expect("a report section");
-        assert_eq!(r.time, 16.78);
+        assert_eq!(r.time, TimeRef::FromEnd(0.22));
         assert_eq!(r.paper.as_ref().unwrap().crests, [2.56, 5.18, 7.98]);
         assert_eq!(r.paper.as_ref().unwrap().troughs, [3.84, 6.64, 9.30]);
         let g = sets
@@ -1089,6 +1635,315 @@ mod tests {
         ))
         .unwrap_err();
         assert!(e.to_string().contains("tme"), "{e}");
+    }
+
+    #[test]
+    fn hostile_sizes_are_refused_from_the_estimate_before_building() {
+        // (probe set, field, what the message says): each would ask for terabytes if built
+        let cases = [
+            (
+                "{name: a, kind: line, start: [1, 0.5], end: [3, 0.5], count: 1000000000000}",
+                "count",
+                "would have 1000000000000 points",
+            ),
+            (
+                "{name: a, kind: line, start: [1, 0.5], end: [3, 0.5], count: 18446744073709551615}",
+                "count",
+                "would have 1.845e19 points",
+            ),
+            (
+                "{name: a, kind: line, start: [1, 0.5], end: [3, 0.5], spacing: 5e-324}",
+                "spacing",
+                "would have infinitely many points",
+            ),
+            (
+                "{name: a, kind: vertical, x: [1, 2], count: 1000000000000}",
+                "count",
+                "would have 2000000000000 points",
+            ),
+            (
+                "{name: a, kind: vertical, x: [1, 2, 3], z_range: [0, 1.5], spacing: 1e-6}",
+                "spacing",
+                "would have 4500003 points",
+            ),
+            (
+                "{name: a, kind: elevation, x_range: [1, 10], spacing: 1e-300}",
+                "spacing",
+                "would have 9e300 points",
+            ),
+            (
+                "{name: a, kind: elevation, x_range: [1, 10], count: 1000000000000}",
+                "count",
+                "1000000000000 points",
+            ),
+            (
+                "{name: a, kind: bed, x_range: [1, 10], spacing: 1e-9}",
+                "spacing",
+                "would have 9000000001 points",
+            ),
+            (
+                "{name: a, kind: grid, min: [1, 0.1], max: [4, 1.5], counts: [1000000000000, 1000000000000]}",
+                "counts",
+                "would have 1e24 points",
+            ),
+            (
+                "{name: a, kind: grid, min: [1, 0.1], max: [4, 1.5], spacing: 0.0001}",
+                "spacing",
+                "would have 420044001 points",
+            ),
+        ];
+        for (set, key, want) in cases {
+            let text = format!("probes:\n  - {set}\n");
+            let t0 = std::time::Instant::now();
+            let e = expand_all(&text).unwrap_err();
+            assert!(t0.elapsed().as_secs_f64() < 5.0, "{set}: slow");
+            assert_eq!(e.field, format!("probes[0].{key}"), "{e}");
+            assert_eq!(e.line, Some(2), "{e}");
+            assert!(e.message.contains(want), "{set}: {e}");
+            assert!(
+                e.message.contains("more than the 2 000 000 a set may hold"),
+                "{e}"
+            );
+        }
+        // spacings that are not lengths
+        for sp in ["0", "-1", ".nan", ".inf", "-.inf"] {
+            let text =
+                format!("probes:\n  - {{name: a, kind: bed, x_range: [1, 2], spacing: {sp}}}\n");
+            let e = expand_all(&text).unwrap_err();
+            assert_eq!(e.field, "probes[0].spacing", "{e}");
+            assert!(e.message.contains("must be a positive length"), "{e}");
+        }
+        // a spacing longer than the range: one point, as before
+        let sets =
+            expand_all("probes:\n  - {name: a, kind: bed, x_range: [1, 2], spacing: 1e300}\n")
+                .unwrap();
+        assert_eq!(sets[0].points.len(), 1);
+        // an elevation search to z = 1e300: refused, not searched for ever
+        let e =
+            expand_all("probes:\n  - {name: a, kind: elevation, x: [1], z_range: [0, 1e300]}\n")
+                .unwrap_err();
+        assert_eq!(e.field, "probes[0].z_range", "{e}");
+        assert!(e.message.contains("would take 2e302 steps a gauge"), "{e}");
+        // the estimate is the count spaced() builds
+        for (a, b, c, sp) in [
+            (0.0, 1.0, None, Some(0.1)),
+            (0.0, 1.0, None, Some(0.3)),
+            (2.0, 1.0, Some(7), None),
+        ] {
+            assert_eq!(spaced_len(a, b, c, sp), spaced(a, b, c, sp).len() as f64);
+        }
+        assert!(spaced(0.0, 1.0, None, Some(5e-324)).is_empty());
+        assert!(spaced(0.0, 1.0, Some(usize::MAX), None).is_empty());
+    }
+
+    #[test]
+    fn crest_and_report_sizes_are_capped() {
+        let base = "probes:\n  - {name: g, kind: elevation, x: [1.0]}\n";
+        for (extra, field, want) in [
+            (
+                "crests:\n  - {time: 1, x_range: [1, 2], profile_count: 1000000000000}\n",
+                "crests[0].profile_count",
+                "1000000000000 points on a profile is too many (at most 10000",
+            ),
+            (
+                "crests:\n  - {time: 1, x_range: [1, 2], bed_count: 18446744073709551615}\n",
+                "crests[0].bed_count",
+                "too many",
+            ),
+            (
+                "crests:\n  - {time: 1, x_range: [1, 2], spacing: 5e-324}\n",
+                "crests[0].spacing",
+                "would have infinitely many points",
+            ),
+            (
+                "crests:\n  - {time: 1, x_range: [1, 2], spacing: .inf}\n",
+                "crests[0].spacing",
+                "must be a positive length",
+            ),
+            (
+                "crests:\n  - {time: .nan, x_range: [1, 2]}\n",
+                "crests[0].time",
+                "NaN is not a time",
+            ),
+            (
+                "report: {time: 1, x_range: [1, 2], spacing: 1e-300}\n",
+                "report.spacing",
+                "would have 1.000e300 points",
+            ),
+            (
+                "report: {time: 1, x_range: [1, 2], profile_count: 1000000000000}\n",
+                "report.profile_count",
+                "too many",
+            ),
+            (
+                "report: {time: 1, x_range: [1, 2], phase_average: {x: 5, count: 1000000000000}}\n",
+                "report.phase_average.count",
+                "too many",
+            ),
+            (
+                "report: {time: .inf, x_range: [1, 2]}\n",
+                "report.time",
+                "inf is not a time",
+            ),
+        ] {
+            let e = parse(&format!("{base}{extra}")).unwrap_err();
+            assert_eq!(e.field, field, "{e}");
+            assert!(e.line.is_some(), "{e}");
+            assert!(e.message.contains(want), "{extra}: {e}");
+        }
+        // against the case: a crest search along 1e300 m at spacing dp
+        let text = format!("{base}crests:\n  - {{time: 1, x_range: [0, 1e300]}}\n");
+        let lf = parse(&text).unwrap();
+        let case = crate::testutil::case(
+            0.02,
+            1.4,
+            BoxSpec {
+                min: [-0.5, -0.5],
+                max: [12.0, 2.0],
+            },
+        );
+        let src = Source {
+            file: Path::new("lines.yaml"),
+            text: &text,
+        };
+        let e = check_sizes(&lf, &case, &src).unwrap_err();
+        assert_eq!(e.field, "crests[0].x_range", "{e}");
+        assert!(e.message.contains("would have 5e301 points"), "{e}");
+        let ok = format!("{base}crests:\n  - {{time: 1, x_range: [0, 10]}}\n");
+        check_sizes(&parse(&ok).unwrap(), &case, &src).unwrap();
+    }
+
+    #[test]
+    fn empty_and_non_finite_times_are_refused_where_they_are_written() {
+        let probe = "probes:\n  - {name: g, kind: elevation, x: [1.0]}\n";
+        for (times, field, want) in [
+            (
+                "times: {list: []}\n",
+                "times.list",
+                "an empty list selects no output time",
+            ),
+            ("times: {nearest: []}\n", "times.nearest", "an empty list"),
+            (
+                "times: {list: [1, .nan]}\n",
+                "times.list",
+                "item 1 is NaN, not a time",
+            ),
+            (
+                "times: {nearest: [.inf]}\n",
+                "times.nearest",
+                "item 0 is inf, not a time",
+            ),
+            ("times: {from: .nan}\n", "times.from", "NaN is not a time"),
+            ("times: {to: -.inf}\n", "times.to", "-inf is not a time"),
+        ] {
+            let e = parse(&format!("{times}{probe}")).unwrap_err();
+            assert_eq!((e.field.as_str(), e.line), (field, Some(1)), "{e}");
+            assert!(e.message.contains(want), "{e}");
+        }
+    }
+
+    #[test]
+    fn times_relative_to_the_end_and_steady_windows_parse_and_resolve() {
+        for (text, want) in [
+            ("16.78", TimeRef::At(16.78)),
+            ("3", TimeRef::At(3.0)),
+            ("end", TimeRef::FromEnd(0.0)),
+            ("end - 0.22", TimeRef::FromEnd(0.22)),
+            ("end-9", TimeRef::FromEnd(9.0)),
+            ("  end -  1e-1 ", TimeRef::FromEnd(0.1)),
+        ] {
+            assert_eq!(TimeRef::parse(text), Ok(want), "{text}");
+        }
+        assert_eq!(TimeRef::FromEnd(0.22).resolve(17.0), 17.0 - 0.22);
+        assert_eq!(TimeRef::At(3.0).resolve(17.0), 3.0);
+        assert_eq!(TimeRef::FromEnd(0.22).describe(), "end - 0.22");
+        assert_eq!(TimeRef::FromEnd(0.0).describe(), "end");
+        for bad in [
+            "soon",
+            "end + 1",
+            "end - -1",
+            "end * 2",
+            "start",
+            "end - .inf",
+        ] {
+            assert!(TimeRef::parse(bad).is_err(), "{bad}");
+        }
+        assert!(TimeRef::parse("end + 1")
+            .unwrap_err()
+            .contains("after the run's end"));
+        // in the file: numbers, `end - X` and `steady`, with the error at the field's line
+        let text = "probes:
+  - {name: g, kind: elevation, x: [1.0]}
+waves: {probes: g, window: steady}
+crests:
+  - {time: end - 0.5, x_range: [0.5, 2]}
+  - {time: 4, x_range: [0.5, 2]}
+report:
+  time: end
+  x_range: [0.5, 2]
+  window: [2, end - 1]
+  phase_average: {x: 1, window: steady}
+";
+        let lf = parse(text).unwrap();
+        assert_eq!(lf.waves.unwrap().window, Some(WindowSpec::Steady));
+        assert_eq!(lf.crests[0].time, TimeRef::FromEnd(0.5));
+        assert_eq!(lf.crests[1].time, 4.0);
+        let r = lf.report.unwrap();
+        assert_eq!(r.time, TimeRef::FromEnd(0.0));
+        assert_eq!(r.window.unwrap().range(10.0), Some([2.0, 9.0]));
+        assert_eq!(r.window.unwrap().describe(), "[2, end - 1]");
+        assert_eq!(r.phase_average.unwrap().window, Some(WindowSpec::Steady));
+        assert_eq!(WindowSpec::Steady.range(10.0), None);
+        let base = "probes:\n  - {name: g, kind: elevation, x: [1.0]}\n";
+        for (extra, line, field, want) in [
+            (
+                "crests:\n  - {time: later, x_range: [1, 2]}\n",
+                4,
+                "crests[0].time",
+                "`end - SECONDS`",
+            ),
+            (
+                "waves:\n  probes: g\n  window: stedy\n",
+                5,
+                "waves.window",
+                "expected `steady`",
+            ),
+            (
+                "waves:\n  probes: g\n  window: [end, end - 2]\n",
+                5,
+                "waves.window",
+                "t_to > t_from",
+            ),
+            (
+                "waves:\n  probes: g\n  window: [3, 1]\n",
+                5,
+                "waves.window",
+                "t_to > t_from",
+            ),
+            (
+                "report:\n  time: end + 2\n  x_range: [1, 2]\n",
+                4,
+                "report.time",
+                "after the run's end",
+            ),
+        ] {
+            let e = parse(&format!("{base}{extra}")).unwrap_err();
+            assert_eq!(e.field, field, "{e}");
+            assert_eq!(e.line, Some(line), "{e}");
+            assert!(e.message.contains(want), "{extra}: {e}");
+        }
+    }
+
+    #[test]
+    fn the_shipped_probes_files_parse() {
+        for text in [
+            include_str!("../../../cases/dam_break_lines.yaml"),
+            include_str!("../../../cases/still_tank_lines.yaml"),
+        ] {
+            let lf = parse(text).unwrap();
+            assert!(!lf.probes.is_empty());
+            assert!(lf.report.is_none(), "no paddle in these cases: no report");
+        }
     }
 
     #[test]

@@ -30,6 +30,7 @@ use crate::analysis::{self, CrestResult, WaveStats, ZeroCrossing};
 use crate::checks::{self, BedLine, Check, Field, Profile, Settings};
 use crate::csv_out::{fmt_coord, fmt_value, write_table};
 use crate::plot::{self, Chart, Curve};
+use crate::probes::{TimeRef, WindowSpec};
 use crate::reflection::{self, Reflection};
 use crate::PostError;
 use flume_core::streamfn::{Current, StreamWave};
@@ -44,8 +45,9 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ReportSpec {
-    /// Analysis time [s] (the nearest output time is used); the paper's is 16.78 s.
-    pub time: f64,
+    /// Analysis time: seconds, `end` or `end - SECONDS` ([`crate::probes::TimeRef`]; the
+    /// nearest output time is used); the paper's is 16.78 s, `end - 0.22` of its 17 s run.
+    pub time: TimeRef,
     /// `[x_from, x_to]` [m] along the flat bed: crests, troughs and the phase fit.
     pub x_range: [f64; 2],
     /// Spacing of the elevation along x [m] (default dp).
@@ -68,9 +70,10 @@ pub struct ReportSpec {
     /// domain's end, which is later: give it).
     #[serde(default)]
     pub reflection_x: Option<f64>,
-    /// One steady window `[t_from, t_to]` [s] for every gauge instead of the formula.
+    /// One window `[t_from, t_to]` (seconds, `end` or `end - SECONDS`) for every gauge
+    /// instead of the formula; `steady` (the default) is the formula, per gauge.
     #[serde(default)]
-    pub window: Option<[f64; 2]>,
+    pub window: Option<WindowSpec>,
     /// The paper's crest and trough positions, for the table.
     #[serde(default)]
     pub paper: Option<PaperSpec>,
@@ -118,9 +121,10 @@ pub struct ReportSpec {
 pub struct PhaseAverageSpec {
     /// Position [m].
     pub x: f64,
-    /// `[t_from, t_to]` [s] (default: the steady window at x, as for the gauges).
+    /// `[t_from, t_to]` (seconds, `end` or `end - SECONDS`), or `steady` (the default: the
+    /// steady window at x, as for the gauges).
     #[serde(default)]
-    pub window: Option<[f64; 2]>,
+    pub window: Option<WindowSpec>,
     /// Points on the vertical line (default 40), from the bed line's height to d + H.
     #[serde(default = "d_count")]
     pub count: usize,
@@ -201,11 +205,40 @@ pub fn validate(
     src: &crate::probes::Source,
 ) -> Result<(), flume_core::case::CaseError> {
     let bad = |k: &str, m: &str| Err(src.err(&format!("report.{k}"), m.to_string()));
+    if !r.time.is_finite() {
+        return bad(
+            "time",
+            &format!(
+                "{} is not a time: give a finite time in seconds, `end` or `end - SECONDS`",
+                r.time.describe()
+            ),
+        );
+    }
     if !(r.x_range[1] > r.x_range[0]) {
         return bad("x_range", "expected [from, to] with to > from");
     }
-    if r.spacing.is_some_and(|s| !(s > 0.0)) {
-        return bad("spacing", "must be > 0");
+    if r.spacing.is_some_and(|s| !(s.is_finite() && s > 0.0)) {
+        return bad("spacing", "must be a positive length [m]");
+    }
+    if let Some(s) = r.spacing {
+        let n = crate::probes::spaced_len(r.x_range[0], r.x_range[1], None, Some(s));
+        if let Err(m) = crate::probes::check_count(
+            n,
+            &format!("the elevation search along x_range (spacing {s} m)"),
+        ) {
+            return bad("spacing", &format!("{m}: raise it"));
+        }
+    }
+    for (k, n) in [
+        ("profile_count", r.profile_count),
+        ("bed_count", r.bed_count),
+    ] {
+        if n > crate::probes::MAX_PROFILE_POINTS {
+            return bad(k, &crate::probes::profile_count_message(n));
+        }
+    }
+    if r.reflection_x.is_some_and(|x| !x.is_finite()) {
+        return bad("reflection_x", "must be a finite position [m]");
     }
     if !(4..=64).contains(&r.modes) {
         return bad("modes", "expected 4 to 64 Fourier modes");
@@ -216,7 +249,7 @@ pub fn validate(
             "profiles and bed lines need at least 3 points",
         );
     }
-    if !(r.spacing_h >= 2.0) {
+    if !(r.spacing_h >= 2.0 && r.spacing_h.is_finite()) {
         return bad(
             "spacing_h",
             "trends are sampled at least 2h apart (finer samples only measure noise)",
@@ -225,17 +258,21 @@ pub fn validate(
     if !(r.min_fraction > 0.0 && r.min_fraction <= 1.0) {
         return bad("min_fraction", "expected a fraction in (0, 1]");
     }
-    if !(r.v_tolerance > 0.0 && r.p_surface_tolerance > 0.0 && r.height_h >= 0.0) {
+    if !(r.v_tolerance > 0.0
+        && r.p_surface_tolerance > 0.0
+        && r.height_h >= 0.0
+        && r.height_h.is_finite())
+    {
         return bad("v_tolerance", "tolerances must be > 0 and height_h >= 0");
     }
     if let Some(w) = r.wave {
-        if !(w.height > 0.0 && w.period > 0.0) {
-            return bad("wave", "height and period must be > 0");
+        if !(w.height > 0.0 && w.period > 0.0 && w.height.is_finite() && w.period.is_finite()) {
+            return bad("wave", "height and period must be finite and > 0");
         }
     }
     if let Some(w) = r.window {
-        if !(w[1] > w[0]) {
-            return bad("window", "expected [from, to] with to > from");
+        if let Err(m) = w.check() {
+            return bad("window", &m);
         }
     }
     if r.label.as_ref().is_some_and(|l| l.trim().is_empty()) {
@@ -243,11 +280,20 @@ pub fn validate(
     }
     crate::compare::validate(&r.compare, r.label.as_deref(), src)?;
     if let Some(pa) = &r.phase_average {
-        if pa.window.is_some_and(|w| !(w[1] > w[0])) {
-            return bad("phase_average.window", "expected [from, to] with to > from");
+        if let Some(Err(m)) = pa.window.map(|w| w.check()) {
+            return bad("phase_average.window", &m);
         }
         if pa.count < 3 {
             return bad("phase_average.count", "at least 3 points");
+        }
+        if pa.count > crate::probes::MAX_PROFILE_POINTS {
+            return bad(
+                "phase_average.count",
+                &crate::probes::profile_count_message(pa.count),
+            );
+        }
+        if !pa.x.is_finite() {
+            return bad("phase_average.x", "must be a finite position [m]");
         }
     }
     Ok(())
@@ -272,22 +318,33 @@ pub fn window_at(
     t_first: f64,
     t_last: f64,
 ) -> [f64; 2] {
-    if let Some(w) = spec.window {
+    if let Some(w) = spec.window.and_then(|w| w.range(t_last)) {
         return w;
     }
-    let lin = LinearWave::new(
-        wave.period,
-        crate::sample::eta_reference(case),
-        case.constants.g,
-    );
+    steady_at(case, wave.period, x, spec.reflection_x, t_first, t_last)
+}
+
+/// The steady window at `x` ([`steady_window`]) for the case's paddle (its x and ramp), the
+/// linear group velocity of period `period` in the still-water depth, and the reflection from
+/// `reflection_x` (default the domain's end), clipped to `[t_first, t_last]`: what `window:
+/// steady` resolves to.
+pub fn steady_at(
+    case: &ResolvedCase,
+    period: f64,
+    x: f64,
+    reflection_x: Option<f64>,
+    t_first: f64,
+    t_last: f64,
+) -> [f64; 2] {
+    let lin = LinearWave::new(period, crate::sample::eta_reference(case), case.constants.g);
     let (x_paddle, ramp) = case.paddle.map_or((0.0, 0.0), |p| (p.x0, p.law.ramp_time));
-    let x_r = spec.reflection_x.unwrap_or(case.domain.max[0]);
+    let x_r = reflection_x.unwrap_or(case.domain.max[0]);
     steady_window(
         x,
         x_paddle,
         ramp,
         lin.group_velocity,
-        wave.period,
+        period,
         x_r,
         t_first,
         t_last,
@@ -541,6 +598,10 @@ pub struct Report {
     pub settings: Settings,
     /// Notes (what could not be done and why).
     pub notes: Vec<String>,
+    /// Sections skipped because this run cannot support them (each also warned on stderr).
+    pub skipped: Vec<Skipped>,
+    /// `report.time` as written in the probes file (`16.78`, `end - 0.22`).
+    pub time_spec: String,
     /// The comparison with other runs (`report.compare`).
     pub comparison: Option<crate::compare::Comparison>,
     /// The sampled surface at the analysis time, (x, eta) [m] (null: no surface found).
@@ -564,6 +625,9 @@ pub struct Report {
     curves_exact: Vec<(f64, f64)>,
     #[serde(skip)]
     curves_stokes: Vec<(f64, f64)>,
+    /// Decimals of times in plot titles, from the output interval ([`crate::plot::series_digits`]).
+    #[serde(skip)]
+    pub time_digits: usize,
 }
 
 /// One gauge's elevation series.
@@ -588,6 +652,31 @@ pub struct Inputs<'a> {
     pub gauges: Vec<GaugeSeries<'a>>,
     /// Samples for the phase-averaged profiles.
     pub phase: Option<PhaseSamples>,
+    /// The run's last output time [s] (what `end` means).
+    pub run_end: f64,
+    /// Sections already skipped while sampling (a phase average without enough frames).
+    pub skipped: Vec<Skipped>,
+}
+
+/// A report section this run cannot support, and why (a short run: no steady window, fewer
+/// than two periods of frames, no crest found). Written to report.md and report.json and
+/// warned about once on stderr instead of a table of NaN.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Skipped {
+    /// The section (`gauges`, `reflection`, `phase_average`, `crests`, ...).
+    pub section: String,
+    /// Why, in words.
+    pub reason: String,
+}
+
+impl Skipped {
+    /// A skipped `section` with its `reason`.
+    pub fn new(section: &str, reason: impl Into<String>) -> Self {
+        Self {
+            section: section.into(),
+            reason: reason.into(),
+        }
+    }
 }
 
 /// A vertical line at a fixed x sampled on every frame of a window.
@@ -842,8 +931,8 @@ pub fn build(inp: &Inputs) -> Result<Report, PostError> {
         notes.push(format!("report.reflection_x not given: the beach's reflection is taken to start at the domain's end, x = {x_r} m (later than the beach's toe)"));
     }
     let cg = lin.group_velocity;
-    let window_rule = match spec.window {
-        Some(w) => format!("one window for every gauge, given in the probes file: {} to {} s", fmt_coord(w[0]), fmt_coord(w[1])),
+    let window_rule = match spec.window.and_then(|w| w.range(inp.run_end)) {
+        Some(w) => format!("one window for every gauge, given in the probes file as {}: {} to {} s", spec.window.map(|w| w.describe()).unwrap_or_default(), fmt_coord(w[0]), fmt_coord(w[1])),
         None => format!(
             "from t = ramp + (x - x_paddle)/c_g + 2T = {} + (x - {})/{:.4} + {:.4} s (the front at the linear group velocity, then two periods) to t = (2 x_r - x_paddle - x)/c_g with x_r = {} m (the front's reflection from the beach's toe: the earliest it can return)",
             fmt_coord(ramp), fmt_coord(x_paddle), cg, 2.0 * tt, fmt_coord(x_r)
@@ -853,11 +942,15 @@ pub fn build(inp: &Inputs) -> Result<Report, PostError> {
         inp.times.first().copied().unwrap_or(0.0),
         inp.times.last().copied().unwrap_or(0.0),
     );
-    let gauges: Vec<GaugeRow> = inp
+    let mut skipped = inp.skipped.clone();
+    let mut gauges: Vec<GaugeRow> = inp
         .gauges
         .iter()
         .map(|gs| {
-            let w = window_at(spec, case, wave, gs.x, t_first, t_last);
+            let w = match spec.window.and_then(|w| w.range(inp.run_end)) {
+                Some(w) => [w[0].max(t_first), w[1].min(t_last)],
+                None => window_at(spec, case, wave, gs.x, t_first, t_last),
+            };
             let stats = if w[1] > w[0] + 2.0 * tt {
                 analysis::zero_crossing(inp.times, gs.eta, Some(w), ZeroCrossing::Down)
             } else {
@@ -873,13 +966,30 @@ pub fn build(inp: &Inputs) -> Result<Report, PostError> {
             }
         })
         .collect();
+    let gauges_ok = gauges.iter().any(|g| g.waves > 0);
+    if !inp.gauges.is_empty() && !gauges_ok {
+        let earliest = gauges
+            .iter()
+            .map(|g| g.window[0])
+            .fold(f64::INFINITY, f64::min);
+        skipped.push(Skipped::new(
+            "gauges",
+            format!(
+                "no gauge has a whole wave in a steady window of more than two periods (T = {} s): the frames end at t = {} s, the earliest steady window starts at t = {} s; run longer for wave heights and periods at the gauges",
+                fmt_coord(tt),
+                fmt_coord(t_last),
+                fmt_coord(earliest)
+            ),
+        ));
+        gauges.clear();
+    }
     let gen: Vec<f64> = gauges
         .iter()
         .filter(|r| r.x >= x_paddle + l && r.x <= x_paddle + 2.0 * l && r.height.is_finite())
         .map(|r| r.height / hh)
         .collect();
     let generation = (!gen.is_empty()).then(|| gen.iter().sum::<f64>() / gen.len() as f64);
-    if generation.is_none() && !inp.gauges.is_empty() {
+    if generation.is_none() && gauges_ok {
         notes.push(format!("no gauge with a steady window between one and two wavelengths from the paddle (x = {:.3} to {:.3} m): no generation check", x_paddle + l, x_paddle + 2.0 * l));
     }
     let omega = 2.0 * PI / tt;
@@ -902,8 +1012,16 @@ pub fn build(inp: &Inputs) -> Result<Report, PostError> {
         }
     }
     let kr = (!refl.is_empty()).then(|| refl.iter().map(|r| r.kr).sum::<f64>() / refl.len() as f64);
-    if kr.is_none() && inp.gauges.len() >= 2 {
-        notes.push("no gauge pair 0.05 to 0.45 wavelengths apart with a common steady window of two periods: no reflection coefficient".into());
+    if kr.is_none() && inp.gauges.len() >= 2 && !gauges_ok {
+        skipped.push(Skipped::new(
+            "reflection",
+            "the two-gauge reflection needs the gauges' steady windows, and no gauge has one in this run (see gauges)",
+        ));
+    } else if kr.is_none() && inp.gauges.len() >= 2 {
+        skipped.push(Skipped::new(
+            "reflection",
+            "no gauge pair 0.05 to 0.45 wavelengths apart with a common steady window of two periods: no reflection coefficient",
+        ));
     }
 
     // 3. profiles
@@ -1042,15 +1160,38 @@ pub fn build(inp: &Inputs) -> Result<Report, PostError> {
         p_surface_tolerance: spec.p_surface_tolerance,
         support: 2.0 * case.derived.h,
     };
-    let checks_sph = checks::constantin(&sph, &settings);
     let ef = exact_field(&exact, c.bed_z, spec.profile_count, spec.bed_count, rho);
-    let checks_exact = checks::constantin(&ef, &settings);
+    // the checks compare a crest with the trough after it: without such a pair (a short run,
+    // the wave not along x_range yet) they are skipped, not run on half a wave
+    let (checks_sph, checks_exact) = if sph.beds.is_empty() {
+        if !ex.is_empty() {
+            skipped.push(Skipped::new(
+                "checks",
+                format!(
+                    "no crest followed by a trough along x = {} to {} m at t = {} s ({} extrema found): Constantin's checks need both",
+                    fmt_coord(spec.x_range[0]),
+                    fmt_coord(spec.x_range[1]),
+                    fmt_coord(c.time),
+                    ex.len()
+                ),
+            ));
+        }
+        (Vec::new(), Vec::new())
+    } else {
+        (
+            checks::constantin(&sph, &settings),
+            checks::constantin(&ef, &settings),
+        )
+    };
     if ex.is_empty() {
-        notes.push(format!(
-            "no crest or trough found along x = {} to {} m at t = {} s",
-            spec.x_range[0],
-            spec.x_range[1],
-            fmt_coord(c.time)
+        skipped.push(Skipped::new(
+            "crests",
+            format!(
+                "no crest or trough found along x = {} to {} m at t = {} s: no crest table, profiles or Constantin checks",
+                fmt_coord(spec.x_range[0]),
+                fmt_coord(spec.x_range[1]),
+                fmt_coord(c.time)
+            ),
         ));
     }
     let phase_average = match &inp.phase {
@@ -1064,6 +1205,7 @@ pub fn build(inp: &Inputs) -> Result<Report, PostError> {
             rho,
             spec.bed_count,
             &mut notes,
+            &mut skipped,
         ),
         None => None,
     };
@@ -1077,6 +1219,7 @@ pub fn build(inp: &Inputs) -> Result<Report, PostError> {
         None => (vec![], vec![]),
     };
     Ok(Report {
+        time_digits: crate::plot::series_digits(inp.times),
         case: case.name.clone(),
         label: spec.label.clone().unwrap_or_else(|| case.name.clone()),
         run_info: serde_json::to_value(case)
@@ -1111,6 +1254,8 @@ pub fn build(inp: &Inputs) -> Result<Report, PostError> {
         phase_average,
         settings,
         notes,
+        skipped,
+        time_spec: spec.time.describe(),
         comparison: None,
         surface: c.surface.clone(),
         sph,
@@ -1162,13 +1307,19 @@ fn phase_averaged(
     rho: f64,
     bed_count: usize,
     notes: &mut Vec<String>,
+    skipped: &mut Vec<Skipped>,
 ) -> Option<PhaseAverage> {
     use crate::reflection::{eval_harmonics, harmonic_fit};
     let fit = |y: &[f64]| harmonic_fit(&ps.times, y, omega, ps.window, PHASE_HARMONICS);
     let Some(he) = fit(&ps.eta) else {
-        notes.push(format!(
-            "phase average at x = {} m: the elevation there has too few samples in {} to {} s",
-            ps.x, ps.window[0], ps.window[1]
+        skipped.push(Skipped::new(
+            "phase_average",
+            format!(
+                "at x = {} m the elevation has too few samples in {} to {} s for a fit of {PHASE_HARMONICS} harmonics",
+                fmt_coord(ps.x),
+                fmt_coord(ps.window[0]),
+                fmt_coord(ps.window[1])
+            ),
         ));
         return None;
     };
@@ -1336,6 +1487,15 @@ fn phase_averaged(
     })
 }
 
+/// One decimal, `–` for NaN.
+fn f1(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.1}")
+    } else {
+        "–".into()
+    }
+}
+
 fn f4(v: f64) -> String {
     if v.is_finite() {
         format!("{v:.4}")
@@ -1362,8 +1522,13 @@ fn strs(v: &[&str]) -> Vec<String> {
 }
 
 /// Writes the report into `dir` (report.md, report.json, CSVs, and with `plots` the figures
-/// under `dir/plots`); returns the files written.
-pub fn write(dir: &Path, r: &Report, plots: bool) -> Result<Vec<PathBuf>, PostError> {
+/// under `dir/plots`), every CSV in `style`; returns the files written.
+pub fn write(
+    dir: &Path,
+    r: &Report,
+    plots: bool,
+    style: &crate::csv_out::CsvStyle,
+) -> Result<Vec<PathBuf>, PostError> {
     let mut files = Vec::new();
     let io = |p: &Path| {
         let p = p.to_path_buf();
@@ -1401,6 +1566,19 @@ pub fn write(dir: &Path, r: &Report, plots: bool) -> Result<Vec<PathBuf>, PostEr
         r.linear_length, r.group_velocity, r.current, r.exact_length, r.exact_celerity, r.exact_crest, r.exact_trough, r.stokes_crest, r.stokes_trough
     );
 
+    if !r.skipped.is_empty() {
+        let _ = writeln!(m, "Skipped sections (this run cannot support them):\n");
+        for sk in &r.skipped {
+            let _ = writeln!(m, "- **{}** skipped: {}", sk.section, cell(&sk.reason));
+        }
+        let _ = writeln!(m);
+    }
+    let skip_note = |m: &mut String, section: &str| {
+        if let Some(sk) = r.skipped.iter().find(|k| k.section == section) {
+            let _ = writeln!(m, "Skipped: {}.\n", sk.reason);
+        }
+    };
+
     // 1. surface
     let _ = writeln!(
         m,
@@ -1420,7 +1598,10 @@ pub fn write(dir: &Path, r: &Report, plots: bool) -> Result<Vec<PathBuf>, PostEr
             points: r.curves_stokes.clone(),
         });
     }
-    let title = format!("surface elevation at t = {} s", fmt_coord(r.time));
+    let title = format!(
+        "surface elevation at t = {} s",
+        crate::plot::fmt_time(r.time, r.time_digits)
+    );
     let f = fig(
         "surface",
         Chart {
@@ -1448,16 +1629,23 @@ pub fn write(dir: &Path, r: &Report, plots: bool) -> Result<Vec<PathBuf>, PostEr
             f4(e.local_height)
         );
     }
-    let _ = writeln!(
-        m,
-        "\nCrest-to-crest and trough-to-trough spacings: {} m; mean {} m, against linear L = {:.4} m ({:+.2} %) and exact L = {:.4} m ({:+.2} %). Absolute positions depend on the paddle's phase, its ramp and the x origin; the spacings do not.\n",
-        r.spacings.iter().map(|s| f4(*s)).collect::<Vec<_>>().join(", "),
-        f4(r.mean_spacing),
-        r.linear_length,
-        100.0 * (r.mean_spacing / r.linear_length - 1.0),
-        r.exact_length,
-        100.0 * (r.mean_spacing / r.exact_length - 1.0)
-    );
+    if r.mean_spacing.is_finite() {
+        let _ = writeln!(
+            m,
+            "\nCrest-to-crest and trough-to-trough spacings: {} m; mean {} m, against linear L = {:.4} m ({:+.2} %) and exact L = {:.4} m ({:+.2} %). Absolute positions depend on the paddle's phase, its ramp and the x origin; the spacings do not.\n",
+            r.spacings.iter().map(|s| f4(*s)).collect::<Vec<_>>().join(", "),
+            f4(r.mean_spacing),
+            r.linear_length,
+            100.0 * (r.mean_spacing / r.linear_length - 1.0),
+            r.exact_length,
+            100.0 * (r.mean_spacing / r.exact_length - 1.0)
+        );
+    } else {
+        let _ = writeln!(
+            m,
+            "\nCrest spacings: fewer than two crests (or two troughs) along x_range at this time: no spacing to compare with the wavelengths.\n"
+        );
+    }
     if let Some(p) = r.phase {
         let _ = writeln!(
             m,
@@ -1469,7 +1657,9 @@ pub fn write(dir: &Path, r: &Report, plots: bool) -> Result<Vec<PathBuf>, PostEr
     // 2. gauges
     let _ = writeln!(m, "## 2. Wave height and period along the flume\n");
     let _ = writeln!(m, "Steady window per gauge: {}.\n", r.window_rule);
-    if r.gauges.is_empty() {
+    if r.skipped.iter().any(|k| k.section == "gauges") {
+        skip_note(&mut m, "gauges");
+    } else if r.gauges.is_empty() {
         let _ = writeln!(m, "No gauges (report.gauges names no elevation set).\n");
     } else {
         let _ = writeln!(
@@ -1540,10 +1730,12 @@ pub fn write(dir: &Path, r: &Report, plots: bool) -> Result<Vec<PathBuf>, PostEr
         Some(g) => {
             let _ = writeln!(m, "Generation check: H one to two wavelengths from the paddle is {:.4} of the target ({:+.2} %), separating the paddle's error from the decay along the flume.\n", g, 100.0 * (g - 1.0));
         }
+        None if r.gauges.is_empty() => {}
         None => {
             let _ = writeln!(m, "Generation check: no gauge one to two wavelengths from the paddle with a steady window.\n");
         }
     }
+    skip_note(&mut m, "reflection");
     if !r.reflection.is_empty() {
         let _ = writeln!(m, "Reflection (two gauges, Goda & Suzuki 1976; first harmonic at omega = 2 pi / T by least squares, exact k = 2 pi / {:.4} m):\n", r.exact_length);
         let _ = writeln!(m, "| x1 [m] | x2 [m] | dx / L | a_I [m] | a_R [m] | Kr |");
@@ -1570,30 +1762,28 @@ pub fn write(dir: &Path, r: &Report, plots: bool) -> Result<Vec<PathBuf>, PostEr
         m,
         "## 3. Profiles under crests and troughs and along the bed (the paper's Figs. 9 to 14)\n"
     );
+    skip_note(&mut m, "crests");
     let _ = writeln!(m, "SPH against the exact wave with H nominal ({} m) and with H measured locally, second-order Stokes beside (velocities only; not stretched above still water). RMS differences over the samples at least 2h below the local surface (nearer it the surface truncates the kernel):\n", r.wave.height);
     let _ = writeln!(m, "| | x [m] | local H [m] | RMS du, H nominal [m/s] | RMS du, H local [m/s] | RMS dp, H nominal [Pa] | RMS dp, H local [Pa] | u SPH at z [m/s] | u exact there [m/s] | z [m] |");
     let _ = writeln!(m, "|---|---|---|---|---|---|---|---|---|---|");
     for p in &r.profiles {
         let _ = writeln!(
             m,
-            "| {} | {} | {} | {} | {} | {:.1} | {:.1} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             p.label,
             f4(p.x),
             f4(p.local_height),
             f4(p.u_rms_nominal),
             f4(p.u_rms_local),
-            p.p_rms_nominal,
-            p.p_rms_local,
+            f1(p.p_rms_nominal),
+            f1(p.p_rms_local),
             f4(p.u_top),
             f4(p.u_top_exact),
             f4(p.z_top)
         );
     }
     let all: Vec<&Profile> = r.sph.crests.iter().chain(&r.sph.troughs).collect();
-    for (k, (name, unit)) in [("u", "m/s"), ("v", "m/s"), ("pressure", "Pa")]
-        .iter()
-        .enumerate()
-    {
+    for (k, (name, unit)) in [("u", "m/s"), ("w", "m/s"), ("p", "Pa")].iter().enumerate() {
         let pick = |p: &Profile| -> Vec<(f64, f64)> {
             let v = [&p.u, &p.v, &p.p][k];
             v.iter().zip(&p.z).map(|(a, z)| (*a, *z)).collect()
@@ -1628,7 +1818,7 @@ pub fn write(dir: &Path, r: &Report, plots: bool) -> Result<Vec<PathBuf>, PostEr
                 "{name} under {} (x = {:.3} m), t = {} s",
                 sp.label,
                 sp.x,
-                fmt_coord(r.time)
+                crate::plot::fmt_time(r.time, r.time_digits)
             );
             let xl = format!("{name} [{unit}]");
             let f = fig(
@@ -1674,6 +1864,10 @@ pub fn write(dir: &Path, r: &Report, plots: bool) -> Result<Vec<PathBuf>, PostEr
     }
 
     // 3b. phase-averaged profiles
+    if r.phase_average.is_none() && r.skipped.iter().any(|k| k.section == "phase_average") {
+        let _ = writeln!(m, "## 3b. Phase-averaged profiles\n");
+        skip_note(&mut m, "phase_average");
+    }
     if let Some(pa) = &r.phase_average {
         let _ = writeln!(
             m,
@@ -1727,10 +1921,7 @@ pub fn write(dir: &Path, r: &Report, plots: bool) -> Result<Vec<PathBuf>, PostEr
             );
         }
         let _ = writeln!(m);
-        for (k, (name, unit)) in [("u", "m/s"), ("v", "m/s"), ("pressure", "Pa")]
-            .iter()
-            .enumerate()
-        {
+        for (k, (name, unit)) in [("u", "m/s"), ("w", "m/s"), ("p", "Pa")].iter().enumerate() {
             let pick = |p: &Profile| -> Vec<(f64, f64)> {
                 let v = [&p.u, &p.v, &p.p][k];
                 v.iter().zip(&p.z).map(|(a, z)| (*a, *z)).collect()
@@ -1803,7 +1994,9 @@ pub fn write(dir: &Path, r: &Report, plots: bool) -> Result<Vec<PathBuf>, PostEr
 
     // 4. checks
     let _ = writeln!(m, "## 4. Constantin's exact results, one by one\n");
-    let _ = writeln!(m, "Trends are sampled at least {:.4} m ({} h) apart; the exact column runs the same checks on the exact wave (H nominal) sampled alike and must pass.\n", r.settings.min_spacing, r.settings.min_spacing / r.h);
+    skip_note(&mut m, "checks");
+    skip_note(&mut m, "crests");
+    let _ = writeln!(m, "Trends are sampled at least {:.4} m ({} h) apart; the exact column runs the same checks on the exact wave (H nominal) sampled alike and must pass.\n", r.settings.min_spacing, crate::csv_out::fmt_num(r.settings.min_spacing / r.h));
     let _ = writeln!(m, "| check | statement | SPH | exact wave |");
     let _ = writeln!(m, "|---|---|---|---|");
     for (a, b) in r.checks.iter().zip(&r.checks_exact) {
@@ -1873,7 +2066,7 @@ pub fn write(dir: &Path, r: &Report, plots: bool) -> Result<Vec<PathBuf>, PostEr
         img(&mut m, a.id, f);
     }
     if let Some(c) = &r.comparison {
-        let (sec, fs) = crate::compare::write(dir, c, plots, "5. Runs compared")?;
+        let (sec, fs) = crate::compare::write(dir, c, plots, "5. Runs compared", style)?;
         m.push_str(&sec);
         files.extend(fs);
     }
@@ -1921,7 +2114,7 @@ pub fn write(dir: &Path, r: &Report, plots: bool) -> Result<Vec<PathBuf>, PostEr
         }
     }
     let p = dir.join("checks.csv");
-    write_table(&p, b',', &header, &rows)?;
+    write_table(&p, style, &header, &rows)?;
     files.push(p);
     let header = strs(&[
         "name",
@@ -1952,7 +2145,7 @@ pub fn write(dir: &Path, r: &Report, plots: bool) -> Result<Vec<PathBuf>, PostEr
         })
         .collect();
     let p = dir.join("extrema.csv");
-    write_table(&p, b',', &header, &rows)?;
+    write_table(&p, style, &header, &rows)?;
     files.push(p);
     let header = strs(&[
         "x [m]",
@@ -1981,7 +2174,7 @@ pub fn write(dir: &Path, r: &Report, plots: bool) -> Result<Vec<PathBuf>, PostEr
         })
         .collect();
     let p = dir.join("gauges.csv");
-    write_table(&p, b',', &header, &rows)?;
+    write_table(&p, style, &header, &rows)?;
     files.push(p);
     Ok(files)
 }

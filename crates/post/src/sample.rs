@@ -3,12 +3,12 @@
 //! fluid particles of each frame. Frames are read and sampled in parallel (rayon), probes of
 //! one frame too; the sampler buckets particles in a cell list of side 2h.
 
-use crate::probes::{ProbeKind, ProbeSet, Source, TimesSpec, Variable};
+use crate::probes::{num, ProbeKind, ProbeSet, Source, TimesSpec, Variable};
 use crate::PostError;
 use flume_core::case::CaseError;
 use flume_core::interp::{InterpSettings, Sampler};
 use flume_core::layout::CaseDir;
-use flume_core::vtk::{read_frame, read_series};
+use flume_core::vtk::{read_frame, read_series, Frame};
 use flume_core::{Kind, ResolvedCase};
 use rayon::prelude::*;
 use std::path::PathBuf;
@@ -100,8 +100,10 @@ pub fn select_times(
     spec: &TimesSpec,
     src: &Source,
 ) -> Result<Vec<FrameRef>, CaseError> {
-    let t0 = frames[0].time;
-    let t1 = frames[frames.len() - 1].time;
+    let (Some(first), Some(last)) = (frames.first(), frames.last()) else {
+        return Err(src.err("times", "the run has no output frames: run `solver` first"));
+    };
+    let (t0, t1) = (first.time, last.time);
     let min_gap = frames
         .windows(2)
         .map(|w| w[1].time - w[0].time)
@@ -118,9 +120,17 @@ pub fn select_times(
             .iter()
             .enumerate()
             .min_by(|a, b| (a.1.time - t).abs().total_cmp(&(b.1.time - t).abs()))
-            .map(|(i, _)| i)
-            .unwrap()
+            .map_or(0, |(i, _)| i)
     };
+    if let Some((key, t)) = [("times.list", &spec.list), ("times.nearest", &spec.nearest)]
+        .into_iter()
+        .find_map(|(k, l)| l.as_ref()?.iter().find(|t| !t.is_finite()).map(|t| (k, *t)))
+    {
+        return Err(src.err(
+            key,
+            format!("{} is not a time: give finite times in seconds", num(t)),
+        ));
+    }
     let mut idx: Vec<usize> = if let Some(list) = &spec.list {
         let mut v = Vec::new();
         for &t in list {
@@ -128,7 +138,7 @@ pub fn select_times(
             if (frames[i].time - t).abs() > tol(t) {
                 return Err(src.err(
                     "times.list",
-                    format!("t = {t} s is not an output time ({span}; the nearest is {} s); use `times: {{nearest: [...]}}` to take the nearest frame", frames[i].time),
+                    format!("t = {} s is not an output time ({span}; the nearest is {} s); use `times: {{nearest: [...]}}` to take the nearest frame", num(t), frames[i].time),
                 ));
             }
             v.push(i);
@@ -140,31 +150,43 @@ pub fn select_times(
             if t < t0 - gap - tol(t) || t > t1 + gap + tol(t) {
                 return Err(src.err(
                     "times.nearest",
-                    format!("t = {t} s is not in the run ({span})"),
+                    format!("t = {} s is not in the run ({span})", num(t)),
                 ));
             }
             v.push(nearest(t));
         }
         v
     } else {
-        let a = spec.from.unwrap_or(f64::NEG_INFINITY);
-        let b = spec.to.unwrap_or(f64::INFINITY);
+        // `end` is the run's last output time
+        let a = spec.from.map_or(f64::NEG_INFINITY, |v| v.resolve(t1));
+        let b = spec.to.map_or(f64::INFINITY, |v| v.resolve(t1));
         let v: Vec<usize> = (0..frames.len())
             .filter(|&i| frames[i].time >= a - tol(a) && frames[i].time <= b + tol(b))
             .collect();
         if v.is_empty() {
-            let field = if spec.from.is_some_and(|a| a > t1) {
-                "times.from"
-            } else {
-                "times"
-            };
+            let field = if a > t1 { "times.from" } else { "times" };
             return Err(src.err(
                 field,
-                format!("no output frame in the range [{a}, {b}] s ({span})"),
+                format!(
+                    "no output frame in the range [{}, {}] s ({span})",
+                    num(a),
+                    num(b)
+                ),
             ));
         }
         v
     };
+    if idx.is_empty() {
+        let key = if spec.list.is_some() {
+            "times.list"
+        } else {
+            "times.nearest"
+        };
+        return Err(src.err(
+            key,
+            format!("selects no output time ({span}): give at least one time"),
+        ));
+    }
     idx.sort_unstable();
     idx.dedup();
     let every = spec.every.unwrap_or(1);
@@ -173,6 +195,78 @@ pub fn select_times(
         .step_by(every)
         .map(|i| frames[i].clone())
         .collect())
+}
+
+/// The point arrays every frame must hold for what the probes file asks, and what needs each:
+/// a frame written without one (`run.output_arrays`) is refused with a message naming it,
+/// never sampled with the reader's placeholders (velocity 0, density 1000, all fluid).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Needs {
+    /// (array, what needs it).
+    pub arrays: Vec<(&'static str, String)>,
+}
+
+impl Needs {
+    /// What `lf`'s probe sets `sets`, crests and report need. Every sum needs `Rhop` (the
+    /// particles' volumes m/rho; pressure comes from `Press`, else from `Rhop` by the Tait
+    /// law) and, unless `include_boundary`, `Type` (fluid from walls); u and v need `Vel`, and
+    /// so do crests' profiles and the report.
+    pub fn of(lf: &crate::probes::LinesFile, sets: &[ProbeSet]) -> Self {
+        let mut arrays = vec![(
+            "Rhop",
+            "the particles' volumes m/rho in every kernel sum".to_string(),
+        )];
+        if !lf.include_boundary {
+            arrays.push((
+                "Type",
+                "telling fluid particles from wall particles in every sum".to_string(),
+            ));
+        }
+        let mut vel: Vec<String> = sets
+            .iter()
+            .filter(|s| {
+                s.vars
+                    .iter()
+                    .any(|v| matches!(v, Variable::U | Variable::V))
+            })
+            .map(|s| format!("probe set `{}`", s.name))
+            .collect();
+        if !lf.crests.is_empty() {
+            vel.push("the crests' profiles".into());
+        }
+        if lf.report.is_some() {
+            vel.push("the report".into());
+        }
+        if !vel.is_empty() {
+            arrays.push(("Vel", format!("u and v of {}", vel.join(", "))));
+        }
+        Self { arrays }
+    }
+
+    /// Ok when `frame` holds every array needed; else one error naming the missing arrays,
+    /// the file, what needs them and how to write them.
+    pub fn check(&self, frame: &Frame) -> Result<(), flume_core::vtk::VtkError> {
+        let missing: Vec<&(&str, String)> = self
+            .arrays
+            .iter()
+            .filter(|(a, _)| !frame.arrays.has(a))
+            .collect();
+        if missing.is_empty() {
+            return Ok(());
+        }
+        let names: Vec<&str> = missing.iter().map(|(a, _)| *a).collect();
+        let why: Vec<String> = missing
+            .iter()
+            .map(|(a, w)| {
+                if missing.len() > 1 {
+                    format!("{w} ({a})")
+                } else {
+                    w.clone()
+                }
+            })
+            .collect();
+        frame.require_for(&names, &why.join("; "))
+    }
 }
 
 /// The particles of one frame that the sums run over.
@@ -190,13 +284,16 @@ pub struct FluidFrame {
 }
 
 impl FluidFrame {
-    /// Reads `frame`, keeping fluid particles (and boundary ones if `include_boundary`).
+    /// Reads `frame`, keeping fluid particles (and boundary ones if `include_boundary`);
+    /// refuses a frame that lacks an array in `needs`.
     pub fn read(
         frame: &FrameRef,
         case: &ResolvedCase,
         include_boundary: bool,
+        needs: &Needs,
     ) -> Result<Self, PostError> {
         let f = read_frame(&frame.path)?;
+        needs.check(&f)?;
         let p = &f.particles;
         let c = &case.constants;
         let press_all: Vec<f32> = match &f.press {
@@ -284,18 +381,23 @@ pub fn sample_all(
     case: &ResolvedCase,
     settings: InterpSettings,
     include_boundary: bool,
+    needs: &Needs,
 ) -> Result<Sampled, PostError> {
     let eta_ref = eta_reference(case);
     let per_frame: Vec<Vec<Vec<f64>>> = frames
         .par_iter()
         .map(|f| {
-            let ff = FluidFrame::read(f, case, include_boundary)?;
+            let ff = FluidFrame::read(f, case, include_boundary, needs)?;
             let s = ff.sampler(case, settings);
             Ok(sets
                 .iter()
                 .map(|set| sample_set(&s, set, eta_ref))
                 .collect())
         })
+        // in frame order, so that an error names the first bad frame, not whichever thread
+        // failed first
+        .collect::<Vec<Result<_, PostError>>>()
+        .into_iter()
         .collect::<Result<_, PostError>>()?;
     let mut values: Vec<Vec<Vec<f64>>> = vec![Vec::with_capacity(frames.len()); sets.len()];
     for fr in per_frame {
@@ -468,6 +570,7 @@ mod tests {
             &case,
             InterpSettings::default(),
             false,
+            &Needs::default(),
         )
         .unwrap();
         let vals = &out.values[0][0];
@@ -549,6 +652,85 @@ mod tests {
     }
 
     #[test]
+    fn frames_without_an_array_are_refused_never_filled() {
+        let case = testutil::case(DP, 1.0, dom());
+        let (s, p) = testutil::block(DP, 0.0, 2.0, |_| 1.0, 2, |_, _| (0.3, 0.1, 1001.0, 5.0));
+        let pts = [[1.0, 0.5]];
+        let uvp = set(
+            ProbeKind::Points,
+            vec![Variable::U, Variable::Pressure],
+            &pts,
+            0.0,
+        );
+        let p_only = set(
+            ProbeKind::Points,
+            vec![Variable::Pressure, Variable::Density],
+            &pts,
+            0.0,
+        );
+        let lines = |text: &str| -> crate::probes::LinesFile {
+            flume_core::case::parse_yaml(std::path::Path::new("l.yaml"), text).unwrap()
+        };
+        let plain = lines("plots: false\n");
+        let with_walls = lines("include_boundary: true\n");
+        let run = |arrays: &[&str], st: &ProbeSet, lf: &crate::probes::LinesFile| {
+            let dir = tempfile::tempdir().unwrap();
+            let cd = testutil::write_case_with(
+                dir.path(),
+                &case,
+                &[(0.0, s.clone(), p.clone())],
+                arrays,
+            );
+            let frames = list_frames(&cd).unwrap();
+            let needs = Needs::of(lf, std::slice::from_ref(st));
+            sample_all(
+                &frames,
+                std::slice::from_ref(st),
+                &case,
+                InterpSettings::default(),
+                lf.include_boundary,
+                &needs,
+            )
+            .map(|o| o.values[0][0].clone())
+            .map_err(|e| e.to_string())
+        };
+        // no Vel: u refused (not 0), pressure and density still sampled
+        let e = run(&["Rhop", "Press", "Type"], &uvp, &plain).unwrap_err();
+        assert!(
+            e.contains("part_0000.vtk: the frame has no `Vel` array, needed for u and v of probe set `t`: the run was written with `run.output_arrays` lacking it; rerun the solver with `Vel` in run.output_arrays"),
+            "{e}"
+        );
+        let v = run(&["Rhop", "Press", "Type"], &p_only, &plain).unwrap();
+        assert!(
+            (v[0] - 5.0).abs() < 1e-4 && (v[1] - 1001.0).abs() < 1e-3,
+            "{v:?}"
+        );
+        // no Rhop: every sum needs the volumes m/rho, pressure too (not 1000 kg/m^3)
+        let e = run(&["Vel", "Press", "Type"], &p_only, &plain).unwrap_err();
+        assert!(
+            e.contains("no `Rhop` array, needed for the particles' volumes m/rho"),
+            "{e}"
+        );
+        // no Type: walls would count as fluid; with include_boundary they are summed anyway
+        let e = run(&["Vel", "Rhop"], &p_only, &plain).unwrap_err();
+        assert!(
+            e.contains("no `Type` array, needed for telling fluid particles from wall particles"),
+            "{e}"
+        );
+        run(&["Vel", "Rhop"], &p_only, &with_walls).unwrap();
+        // several missing: one message naming them all
+        let e = run(&["Idp"], &uvp, &plain).unwrap_err();
+        assert!(
+            e.contains("no `Rhop`, `Type` and `Vel` arrays, needed for "),
+            "{e}"
+        );
+        assert!(e.contains("lacking them"), "{e}");
+        // no Press: pressure from the density (Tait), as before
+        let v = run(&["Vel", "Rhop", "Type"], &uvp, &plain).unwrap();
+        assert!((v[0] - 0.3).abs() < 1e-6 && v[1].is_finite(), "{v:?}");
+    }
+
+    #[test]
     fn time_selection() {
         let frames: Vec<FrameRef> = (0..11)
             .map(|i| FrameRef {
@@ -569,12 +751,22 @@ mod tests {
         assert_eq!(pick(TimesSpec::default()).unwrap().len(), 11);
         assert_eq!(
             pick(TimesSpec {
-                from: Some(0.25),
-                to: Some(0.6),
+                from: Some(0.25.into()),
+                to: Some(0.6.into()),
                 ..Default::default()
             })
             .unwrap(),
             vec![3, 4, 5, 6]
+        );
+        // relative to the run's last output time (1 s here)
+        assert_eq!(
+            pick(TimesSpec {
+                from: Some(crate::probes::TimeRef::FromEnd(0.3)),
+                to: Some(crate::probes::TimeRef::FromEnd(0.0)),
+                ..Default::default()
+            })
+            .unwrap(),
+            vec![7, 8, 9, 10]
         );
         assert_eq!(
             pick(TimesSpec {
@@ -618,11 +810,39 @@ mod tests {
         .unwrap_err();
         assert!(e.message.contains("not in the run"), "{e}");
         assert!(pick(TimesSpec {
-            from: Some(2.0),
+            from: Some(2.0.into()),
             ..Default::default()
         })
         .unwrap_err()
         .message
         .contains("no output frame"));
+        // empty or non-finite selections are errors, not a panic or t = 0
+        for spec in [
+            TimesSpec {
+                list: Some(vec![]),
+                ..Default::default()
+            },
+            TimesSpec {
+                nearest: Some(vec![]),
+                ..Default::default()
+            },
+        ] {
+            let e = pick(spec).unwrap_err();
+            assert!(e.message.contains("selects no output time"), "{e}");
+        }
+        let e = pick(TimesSpec {
+            list: Some(vec![f64::NAN]),
+            ..Default::default()
+        })
+        .unwrap_err();
+        assert_eq!((e.field.as_str(), e.line), ("times.list", Some(2)), "{e}");
+        assert!(e.message.contains("NaN is not a time"), "{e}");
+        let e = pick(TimesSpec {
+            nearest: Some(vec![1e300]),
+            ..Default::default()
+        })
+        .unwrap_err();
+        assert!(e.message.contains("t = 1e300 s is not in the run"), "{e}");
+        assert!(select_times(&[], &TimesSpec::default(), &src).is_err());
     }
 }

@@ -19,9 +19,20 @@ pub struct Set {
     pub value: Value,
 }
 
+/// The longest override a message repeats, in characters (a 100 MB value is not echoed).
+pub const MAX_SHOWN_CHARS: usize = 80;
+
+/// `s` as a message repeats it: cut to [`MAX_SHOWN_CHARS`] with `…` and its length.
+pub fn shown(s: &str) -> String {
+    flume_core::message::elide(s, MAX_SHOWN_CHARS)
+}
+
 /// Parses `KEY=VALUE` (the value as YAML).
 pub fn parse(s: &str) -> Result<Set, String> {
-    let Some((key, value)) = s.split_once('=') else {
+    let shown_s = shown(s);
+    let s_full = s;
+    let s = shown_s.as_str();
+    let Some((key, value)) = s_full.split_once('=') else {
         return Err(format!(
             "--set {s}: expected KEY=VALUE, e.g. --set report.time=10"
         ));
@@ -39,11 +50,15 @@ pub fn parse(s: &str) -> Result<Set, String> {
     let value: Value = if value.trim().is_empty() {
         Value::Null
     } else {
-        serde_norway::from_str(value)
-            .map_err(|e| format!("--set {s}: the value is not YAML: {e}"))?
+        serde_norway::from_str(value).map_err(|e| {
+            format!(
+                "--set {s}: the value is not YAML: {}",
+                flume_core::message::elide_quoted(&e.to_string())
+            )
+        })?
     };
     Ok(Set {
-        text: s.to_string(),
+        text: s_full.to_string(),
         key,
         value,
     })
@@ -52,6 +67,7 @@ pub fn parse(s: &str) -> Result<Set, String> {
 /// Applies `set` to the YAML tree `root`: mappings are entered by key (created where
 /// missing), lists by index (an index one past the end appends an item).
 pub fn apply(root: &mut Value, set: &Set) -> Result<(), String> {
+    let text = shown(&set.text);
     let mut node = root;
     for (i, part) in set.key.iter().enumerate() {
         let index = part.parse::<usize>().ok();
@@ -61,7 +77,7 @@ pub fn apply(root: &mut Value, set: &Set) -> Result<(), String> {
                 None => Value::Mapping(Default::default()),
             };
         }
-        let here = || set.key[..i].join(".");
+        let here = || shown(&set.key[..i].join("."));
         node = match node {
             Value::Mapping(map) => map
                 .entry(Value::String(part.clone()))
@@ -70,7 +86,7 @@ pub fn apply(root: &mut Value, set: &Set) -> Result<(), String> {
                 let Some(k) = index else {
                     return Err(format!(
                         "--set {}: `{}` is a list: index it by number (e.g. `{}.0`)",
-                        set.text,
+                        text,
                         here(),
                         here()
                     ));
@@ -78,7 +94,7 @@ pub fn apply(root: &mut Value, set: &Set) -> Result<(), String> {
                 if k > list.len() {
                     return Err(format!(
                         "--set {}: `{}` has {} item(s): index {k} is beyond its end (at most {})",
-                        set.text,
+                        text,
                         here(),
                         list.len(),
                         list.len()
@@ -92,7 +108,7 @@ pub fn apply(root: &mut Value, set: &Set) -> Result<(), String> {
             _ => {
                 return Err(format!(
                     "--set {}: `{}` is a value, not a section or a list",
-                    set.text,
+                    text,
                     here()
                 ))
             }
@@ -130,7 +146,7 @@ pub fn blame(mut e: CaseError, sets: &[Set]) -> CaseError {
     if let Some(s) = setter(sets, &e.field) {
         e.line = None;
         e.column = None;
-        e.message = format!("{} (from --set {})", e.message, s.text);
+        e.message = format!("{} (from --set {})", e.message, shown(&s.text));
     }
     e
 }

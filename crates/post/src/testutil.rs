@@ -91,16 +91,27 @@ pub fn write_case(
     frames: &[(f64, ParticleSet, Vec<f32>)],
     with_press: bool,
 ) -> CaseDir {
+    let mut arrays: Vec<&str> = flume_core::case::FRAME_ARRAYS.to_vec();
+    if !with_press {
+        arrays.retain(|a| *a != "Press");
+    }
+    write_case_with(root, case, frames, &arrays)
+}
+
+/// [`write_case`] with frames holding only the point `arrays` (as `run.output_arrays`).
+pub fn write_case_with(
+    root: &Path,
+    case: &ResolvedCase,
+    frames: &[(f64, ParticleSet, Vec<f32>)],
+    arrays: &[&str],
+) -> CaseDir {
     let dir = CaseDir::new(root);
     std::fs::create_dir_all(dir.frames_dir()).unwrap();
     case.save(&dir.case_file()).unwrap();
-    let mut opts = FrameOptions {
+    let opts = FrameOptions {
         f64_points: false,
-        ..Default::default()
+        arrays: arrays.iter().map(|a| a.to_string()).collect(),
     };
-    if !with_press {
-        opts.arrays.retain(|a| a != "Press");
-    }
     let mut entries = Vec::new();
     for (i, (t, s, p)) in frames.iter().enumerate() {
         write_frame(&dir.frame(i), s, p, *t, &opts).unwrap();

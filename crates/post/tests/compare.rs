@@ -101,7 +101,14 @@ fn compare_reads_reports_on_disk_and_tabulates_them() {
     };
     let c = compare::compare(&runs, &reference);
     let out = d.join("report");
-    let (md, files) = compare::write(&out, &c, true, "5. Runs compared").unwrap();
+    let (md, files) = compare::write(
+        &out,
+        &c,
+        true,
+        "5. Runs compared",
+        &post::csv_out::CsvStyle::default(),
+    )
+    .unwrap();
 
     // the table, read back from compare.csv
     let csv = files.iter().find(|f| f.ends_with("compare.csv")).unwrap();
@@ -138,7 +145,7 @@ fn compare_reads_reports_on_disk_and_tabulates_them() {
         ("2".into(), "3".into())
     );
     assert_eq!(num(0, "bed u fraction decreasing [-]"), 0.75);
-    assert!((num(0, "bed RMS v / ((H/2) omega) [-]") - 0.2).abs() < 1e-6);
+    assert!((num(0, "bed RMS w / ((H/2) omega) [-]") - 0.2).abs() < 1e-6);
     assert_eq!(cell(0, "bed numbers from"), "samples");
     // the older report: the bed numbers from its checks, dp from the report itself
     assert_eq!(cell(1, "dp [m]"), "0.04");
@@ -148,7 +155,7 @@ fn compare_reads_reports_on_disk_and_tabulates_them() {
     assert_eq!(num(1, "H x=3 [m]"), 0.167);
     assert_eq!(cell(1, "H x=2 [m]"), "");
     assert_eq!(num(1, "bed u fraction decreasing [-]"), 1.0);
-    assert_eq!(num(1, "bed RMS v / ((H/2) omega) [-]"), 0.008);
+    assert_eq!(num(1, "bed RMS w / ((H/2) omega) [-]"), 0.008);
     assert_eq!(cell(1, "bed numbers from"), "checks");
     assert_eq!(
         (cell(1, "checks passed"), cell(1, "checks applicable")),

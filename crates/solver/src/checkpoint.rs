@@ -426,6 +426,10 @@ pub fn list(dir: &Path) -> Vec<(u64, PathBuf)> {
 /// the file written.
 pub fn write(dir: &Path, c: &Checkpoint) -> std::io::Result<PathBuf> {
     let path = dir.join(file_name(c.steps));
+    // In a case directory, the checkpoints folder is recorded as the solver's (see manifest).
+    if let Some(root) = dir.parent().filter(|r| r.join("case.yaml").is_file()) {
+        flume_core::manifest::Manifest::record_if_inside(root, dir, true)?;
+    }
     let bytes = encode(c);
     flume_core::fsio::write_atomic(&path, |w| w.write_all(&bytes))?;
     for (_, old) in list(dir).into_iter().skip(2) {

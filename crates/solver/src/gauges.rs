@@ -12,6 +12,7 @@
 use crate::backend::HostParticles;
 use crate::SolverError;
 use flume_core::case::{BoxSpec, GaugeSpec};
+use flume_core::csv_style::CsvSettings;
 use flume_core::interp::Sampler;
 use flume_core::layout::CaseDir;
 use std::fs::File;
@@ -26,12 +27,14 @@ struct GaugeFile {
 }
 
 impl GaugeFile {
-    fn create(path: PathBuf, header: &[String]) -> Result<Self, SolverError> {
+    fn create(path: PathBuf, header: &[String], delimiter: u8) -> Result<Self, SolverError> {
         let mut partial = path.clone().into_os_string();
         partial.push(".partial");
         let partial = PathBuf::from(partial);
         let f = File::create(&partial).map_err(|e| SolverError::io(&partial, e))?;
-        let mut csv = csv::Writer::from_writer(BufWriter::new(f));
+        let mut csv = csv::WriterBuilder::new()
+            .delimiter(delimiter)
+            .from_writer(BufWriter::new(f));
         csv.write_record(header)
             .map_err(|e| SolverError::csv(&partial, e))?;
         Ok(Self { path, partial, csv })
@@ -39,7 +42,7 @@ impl GaugeFile {
 
     /// Reopens a file of an interrupted run for appending, cut back to `len` bytes (what the
     /// checkpoint recorded); the file may be under its partial or (a finished run) final name.
-    fn reopen(path: PathBuf, len: u64) -> Result<Self, SolverError> {
+    fn reopen(path: PathBuf, len: u64, delimiter: u8) -> Result<Self, SolverError> {
         let mut partial = path.clone().into_os_string();
         partial.push(".partial");
         let partial = PathBuf::from(partial);
@@ -71,6 +74,7 @@ impl GaugeFile {
             .map_err(|e| SolverError::io(&partial, e))?;
         let csv = csv::WriterBuilder::new()
             .has_headers(false)
+            .delimiter(delimiter)
             .from_writer(BufWriter::new(f));
         Ok(Self { path, partial, csv })
     }
@@ -131,6 +135,8 @@ pub struct Gauges {
     elevation: Option<GaugeFile>,
     points: Option<GaugeFile>,
     row: Vec<String>,
+    /// The case's `run.csv` style.
+    csv: CsvSettings,
 }
 
 fn num(v: Option<f64>, decimals: usize) -> String {
@@ -150,10 +156,13 @@ impl Gauges {
         sp: SamplerParams,
         domain: &BoxSpec,
         still_water: Option<f64>,
+        csv: &CsvSettings,
     ) -> Result<Self, SolverError> {
         let gdir = dir.gauges_dir();
         if !spec.elevation.is_empty() || !spec.points.is_empty() {
             std::fs::create_dir_all(&gdir).map_err(|e| SolverError::io(&gdir, e))?;
+            flume_core::manifest::Manifest::record_dir(&dir.root, "gauges")
+                .map_err(|e| SolverError::io(&gdir, e))?;
         }
         let elevation = if spec.elevation.is_empty() {
             None
@@ -165,19 +174,28 @@ impl Gauges {
                     None => format!("surface z at x={x} m [m]"),
                 });
             }
-            Some(GaugeFile::create(gdir.join("elevation.csv"), &h)?)
+            Some(GaugeFile::create(
+                gdir.join("elevation.csv"),
+                &h,
+                csv.delimiter(),
+            )?)
         };
         let points = if spec.points.is_empty() {
             None
         } else {
             let mut h = vec!["time [s]".to_string()];
             for p in &spec.points {
-                let at = format!("at ({} {}) m", p[0], p[1]);
+                // post's header style too: `u at (x=1 z=0.5) m [m/s]`, no comma in a cell
+                let at = format!("at (x={} z={}) m", p[0], p[1]);
                 h.push(format!("u {at} [m/s]"));
                 h.push(format!("w {at} [m/s]"));
                 h.push(format!("p {at} [Pa]"));
             }
-            Some(GaugeFile::create(gdir.join("points.csv"), &h)?)
+            Some(GaugeFile::create(
+                gdir.join("points.csv"),
+                &h,
+                csv.delimiter(),
+            )?)
         };
         Ok(Self {
             spec: spec.clone(),
@@ -188,6 +206,7 @@ impl Gauges {
             elevation,
             points,
             row: Vec::new(),
+            csv: csv.clone(),
         })
     }
 
@@ -202,12 +221,15 @@ impl Gauges {
         still_water: Option<f64>,
         lens: [u64; 2],
         next: f64,
+        csv: &CsvSettings,
     ) -> Result<Self, SolverError> {
         let gdir = dir.gauges_dir();
         let open = |want: bool, name: &str, len: u64| -> Result<Option<GaugeFile>, SolverError> {
             match (want, len) {
                 (false, u64::MAX) => Ok(None),
-                (true, l) if l != u64::MAX => GaugeFile::reopen(gdir.join(name), l).map(Some),
+                (true, l) if l != u64::MAX => {
+                    GaugeFile::reopen(gdir.join(name), l, csv.delimiter()).map(Some)
+                }
                 _ => Err(SolverError::BadOption(format!(
                     "the case's gauges ({name}) changed since the checkpoint was written: run without --restart"
                 ))),
@@ -224,6 +246,7 @@ impl Gauges {
             elevation,
             points,
             row: Vec::new(),
+            csv: csv.clone(),
         })
     }
 
@@ -271,22 +294,24 @@ impl Gauges {
         );
         if let Some(f) = &mut self.elevation {
             self.row.clear();
-            self.row.push(format!("{t:.6}"));
+            self.row.push(self.csv.number(format!("{t:.6}")));
             for &x in &self.spec.elevation {
                 let z = sampler.elevation(x, self.z_range.0, self.z_range.1);
                 let v = z.map(|z| z - self.still_water.unwrap_or(0.0));
-                self.row.push(num(v, 6));
+                self.row.push(self.csv.number(num(v, 6)));
             }
             f.row(&self.row)?;
         }
         if let Some(f) = &mut self.points {
             self.row.clear();
-            self.row.push(format!("{t:.6}"));
+            self.row.push(self.csv.number(format!("{t:.6}")));
             for p in &self.spec.points {
                 let smp = sampler.sample(*p);
-                self.row.push(num(smp.vel.map(|v| v[0]), 6));
-                self.row.push(num(smp.vel.map(|v| v[1]), 6));
-                self.row.push(num(smp.press, 2));
+                self.row
+                    .push(self.csv.number(num(smp.vel.map(|v| v[0]), 6)));
+                self.row
+                    .push(self.csv.number(num(smp.vel.map(|v| v[1]), 6)));
+                self.row.push(self.csv.number(num(smp.press, 2)));
             }
             f.row(&self.row)?;
         }

@@ -21,6 +21,7 @@ macro_rules! outln {
 pub mod backend;
 pub mod bench;
 pub mod checkpoint;
+pub mod console;
 pub mod cpu;
 pub mod gauges;
 pub mod gpu;
@@ -74,6 +75,9 @@ pub enum SolverError {
     /// A command-line value makes no sense.
     #[error("{0}")]
     BadOption(String),
+    /// The case directory holds an earlier run that a new one would replace.
+    #[error("{0}")]
+    WouldOverwrite(String),
     /// The requested device is not available.
     #[error("{0}")]
     Device(String),
@@ -134,11 +138,19 @@ impl SolverError {
         }
     }
 
-    /// A CSV error on `path`.
+    /// A CSV error on `path`; an I/O failure keeps its kind (a full disk stays one).
     pub fn csv(path: &Path, e: csv::Error) -> Self {
+        let source = if e.is_io_error() {
+            match e.into_kind() {
+                csv::ErrorKind::Io(io) => io,
+                _ => std::io::Error::other("CSV write failed"),
+            }
+        } else {
+            std::io::Error::other(e.to_string())
+        };
         Self::Io {
             path: path.to_path_buf(),
-            source: std::io::Error::other(e.to_string()),
+            source,
         }
     }
 }
@@ -171,7 +183,8 @@ pub struct Options {
     pub checkpoint_wall: Option<f64>,
     /// Override of `run.checkpoint_every` [s].
     pub checkpoint_every: Option<f64>,
-    /// Run even where the resource estimate says the run does not fit.
+    /// Run even where the resource estimate says the run does not fit, and over an earlier
+    /// run's outputs.
     pub force: bool,
 }
 
@@ -191,6 +204,64 @@ fn positive(name: &str, v: Option<f64>) -> Result<(), SolverError> {
         ))),
         _ => Ok(()),
     }
+}
+
+/// The worker threads a run uses, and a warning when the request was capped.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Threads {
+    /// Threads to start; `None`: rayon's default (all cores, or `RAYON_NUM_THREADS`).
+    pub count: Option<usize>,
+    /// Why fewer than asked for, if so.
+    pub warning: Option<String>,
+}
+
+/// The most worker threads `--threads` starts: more than the machine's cores only adds
+/// contention, and thousands of threads stall a machine.
+pub const MAX_THREADS_PER_CORE: usize = 1;
+
+/// The machine's cores (1 when unknown).
+pub fn cores() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
+/// The thread count for a `--threads` request on a machine with `cores` cores: all cores by
+/// default; a request above the cores is capped with a warning; 0 is refused.
+pub fn thread_count(requested: Option<usize>, cores: usize) -> Result<Threads, SolverError> {
+    let cap = cores.max(1) * MAX_THREADS_PER_CORE;
+    match requested {
+        None => Ok(Threads {
+            count: None,
+            warning: None,
+        }),
+        Some(0) => Err(SolverError::BadOption(
+            "--threads must be at least 1".into(),
+        )),
+        Some(n) if n > cap => Ok(Threads {
+            count: Some(cap),
+            warning: Some(format!(
+                "--threads {n} is more than this machine's {cores} cores: using {cap}"
+            )),
+        }),
+        Some(n) => Ok(Threads {
+            count: Some(n),
+            warning: None,
+        }),
+    }
+}
+
+/// Removes the temporary files a killed write left in the case directory and the folders the
+/// solver writes into (`.NAME.XXXX.tmp`; see [`flume_core::fsio::remove_stale_tmp`]).
+pub fn remove_stale_temporaries(dir: &CaseDir) -> Result<usize, SolverError> {
+    let mut n = 0;
+    for d in [
+        dir.root.clone(),
+        dir.frames_dir(),
+        dir.gauges_dir(),
+        dir.checkpoint_dir(),
+    ] {
+        n += flume_core::fsio::remove_stale_tmp(&d).map_err(|e| SolverError::io(&d, e))?;
+    }
+    Ok(n)
 }
 
 /// Finds the case directory of `opts` (relative to `cwd`).
@@ -214,60 +285,91 @@ pub fn case_dir(opts: &Options, cwd: &Path) -> Result<CaseDir, SolverError> {
     Ok(dir)
 }
 
+/// The text log of a run in the case directory: the case line, warnings, progress lines and
+/// the summary, as the terminal showed them.
+pub fn text_log_path(dir: &CaseDir) -> PathBuf {
+    dir.root.join("run.log")
+}
+
 /// Runs the solver as `opts` asks, in the current directory `cwd`; messages go to stderr, the
-/// summary to stdout.
+/// summary to stdout, and both to the case's `run.log` (not for a benchmark).
 pub fn run(opts: &Options, cwd: &Path) -> Result<Outcome, SolverError> {
+    check_options(opts)?;
+    let threads = thread_count(opts.threads, cores())?;
+    // Said before the case directory (and so the log) is known; logged once it is.
+    let mut early: Vec<(bool, String)> = Vec::new();
+    if let Some(w) = &threads.warning {
+        early.push((true, w.clone()));
+    }
+    let use_gpu = choose_device(opts.device, &mut early);
+    let dir = case_dir(opts, cwd)?;
+    let mut case = ResolvedCase::load(&dir.case_file())?;
+    apply_overrides(opts, &mut case)?;
+    let log = if opts.bench.is_some() {
+        console::RunLog::terminal(opts.quiet)
+    } else {
+        if !opts.restart && !opts.force {
+            check_not_overwriting(&dir)?;
+        }
+        let path = text_log_path(&dir);
+        flume_core::manifest::Manifest::record(&dir.root, "run.log")
+            .map_err(|e| SolverError::io(&path, e))?;
+        console::RunLog::open(&path, opts.restart, opts.quiet)?
+    };
+    for (warning, line) in early {
+        if warning {
+            log.warn(&line);
+        } else {
+            log.info(&line);
+        }
+    }
+    let r = prepare_and_run(opts, &dir, case, use_gpu, &threads, &log);
+    if let Err(e) = &r {
+        log.record(&format!("error: {}", flume_core::message::error_line(e)));
+    }
+    r
+}
+
+/// Refuses to start a run from t = 0 over an earlier run's outputs: its frames, gauges and
+/// checkpoints would be replaced. `--restart` continues the earlier run, `--force` replaces it.
+pub fn check_not_overwriting(dir: &CaseDir) -> Result<(), SolverError> {
+    let frames = flume_core::vtk::read_series(&dir.series()).ok();
+    let has_checkpoint = std::fs::read_dir(dir.checkpoint_dir())
+        .map(|mut d| d.next().is_some())
+        .unwrap_or(false);
+    let earlier =
+        frames.as_ref().is_some_and(|f| !f.is_empty()) || dir.run_log().is_file() || has_checkpoint;
+    if !earlier {
+        return Ok(());
+    }
+    let reached = frames
+        .and_then(|f| f.last().map(|e| e.time))
+        .map(|t| format!(" (frames to t = {t:.4} s)"))
+        .unwrap_or_default();
+    Err(SolverError::WouldOverwrite(format!(
+        "{} already holds a run{reached}: `solver {} --restart --tmax T` continues it to a later T, `--force` runs it again from t = 0 and replaces its outputs",
+        dir.root.display(),
+        dir.root.display()
+    )))
+}
+
+/// The command-line values that can be checked before anything is read.
+fn check_options(opts: &Options) -> Result<(), SolverError> {
     positive("tmax", opts.tmax)?;
     positive("tout", opts.tout)?;
-    if opts.threads == Some(0) {
-        return Err(SolverError::BadOption(
-            "--threads must be at least 1".into(),
-        ));
-    }
     if opts.bench == Some(0) {
         return Err(SolverError::BadOption(
             "--bench needs at least 1 step".into(),
         ));
     }
-    // Which backend: the GPU when asked (an error without one), or for `auto` when a real GPU
-    // (not a CPU implementation such as lavapipe) is there; the CPU otherwise.
-    let use_gpu = match opts.device {
-        Device::Cpu => false,
-        Device::Gpu => true,
-        Device::Auto => match gpu::device::auto_choice() {
-            Ok(a) => {
-                if !opts.quiet {
-                    eprintln!("solver: device auto: GPU backend on {a}");
-                }
-                true
-            }
-            Err(why) => {
-                if !opts.quiet {
-                    eprintln!("solver: device auto: using the CPU backend ({why})");
-                }
-                false
-            }
-        },
-    };
-    let dir = case_dir(opts, cwd)?;
-    let mut case = ResolvedCase::load(&dir.case_file())?;
-    if let Some(t) = opts.tmax {
-        case.run.tmax = t;
+    if opts.restart && opts.bench.is_some() {
+        return Err(SolverError::BadOption(
+            "--restart and --bench do not go together".into(),
+        ));
     }
-    if let Some(t) = opts.tout {
-        case.run.tout = t;
-    }
-    for (name, v, slot) in [
-        (
-            "checkpoint-wall",
-            opts.checkpoint_wall,
-            &mut case.run.checkpoint_wall,
-        ),
-        (
-            "checkpoint-every",
-            opts.checkpoint_every,
-            &mut case.run.checkpoint_every,
-        ),
+    for (name, v) in [
+        ("checkpoint-wall", opts.checkpoint_wall),
+        ("checkpoint-every", opts.checkpoint_every),
     ] {
         if let Some(v) = v {
             if !(v.is_finite() && v >= 0.0) {
@@ -275,45 +377,113 @@ pub fn run(opts: &Options, cwd: &Path) -> Result<Outcome, SolverError> {
                     "--{name} must be a number of seconds >= 0 (0: off), got {v}"
                 )));
             }
-            *slot = v;
         }
     }
-    if opts.restart && opts.bench.is_some() {
-        return Err(SolverError::BadOption(
-            "--restart and --bench do not go together".into(),
-        ));
+    Ok(())
+}
+
+/// Which backend: the GPU when asked (an error later without one), or for `auto` when a real
+/// GPU (not a CPU implementation such as lavapipe) is there; the CPU otherwise. What `auto`
+/// found is noted in `notes` (warning flag, line).
+fn choose_device(device: Device, notes: &mut Vec<(bool, String)>) -> bool {
+    match device {
+        Device::Cpu => false,
+        Device::Gpu => true,
+        Device::Auto => match gpu::device::auto_choice() {
+            Ok(a) => {
+                notes.push((false, format!("device auto: GPU backend on {a}")));
+                true
+            }
+            Err(why) => {
+                notes.push((false, format!("device auto: using the CPU backend ({why})")));
+                false
+            }
+        },
     }
-    let resume = if opts.restart {
-        let (path, ck, warnings) =
-            checkpoint::latest(&dir.checkpoint_dir()).map_err(SolverError::Restart)?;
-        for w in warnings {
-            eprintln!("solver: warning: {w}");
+}
+
+/// The command line's overrides of the case's run settings (checked in [`check_options`]).
+fn apply_overrides(opts: &Options, case: &mut ResolvedCase) -> Result<(), SolverError> {
+    if let Some(t) = opts.tmax {
+        case.run.tmax = t;
+    }
+    if let Some(t) = opts.tout {
+        case.run.tout = t;
+    }
+    if let Some(v) = opts.checkpoint_wall {
+        case.run.checkpoint_wall = v;
+    }
+    if let Some(v) = opts.checkpoint_every {
+        case.run.checkpoint_every = v;
+    }
+    Ok(())
+}
+
+/// The newest good checkpoint, checked against the case and the requested tmax.
+fn load_resume(
+    opts: &Options,
+    dir: &CaseDir,
+    case: &ResolvedCase,
+    log: &console::RunLog,
+) -> Result<checkpoint::Checkpoint, SolverError> {
+    let (path, ck, warnings) =
+        checkpoint::latest(&dir.checkpoint_dir()).map_err(SolverError::Restart)?;
+    for w in warnings {
+        log.warn(&w);
+    }
+    let want = (case.dp, case.derived.h, case.counts.total as u64);
+    let got = (ck.stamp.dp, ck.stamp.h, ck.stamp.particles);
+    if want != got {
+        return Err(SolverError::Restart(format!(
+            "{} belongs to another case (dp {}, h {}, {} particles; this case: dp {}, h {}, {} particles): run without --restart",
+            path.display(),
+            got.0,
+            got.1,
+            got.2,
+            want.0,
+            want.1,
+            want.2
+        )));
+    }
+    if case.run.tmax <= ck.time {
+        return Err(SolverError::BadOption(format!(
+            "{}tmax = {} s is not after the checkpoint's t = {:.6} s ({}): nothing to continue; pass a later --tmax to extend the run",
+            if opts.tmax.is_some() { "--" } else { "run." },
+            case.run.tmax,
+            ck.time,
+            path.display()
+        )));
+    }
+    log.info(&format!(
+        "restarting from {} at t = {:.6} s (step {})",
+        path.display(),
+        ck.time,
+        ck.steps
+    ));
+    Ok(ck)
+}
+
+/// Checks what the run needs (checkpoint, disk, memory, particles), builds the backend and runs
+/// the case or the benchmark.
+fn prepare_and_run(
+    opts: &Options,
+    dir: &CaseDir,
+    case: ResolvedCase,
+    use_gpu: bool,
+    threads: &Threads,
+    log: &console::RunLog,
+) -> Result<Outcome, SolverError> {
+    if opts.bench.is_none() {
+        let n = remove_stale_temporaries(dir)?;
+        if n > 0 {
+            log.info(&format!(
+                "removed {n} temporary file(s) an interrupted write left behind"
+            ));
         }
-        let want = (case.dp, case.derived.h, case.counts.total as u64);
-        let got = (ck.stamp.dp, ck.stamp.h, ck.stamp.particles);
-        if want != got {
-            return Err(SolverError::Restart(format!(
-                "{} belongs to another case (dp {}, h {}, {} particles; this case: dp {}, h {}, {} particles): run without --restart",
-                path.display(),
-                got.0,
-                got.1,
-                got.2,
-                want.0,
-                want.1,
-                want.2
-            )));
-        }
-        if !opts.quiet {
-            eprintln!(
-                "solver: restarting from {} at t = {:.6} s (step {})",
-                path.display(),
-                ck.time,
-                ck.steps
-            );
-        }
-        Some(ck)
-    } else {
-        None
+    }
+    let resume = match opts.restart {
+        true => Some(load_resume(opts, dir, &case, log)?),
+        false => None,
     };
     let t_start = resume.as_ref().map_or(0.0, |c| c.time);
     if opts.bench.is_none() {
@@ -327,51 +497,29 @@ pub fn run(opts: &Options, cwd: &Path) -> Result<Outcome, SolverError> {
         )
         .map_err(SolverError::Resources)?;
         for w in warnings {
-            eprintln!("solver: warning: {w}");
+            log.warn(&w);
         }
     }
     let ppath = case.particles_path(&dir.root);
     let frame = flume_core::vtk::read_frame(&ppath)?;
+    // gencase writes every array; an initial state without one would be stepped from
+    // placeholders (velocity 0, density 1000, all fluid)
+    frame.require_for(&["Vel", "Rhop", "Type"], "the initial state")?;
+    case.check_particle_count(frame.particles.len(), &ppath)?;
     let mut builder = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = opts.threads {
+    if let Some(n) = threads.count {
         builder = builder.num_threads(n);
     }
     let pool = builder.build().map_err(|e| {
-        SolverError::BadOption(format!("cannot start {:?} threads: {e}", opts.threads))
+        SolverError::BadOption(format!(
+            "cannot start {} worker threads: {e}",
+            threads.count.unwrap_or_else(cores)
+        ))
     })?;
     let params = params::SimParams::from_case(&case);
-    let paddle = motion::Paddle::new(case.paddle.map(|p| p.law));
+    let paddle = motion::Paddle::new(case.paddle.map(|p| p.law)).at(t_start);
     pool.install(|| {
-        let mut backend: Box<dyn backend::Backend> = if use_gpu {
-            let mut g = gpu::GpuBackend::with_normals(
-                &frame.particles,
-                frame.normals.as_deref(),
-                params,
-                paddle.at(t_start),
-            )
-            .map_err(|e| match e {
-                gpu::GpuError::NoNormals | gpu::GpuError::NormalsLength { .. } => {
-                    SolverError::Device(format!("{}: {e}", ppath.display()))
-                }
-                e => SolverError::Device(e.to_string()),
-            })?;
-            if !opts.quiet {
-                eprintln!("solver: GPU backend on {}", g.adapter());
-            }
-            if opts.bench.is_some() {
-                gpu::device::bench_guard(g.adapter(), opts.bench_allow_cpu_adapter)
-                    .map_err(SolverError::Device)?;
-                // one wait per step instead of six (the pure throughput), unless the phases
-                // are to be timed apart
-                g.set_phase_timing(opts.bench_phases);
-            }
-            Box::new(g)
-        } else {
-            Box::new(
-                cpu::CpuBackend::with_normals(&frame.particles, frame.normals.as_deref(), params, paddle.at(t_start))
-                    .map_err(|source| SolverError::Particles { path: ppath.clone(), source })?,
-            )
-        };
+        let mut backend = make_backend(opts, use_gpu, &frame, &ppath, params, paddle, log)?;
         let backend = backend.as_mut();
         if let Some(steps) = opts.bench {
             let r = bench::bench(backend, &case, &params, steps)?;
@@ -388,43 +536,90 @@ pub fn run(opts: &Options, cwd: &Path) -> Result<Outcome, SolverError> {
         } else {
             run::ProgressMode::Plain(Duration::from_secs(10))
         };
-        if !opts.quiet {
-            eprintln!(
-                "solver: case {} in {}: {} particles ({} fluid), dp {} m, h {:.5} m, c0 {:.3} m/s, to t = {} s, frames every {} s, {} threads",
-                case.name,
-                dir.root.display(),
-                backend.total_count(),
-                backend.fluid_count(),
-                case.dp,
-                params.h,
-                params.c0,
-                case.run.tmax,
-                case.run.tout,
-                rayon::current_num_threads()
-            );
-        }
+        let n = rayon::current_num_threads();
+        log.info(&format!(
+            "case {} in {}: {} particles ({} fluid), dp {} m, h {:.5} m, c0 {:.3} m/s, to t = {} s, frames every {} s, {}",
+            case.name,
+            dir.root.display(),
+            backend.total_count(),
+            backend.fluid_count(),
+            case.dp,
+            params.h,
+            params.c0,
+            case.run.tmax,
+            case.run.tout,
+            if use_gpu { "GPU".to_string() } else { format!("{n} thread{}", if n == 1 { "" } else { "s" }) }
+        ));
         if let Some(ck) = &resume {
             backend.import_state(&ck.state).map_err(SolverError::Restart)?;
         }
         let cfg = run::RunConfig::from_case(&case, progress);
-        let s = run::run_case(backend, &case, &params, &dir, &cfg, resume.as_ref())?;
-        if !opts.quiet {
-            outln!(
-                "solver: done: {} steps to t = {:.4} s in {:.2} s wall, {:.3e} particle-steps/s ({} particles, {} removed, {} dt_min hits, {} frames; neighbours {:.1} s, interaction {:.1} s, integration {:.1} s, output {:.1} s)",
-                s.steps,
-                s.time,
-                s.wall.as_secs_f64(),
-                s.rate(),
-                s.particles,
-                s.removed,
-                s.dt_floored,
-                s.frames,
-                s.phases.neighbours.as_secs_f64(),
-                s.phases.interaction.as_secs_f64(),
-                s.phases.integration.as_secs_f64(),
-                s.output.as_secs_f64()
-            );
-        }
+        let s = run::run_case(backend, &case, &params, dir, &cfg, resume.as_ref(), log)?;
+        log.summary(&s.text());
         Ok(Outcome::Run(s))
     })
+}
+
+/// The backend the run asked for, holding the initial particles.
+fn make_backend(
+    opts: &Options,
+    use_gpu: bool,
+    frame: &flume_core::vtk::Frame,
+    ppath: &Path,
+    params: params::SimParams,
+    paddle: motion::PaddleKinematics,
+    log: &console::RunLog,
+) -> Result<Box<dyn backend::Backend>, SolverError> {
+    if !use_gpu {
+        let b = cpu::CpuBackend::with_normals(
+            &frame.particles,
+            frame.normals.as_deref(),
+            params,
+            paddle,
+        )
+        .map_err(|source| SolverError::Particles {
+            path: ppath.to_path_buf(),
+            source,
+        })?;
+        return Ok(Box::new(b));
+    }
+    let mut g =
+        gpu::GpuBackend::with_normals(&frame.particles, frame.normals.as_deref(), params, paddle)
+            .map_err(|e| match e {
+            gpu::GpuError::NoNormals | gpu::GpuError::NormalsLength { .. } => {
+                SolverError::Device(format!("{}: {e}", ppath.display()))
+            }
+            e => SolverError::Device(e.to_string()),
+        })?;
+    log.info(&format!("GPU backend on {}", g.adapter()));
+    if opts.bench.is_some() {
+        gpu::device::bench_guard(g.adapter(), opts.bench_allow_cpu_adapter)
+            .map_err(SolverError::Device)?;
+        // one wait per step instead of six (the pure throughput), unless the phases are to
+        // be timed apart
+        g.set_phase_timing(opts.bench_phases);
+    }
+    Ok(Box::new(g))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn thread_requests_are_capped_at_the_cores() {
+        assert_eq!(thread_count(None, 8).unwrap().count, None);
+        assert_eq!(thread_count(Some(3), 8).unwrap().count, Some(3));
+        let t = thread_count(Some(100_000), 2).unwrap();
+        assert_eq!(t.count, Some(2));
+        let w = t.warning.unwrap();
+        assert!(
+            w.contains("--threads 100000") && w.contains("2 cores"),
+            "{w}"
+        );
+        let e = thread_count(Some(0), 2).unwrap_err().to_string();
+        assert_eq!(e, "--threads must be at least 1");
+        // a machine whose cores are unknown still runs on one
+        assert_eq!(thread_count(Some(4), 0).unwrap().count, Some(1));
+    }
 }

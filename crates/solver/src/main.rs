@@ -11,13 +11,14 @@ struct Cli {
     /// The case directory gencase wrote (default: the last one gencase wrote from here).
     case_dir: Option<PathBuf>,
     /// Simulated time to run to [s] (overrides run.tmax).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     tmax: Option<f64>,
     /// Interval between VTK frames [s] (overrides run.tout).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     tout: Option<f64>,
-    /// Worker threads (default: all cores).
-    #[arg(long)]
+    /// Worker threads (default: all cores; more than the machine's cores are capped, with a
+    /// warning).
+    #[arg(long, allow_negative_numbers = true)]
     threads: Option<usize>,
     /// Where to run: cpu (rayon), gpu (wgpu: Vulkan, Metal, DX12 or GL) or auto (the GPU when a
     /// real one is found, not a CPU implementation such as lavapipe; the CPU otherwise).
@@ -47,13 +48,15 @@ struct Cli {
     #[arg(long)]
     restart: bool,
     /// Wall-clock interval between checkpoints [s], 0 for none (overrides run.checkpoint_wall).
-    #[arg(long, value_name = "SECONDS")]
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
     checkpoint_wall: Option<f64>,
     /// Simulated-time interval between checkpoints [s], 0 for none (overrides
     /// run.checkpoint_every).
-    #[arg(long, value_name = "SECONDS")]
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
     checkpoint_every: Option<f64>,
-    /// Run even if the memory and disk estimate says the run does not fit.
+    /// Run even if the memory and disk estimate says the run does not fit, or over an earlier
+    /// run in the case directory (its frames, gauges, checkpoints and logs are replaced;
+    /// without --force the solver refuses to start over them: --restart continues a run).
     #[arg(long)]
     force: bool,
 }
@@ -86,7 +89,7 @@ fn quiet_wayland_probe() {
     }
 }
 
-fn main() -> anyhow::Result<()> {
+fn main() {
     quiet_wayland_probe();
     let cli = Cli::parse();
     let opts = solver::Options {
@@ -104,14 +107,18 @@ fn main() -> anyhow::Result<()> {
         checkpoint_every: cli.checkpoint_every,
         force: cli.force,
     };
-    let cwd = std::env::current_dir()?;
+    let cwd = match std::env::current_dir() {
+        Ok(d) => d,
+        Err(e) => {
+            eprintln!("solver: error: cannot read the current directory: {e}");
+            std::process::exit(1);
+        }
+    };
     if let Err(e) = solver::run(&opts, &cwd) {
         if let solver::SolverError::Interrupted { .. } = e {
-            eprintln!("solver: {e}");
+            eprintln!("solver: {}", flume_core::message::error_report(&e));
             std::process::exit(130);
         }
-        eprintln!("solver: error: {e}");
-        std::process::exit(1);
+        flume_core::message::exit_on_error("solver", &e);
     }
-    Ok(())
 }

@@ -10,6 +10,7 @@
 use crate::backend::{HostParticles, Removed};
 use crate::SolverError;
 use flume_core::case::OutputTypes;
+use flume_core::csv_style::CsvSettings;
 use flume_core::layout::CaseDir;
 use flume_core::particles::{Kind, ParticleSet};
 use flume_core::vtk::{write_frame, write_series, FrameOptions, SeriesEntry};
@@ -52,14 +53,22 @@ pub struct Outputs {
     buf: ParticleSet,
     press: Vec<f32>,
     order: Vec<u32>,
+    /// The case's `run.csv` style.
+    csv: CsvSettings,
 }
 
 impl Outputs {
     /// Prepares the case directory's outputs, deleting frames of an earlier run (files named
     /// `part_NNNN.vtk` in the frames directory).
-    pub fn new(dir: &CaseDir, types: OutputTypes, arrays: &[String]) -> Result<Self, SolverError> {
+    pub fn new(
+        dir: &CaseDir,
+        types: OutputTypes,
+        arrays: &[String],
+        csv: &CsvSettings,
+    ) -> Result<Self, SolverError> {
         let frames = dir.frames_dir();
         std::fs::create_dir_all(&frames).map_err(|e| SolverError::io(&frames, e))?;
+        record_outputs(dir)?;
         let rd = std::fs::read_dir(&frames).map_err(|e| SolverError::io(&frames, e))?;
         for ent in rd.flatten() {
             let name = ent.file_name();
@@ -80,11 +89,12 @@ impl Outputs {
             },
             types,
             series: Vec::new(),
-            run_log: format!("{RUN_LOG_HEADER}\n"),
-            removed_log: format!("{REMOVED_HEADER}\n"),
+            run_log: format!("{}\n", csv.header(RUN_LOG_HEADER)),
+            removed_log: format!("{}\n", csv.header(REMOVED_HEADER)),
             buf: ParticleSet::default(),
             press: Vec::new(),
             order: Vec::new(),
+            csv: csv.clone(),
         })
     }
 
@@ -97,9 +107,11 @@ impl Outputs {
         series: Vec<SeriesEntry>,
         run_log: String,
         removed_log: String,
+        csv: &CsvSettings,
     ) -> Result<Self, SolverError> {
         let frames = dir.frames_dir();
         std::fs::create_dir_all(&frames).map_err(|e| SolverError::io(&frames, e))?;
+        record_outputs(dir)?;
         for (i, e) in series.iter().enumerate() {
             let p = dir.frame(i);
             if e.name != CaseDir::frame_name(i) || !p.is_file() {
@@ -133,6 +145,7 @@ impl Outputs {
             buf: ParticleSet::default(),
             press: Vec::new(),
             order: Vec::new(),
+            csv: csv.clone(),
         })
     }
 
@@ -197,6 +210,8 @@ impl Outputs {
         host: &HostParticles,
         t: f64,
     ) -> Result<(), SolverError> {
+        flume_core::manifest::Manifest::record_if_inside(&self.dir.root, path, false)
+            .map_err(|e| SolverError::io(path, e))?;
         let s = &host.set;
         self.order.clear();
         self.order.extend(0..s.len() as u32);
@@ -226,25 +241,41 @@ impl Outputs {
 
     /// Appends a run-log row and records removals; rewrites both logs.
     pub fn log(&mut self, row: &LogRow, removed: &[(f64, Removed)]) -> Result<(), SolverError> {
-        let _ = writeln!(
-            self.run_log,
-            "{:.9},{:.6e},{},{},{},{},{:.3}",
-            row.time, row.dt, row.steps, row.fluid, row.removed, row.dt_floored, row.wall
-        );
+        let c = &self.csv;
+        let cells = [
+            c.number(format!("{:.9}", row.time)),
+            c.number(format!("{:.6e}", row.dt)),
+            row.steps.to_string(),
+            row.fluid.to_string(),
+            row.removed.to_string(),
+            row.dt_floored.to_string(),
+            c.number(format!("{:.3}", row.wall)),
+        ];
+        let _ = writeln!(self.run_log, "{}", cells.join(c.sep()));
         for (t, r) in removed {
-            let _ = writeln!(
-                self.removed_log,
-                "{t:.9},{},{:.6},{:.6},{:.3},{}",
-                r.id,
-                r.pos[0],
-                r.pos[1],
-                r.rho,
-                r.reason.as_str()
-            );
+            let cells = [
+                c.number(format!("{t:.9}")),
+                r.id.to_string(),
+                c.number(format!("{:.6}", r.pos[0])),
+                c.number(format!("{:.6}", r.pos[1])),
+                c.number(format!("{:.3}", r.rho)),
+                r.reason.as_str().to_string(),
+            ];
+            let _ = writeln!(self.removed_log, "{}", cells.join(c.sep()));
         }
         write_text(&self.dir.run_log(), &self.run_log)?;
         write_text(&self.dir.removed_log(), &self.removed_log)
     }
+}
+
+/// Records the frames folder and the logs in the case directory's manifest (what gencase may
+/// remove on a rerun).
+fn record_outputs(dir: &CaseDir) -> Result<(), SolverError> {
+    use flume_core::manifest::Manifest;
+    let io = |e| SolverError::io(&Manifest::path(&dir.root), e);
+    Manifest::record_dir(&dir.root, "frames").map_err(io)?;
+    Manifest::record(&dir.root, "run_log.csv").map_err(io)?;
+    Manifest::record(&dir.root, "removed.csv").map_err(io)
 }
 
 fn write_text(path: &Path, text: &str) -> Result<(), SolverError> {

@@ -4,6 +4,7 @@
 //! interval, progress on a terminal or as plain log lines.
 
 use crate::backend::{Backend, HostParticles, PhaseTimes, Removed, Selection};
+use crate::console::RunLog;
 use crate::gauges::{Gauges, SamplerParams};
 use crate::motion::Paddle;
 use crate::output::{LogRow, Outputs};
@@ -93,6 +94,10 @@ pub struct RunSummary {
     pub wall: Duration,
     /// Sum over steps of the particles stepped.
     pub particle_steps: u64,
+    /// Of [`steps`](Self::steps), those taken before the checkpoint this run continued from.
+    pub resumed_steps: u64,
+    /// Of [`particle_steps`](Self::particle_steps), those before the checkpoint.
+    pub resumed_particle_steps: u64,
     /// Particles at the end (fluid and boundary).
     pub particles: usize,
     /// Fluid particles at the end.
@@ -110,22 +115,54 @@ pub struct RunSummary {
 }
 
 impl RunSummary {
-    /// Particle-steps per wall second.
+    /// Particle-steps per wall second of this run (after a restart, only the steps taken since
+    /// the checkpoint count: the wall time is this run's).
     pub fn rate(&self) -> f64 {
-        self.particle_steps as f64 / self.wall.as_secs_f64().max(1e-9)
+        (self.particle_steps - self.resumed_particle_steps) as f64
+            / self.wall.as_secs_f64().max(1e-9)
+    }
+
+    /// The summary line the solver prints at the end.
+    pub fn text(&self) -> String {
+        let continued = if self.resumed_steps > 0 {
+            format!(" ({} of them in this run)", self.steps - self.resumed_steps)
+        } else {
+            String::new()
+        };
+        format!(
+            "solver: done: {} steps{continued} to t = {:.4} s in {} wall, {:.3e} particle-steps/s ({} particles, {} removed, {} dt_min hits, {} frames; neighbours {:.1} s, interaction {:.1} s, integration {:.1} s, output {:.1} s)",
+            self.steps,
+            self.time,
+            crate::console::human_duration(self.wall.as_secs_f64()),
+            self.rate(),
+            self.particles,
+            self.removed,
+            self.dt_floored,
+            self.frames,
+            self.phases.neighbours.as_secs_f64(),
+            self.phases.interaction.as_secs_f64(),
+            self.phases.integration.as_secs_f64(),
+            self.output.as_secs_f64()
+        )
     }
 }
 
-struct Progress {
+struct Progress<'a> {
     mode: ProgressMode,
     bar: Option<ProgressBar>,
     last: Instant,
     tmax: f64,
+    /// Simulated time this run started from (0, or the checkpoint's).
+    t_start: f64,
     tick: u32,
+    log: &'a RunLog,
 }
 
-impl Progress {
-    fn new(mode: ProgressMode, tmax: f64) -> Self {
+/// How often a progress line goes to the log (and to stderr without a terminal bar).
+const PROGRESS_EVERY: Duration = Duration::from_secs(10);
+
+impl<'a> Progress<'a> {
+    fn new(mode: ProgressMode, tmax: f64, t_start: f64, log: &'a RunLog) -> Self {
         let bar = (mode == ProgressMode::Bar).then(|| {
             let b = ProgressBar::new((tmax * 1000.0).ceil() as u64);
             b.set_style(
@@ -140,10 +177,13 @@ impl Progress {
             bar,
             last: Instant::now(),
             tmax,
+            t_start,
             tick: 0,
+            log,
         }
     }
 
+    /// `wall` is this run's wall time so far.
     fn update(
         &mut self,
         t: f64,
@@ -153,37 +193,41 @@ impl Progress {
         removed: usize,
         wall: Duration,
     ) {
+        if let (ProgressMode::Bar, Some(b)) = (self.mode, &self.bar) {
+            self.tick += 1;
+            if self.tick >= 20 {
+                self.tick = 0;
+                b.set_position((t * 1000.0) as u64);
+                b.set_message(format!(
+                    "t {t:.3}/{} s, step {steps}, {particles} particles, {removed} removed",
+                    self.tmax
+                ));
+            }
+        }
+        let every = match self.mode {
+            ProgressMode::Plain(every) => every,
+            _ => PROGRESS_EVERY,
+        };
+        if self.last.elapsed() < every {
+            return;
+        }
+        self.last = Instant::now();
+        let w = wall.as_secs_f64();
+        let done = t - self.t_start;
+        let eta = if done > 0.0 {
+            crate::console::human_duration(w / done * (self.tmax - t).max(0.0))
+        } else {
+            "unknown".into()
+        };
+        let line = format!(
+            "t = {t:.4} / {} s ({:.0} %), step {steps}, dt {dt:.3e} s, {particles} particles, {removed} removed, wall {}, ETA {eta}",
+            self.tmax,
+            100.0 * t / self.tmax,
+            crate::console::human_duration(w)
+        );
         match self.mode {
-            ProgressMode::Quiet => {}
-            ProgressMode::Bar => {
-                self.tick += 1;
-                if self.tick >= 20 {
-                    self.tick = 0;
-                    if let Some(b) = &self.bar {
-                        b.set_position((t * 1000.0) as u64);
-                        b.set_message(format!(
-                            "t {t:.3}/{} s, step {steps}, {particles} particles, {removed} removed",
-                            self.tmax
-                        ));
-                    }
-                }
-            }
-            ProgressMode::Plain(every) => {
-                if self.last.elapsed() >= every {
-                    self.last = Instant::now();
-                    let w = wall.as_secs_f64();
-                    let eta = if t > 0.0 {
-                        w / t * (self.tmax - t).max(0.0)
-                    } else {
-                        0.0
-                    };
-                    eprintln!(
-                        "solver: t = {t:.4} / {} s ({:.0} %), step {steps}, dt {dt:.3e} s, {particles} particles, {removed} removed, wall {w:.1} s, ETA {eta:.0} s",
-                        self.tmax,
-                        100.0 * t / self.tmax
-                    );
-                }
-            }
+            ProgressMode::Plain(_) => self.log.info(&line),
+            _ => self.log.record(&line),
         }
     }
 
@@ -231,7 +275,7 @@ fn write_checkpoint(
     gauges: &mut Gauges,
     pending: &[(f64, Removed)],
     wall: f64,
-    quiet: bool,
+    log: &RunLog,
 ) -> Result<(), SolverError> {
     ck.last_wall = Instant::now();
     if !ck.supported || ck.last_steps == Some(st.steps) {
@@ -241,9 +285,7 @@ fn write_checkpoint(
         Ok(s) => s,
         Err(why) => {
             ck.supported = false;
-            if !quiet {
-                eprintln!("solver: warning: {why}; this run writes no checkpoints");
-            }
+            log.warn(&format!("{why}; this run writes no checkpoints"));
             return Ok(());
         }
     };
@@ -389,9 +431,9 @@ pub fn run_case(
     dir: &CaseDir,
     cfg: &RunConfig,
     resume: Option<&Checkpoint>,
+    log: &RunLog,
 ) -> Result<RunSummary, SolverError> {
     let start = Instant::now();
-    let quiet = cfg.progress == ProgressMode::Quiet;
     let paddle = Paddle::new(case.paddle.map(|p| p.law));
     let mut ts = TimeStep::new(
         DtParams {
@@ -422,13 +464,19 @@ pub fn run_case(
     let (mut outputs, mut gauges, mut st, mut pending) = match resume {
         None => {
             checkpoint::clear(&ck.dir).map_err(|e| SolverError::io(&ck.dir, e))?;
-            let outputs = Outputs::new(dir, case.run.output_types, &case.run.output_arrays)?;
+            let outputs = Outputs::new(
+                dir,
+                case.run.output_types,
+                &case.run.output_arrays,
+                &case.run.csv,
+            )?;
             let gauges = Gauges::new(
                 dir,
                 &case.gauges,
                 sp,
                 &params.domain,
                 case.still_water_level,
+                &case.run.csv,
             )?;
             let st = LoopState {
                 t: 0.0,
@@ -456,6 +504,7 @@ pub fn run_case(
                 c.series.clone(),
                 c.run_log.clone(),
                 c.removed_log.clone(),
+                &case.run.csv,
             )?;
             let gauges = Gauges::resume(
                 dir,
@@ -465,6 +514,7 @@ pub fn run_case(
                 case.still_water_level,
                 c.gauge_len,
                 c.gauge_next,
+                &case.run.csv,
             )?;
             ts.dt = c.dt;
             ts.floored = c.dt_floored;
@@ -502,7 +552,8 @@ pub fn run_case(
     let mut fluid = HostParticles::default();
     let mut removed_buf: Vec<Removed> = Vec::new();
     let mut bad_ids: Vec<u32> = Vec::new();
-    let mut progress = Progress::new(cfg.progress, cfg.tmax);
+    let resumed = resume.map_or((0, 0), |c| (c.steps, c.particle_steps));
+    let mut progress = Progress::new(cfg.progress, cfg.tmax, resume.map_or(0.0, |c| c.time), log);
     let mut output_time = Duration::ZERO;
     let eps = 1e-9 * cfg.tout;
     let wall = |st: &LoopState| st.wall_base + start.elapsed().as_secs_f64();
@@ -754,7 +805,7 @@ pub fn run_case(
                 &mut gauges,
                 &pending,
                 wall(&st),
-                quiet,
+                log,
             )?;
         }
         if let Some(signal) = signal {
@@ -814,7 +865,7 @@ pub fn run_case(
         &mut gauges,
         &pending,
         wall(&st),
-        quiet,
+        log,
     )?;
     gauges
         .finish()
@@ -825,6 +876,8 @@ pub fn run_case(
         time: st.t,
         wall: start.elapsed(),
         particle_steps: st.particle_steps,
+        resumed_steps: resumed.0,
+        resumed_particle_steps: resumed.1,
         particles: backend.total_count(),
         fluid: backend.fluid_count(),
         removed: st.removed,

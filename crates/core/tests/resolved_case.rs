@@ -1,0 +1,273 @@
+//! The resolved case (`case.yaml`) is validated whoever reads it: a hand-edited file with
+//! impossible values is refused with its line and field, and mangled text is an error, never a
+//! panic. The fixtures are gencase's output for cases/still_tank.yaml and cases/flume.yaml.
+
+use flume_core::resolve::ResolvedCase;
+use proptest::prelude::*;
+use std::path::Path;
+
+const TANK: &str = include_str!("data/resolved_still_tank.yaml");
+const FLUME: &str = include_str!("data/resolved_flume.yaml");
+
+fn load(text: &str) -> Result<ResolvedCase, flume_core::CaseError> {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("case.yaml");
+    std::fs::write(&p, text).unwrap();
+    ResolvedCase::load(&p).map_err(|mut e| {
+        e.file = "case.yaml".into();
+        e
+    })
+}
+
+/// `text` with the first line that starts (after indentation) with `from` replaced by `to`.
+fn edit(text: &str, from: &str, to: &str) -> String {
+    let mut done = false;
+    text.lines()
+        .map(|l| {
+            if !done && l.trim_start().starts_with(from) {
+                done = true;
+                let indent = &l[..l.len() - l.trim_start().len()];
+                format!("{indent}{to}")
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+        + "\n"
+}
+
+fn line_of(text: &str, start: &str) -> usize {
+    text.lines()
+        .position(|l| l.trim_start().starts_with(start))
+        .unwrap()
+        + 1
+}
+
+#[track_caller]
+fn refused(text: &str, field: &str, line: Option<usize>, words: &str) {
+    let e = load(text).expect_err("the edited case.yaml must be refused");
+    assert_eq!(e.field, field, "{e}");
+    assert_eq!(e.line, line, "{e}");
+    assert!(e.message.contains(words), "no '{words}' in {e}");
+    let shown = e.to_string();
+    assert!(shown.starts_with("case.yaml:"), "{shown}");
+}
+
+#[test]
+fn gencase_output_is_valid() {
+    let rc = load(TANK).unwrap();
+    assert_eq!(rc.counts.total, 1796);
+    rc.check_particle_count(1796, Path::new("initial.vtk"))
+        .unwrap();
+    let e = rc
+        .check_particle_count(1795, Path::new("initial.vtk"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("initial.vtk: holds 1795 particles") && e.contains("1796"),
+        "{e}"
+    );
+    assert!(load(FLUME).unwrap().paddle.is_some());
+}
+
+#[test]
+fn hand_edited_values_are_refused_with_line_and_field() {
+    let t = TANK;
+    let l = |s| Some(line_of(t, s));
+    refused(&edit(t, "dp:", "dp: -0.02"), "dp", l("dp:"), "positive");
+    refused(&edit(t, "dp:", "dp: .nan"), "dp", l("dp:"), "positive");
+    // dp alone changed: h and the mass belong to another spacing
+    refused(
+        &edit(t, "dp:", "dp: 0.01"),
+        "derived.h",
+        l("h:"),
+        "does not match",
+    );
+    refused(&edit(t, "h:", "h: .inf"), "derived.h", l("h:"), "positive");
+    refused(&edit(t, "c0:", "c0: 0"), "derived.c0", l("c0:"), "positive");
+    refused(
+        &edit(t, "b:", "b: 1.0"),
+        "derived.b",
+        l("b:"),
+        "does not match",
+    );
+    refused(
+        &edit(t, "mass:", "mass: -0.4"),
+        "derived.mass",
+        l("mass:"),
+        "positive",
+    );
+    refused(
+        &edit(t, "dt_initial:", "dt_initial: .nan"),
+        "derived.dt_initial",
+        l("dt_initial:"),
+        "positive",
+    );
+    refused(
+        &edit(t, "tout:", "tout: 0"),
+        "run.tout",
+        l("tout:"),
+        "positive",
+    );
+    refused(
+        &edit(t, "tmax:", "tmax: -1"),
+        "run.tmax",
+        l("tmax:"),
+        "positive",
+    );
+    refused(
+        &edit(t, "hdp:", "hdp: .nan"),
+        "constants.hdp",
+        l("hdp:"),
+        "positive",
+    );
+    refused(
+        &edit(t, "total:", "total: 1797"),
+        "counts.total",
+        l("total:"),
+        "fluid + fixed",
+    );
+    refused(
+        &edit(t, "fluid: 1250", "fluid: 18446744073709551615"),
+        "counts.total",
+        l("total:"),
+        "fluid + fixed",
+    );
+    refused(
+        &edit(&edit(t, "fluid: 1250", "fluid: 0"), "total:", "total: 546"),
+        "counts.fluid",
+        l("fluid: 1250"),
+        "no fluid",
+    );
+    refused(
+        &edit(t, "name:", "name: ../../x"),
+        "name",
+        l("name:"),
+        "one folder name",
+    );
+    refused(
+        &edit(t, "particles:", "particles: ../../elsewhere.vtk"),
+        "particles",
+        l("particles:"),
+        "inside the case directory",
+    );
+    // a domain that is not a box: its max x below its min
+    refused(
+        &edit(t, "- 1.1378822509939086", "- -1.0"),
+        "domain",
+        l("domain:"),
+        "box",
+    );
+    // gauges outside the domain or at NaN
+    refused(
+        &edit(t, "- 0.5", "- 7.5"),
+        "gauges.elevation",
+        l("elevation:"),
+        "outside the domain",
+    );
+    refused(
+        &edit(t, "- 0.4", "- .nan"),
+        "gauges.points",
+        l("points:"),
+        "finite",
+    );
+    refused(
+        &edit(t, "- 0.4", "- 9.0"),
+        "gauges.points",
+        l("points:"),
+        "outside the domain",
+    );
+    refused(
+        &edit(t, "interval:", "interval: 0"),
+        "gauges.interval",
+        l("interval:"),
+        "positive",
+    );
+    // the paddle's law
+    let f = FLUME;
+    refused(
+        &edit(f, "stroke:", "stroke: .nan"),
+        "paddle.law.stroke",
+        Some(line_of(f, "stroke:")),
+        "finite",
+    );
+    refused(
+        &edit(f, "period:", "period: 0"),
+        "paddle.period",
+        Some(line_of(f, "period:")),
+        "positive",
+    );
+}
+
+/// Every number of the fixture, as (line index, text before the number).
+fn number_lines(text: &str) -> Vec<(usize, String)> {
+    text.lines()
+        .enumerate()
+        .filter_map(|(i, l)| {
+            let (head, v) = l.rsplit_once(' ')?;
+            v.parse::<f64>().ok().map(|_| (i, head.to_string()))
+        })
+        .collect()
+}
+
+fn parse_validate(text: &str) {
+    let p = Path::new("case.yaml");
+    if let Ok(rc) = flume_core::case::parse_yaml::<ResolvedCase>(p, text) {
+        let _ = rc.validate(p, text);
+        let _ = rc.check_particle_count(usize::MAX, p);
+    }
+}
+
+const EDGES: [&str; 14] = [
+    "0",
+    "-0",
+    "-1",
+    ".nan",
+    ".inf",
+    "-.inf",
+    "5e-324",
+    "1e300",
+    "-1e300",
+    "1e-300",
+    "18446744073709551615",
+    "4000000000",
+    "1e999",
+    "0x10",
+];
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+    #[test]
+    fn edge_numbers_in_any_field_never_panic(pick in 0usize..1000, edge in 0usize..EDGES.len(), which in any::<bool>()) {
+        let base = if which { TANK } else { FLUME };
+        let nums = number_lines(base);
+        let (i, head) = &nums[pick % nums.len()];
+        let mut lines: Vec<String> = base.lines().map(String::from).collect();
+        lines[*i] = format!("{head} {}", EDGES[edge]);
+        let text = lines.join("\n");
+        parse_validate(&text);
+        // a non-finite value that validates would be a hole
+        let p = Path::new("case.yaml");
+        if let Ok(rc) = flume_core::case::parse_yaml::<ResolvedCase>(p, &text) {
+            if rc.validate(p, &text).is_ok() {
+                prop_assert!(
+                    !matches!(EDGES[edge], ".nan" | ".inf" | "-.inf" | "1e999"),
+                    "accepted {} at line {}: {}", EDGES[edge], i + 1, lines[*i]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn cut_and_spliced_lines_never_panic(line in 0usize..100, cut in 0usize..60, insert in "[ -~]{0,16}") {
+        let mut lines: Vec<String> = TANK.lines().map(String::from).collect();
+        let i = line % lines.len();
+        let l = &mut lines[i];
+        let at = cut.min(l.len());
+        l.truncate(at);
+        l.push_str(&insert);
+        parse_validate(&lines.join("\n"));
+    }
+}
