@@ -1,4 +1,5 @@
-# Probes for the paper's flume (Nguyen, Dinh & Basu 2021; SPEC.md section 1): run `post cases/lines.yaml`.
+# Probes for the paper's flume (Nguyen, Dinh & Basu 2021; docs/physics.md §10):
+# run `post cases/lines.yaml`.
 # Coordinates: x = 0 at the paddle's face at rest, z = 0 on the flat bed's surface, still water at z = 1.4 m.
 # Without `case:` post uses the case gencase last wrote from the current directory.
 # Times are relative to the run's end (`end`, `end - 0.22`) or `steady` (each gauge's steady

@@ -1,4 +1,4 @@
-// Interaction pass (SPEC.md section 2), the fused per-particle walk over the 3 x 3 cells
+// Interaction pass (docs/physics.md §4), the fused per-particle walk over the 3 x 3 cells
 // around each particle, mirroring solver::cpu::interact line for line:
 // - fluid particle a: acceleration (gravity excluded) from pressure (p_a + p_b)/(rho_a rho_b)
 //   and Monaghan viscosity, over fluid and boundary neighbours; density rate

@@ -1,6 +1,7 @@
 // Paddle pass: moving boundary particles are placed rigidly at rest + x_paddle(t) with velocity
-// x_paddle'(t), both from the host's exact law in f64 (SPEC.md 1b), handed over as a cell count
-// plus an f32 offset: at t + dt/2 after the predictor (stage 0), t + dt after the corrector.
+// x_paddle'(t), both from the host's exact law in f64 (docs/physics.md §8.2), handed over as a
+// cell count plus an f32 offset: at t + dt/2 after the predictor (stage 0), t + dt after the
+// corrector.
 
 @group(0) @binding(1) var<uniform> S: Step;
 @group(0) @binding(2) var<uniform> G: Stage;

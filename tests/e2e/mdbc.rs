@@ -44,13 +44,13 @@ fn bed_gaps(
     (gaps, lost)
 }
 
-/// The still tank of solver.rs (1 m x 0.5 m of water, dp 0.02, CFL 0.2) with `boundary`,
-/// the speed of sound's `coefsound` (c0 = coefsound sqrt(g 0.5 m); the paper's is 10), the
-/// fluid's rows placed by `rows` (`lattice`: SPEC.md 1b's default; `hydrostatic`: compressed to
-/// equilibrium), to `tmax`, with Fourtakas' density diffusion and a pressure probe at the
-/// interface + h (h = 1.2 sqrt(2) dp = 0.0339 m; the bed's interface is z = 0). Without
-/// density diffusion the mDBC tank is not steady: the bed's extrapolated densities feed the
-/// fluid's undamped density noise back (the deep layers' ghosts lie up to 7 dp away, which
+/// The still tank of solver.rs (1 m x 0.5 m of water, dp 0.02, CFL 0.2) with `boundary`, the
+/// speed of sound's `coefsound` (c0 = coefsound sqrt(g 0.5 m); the paper's is 10), the fluid's
+/// rows placed by `rows` (`lattice`: the default, docs/physics.md §3.3; `hydrostatic`:
+/// compressed to equilibrium), to `tmax`, with Fourtakas' density diffusion and a pressure
+/// probe at the interface + h (h = 1.2 sqrt(2) dp = 0.0339 m; the bed's interface is z = 0).
+/// Without density diffusion the mDBC tank is not steady: the bed's extrapolated densities feed
+/// the fluid's undamped density noise back (the deep layers' ghosts lie up to 7 dp away, which
 /// amplifies the gradient's noise), and a sloshing mode grows from t = 0.6 s (0.1 m/s and
 /// pressure noise of 50 % by t = 2 s); DualSPHysics runs mDBC with density diffusion.
 fn tank_yaml_with(boundary: &str, rows: &str, coefsound: f64, tmax: f64) -> String {
@@ -145,8 +145,8 @@ fn still_tank(tmp: &Path, boundary: &str, rows: &str, coefsound: f64, window: [f
 }
 
 /// Still tank, DBC against mDBC. The gap (mean z of the lowest fluid row minus the bed's
-/// interface, SPEC.md 1b) starts at 0.5 dp; settled, mDBC's stays in [0.4, 0.6] dp (measured
-/// 0.47 dp from hydrostatic rows, whose lowest row starts at 0.495 dp; 0.51 dp from the
+/// interface, docs/physics.md §1.1) starts at 0.5 dp; settled, mDBC's stays in [0.4, 0.6] dp
+/// (measured 0.47 dp from hydrostatic rows, whose lowest row starts at 0.495 dp; 0.51 dp from the
 /// lattice). DBC's is measured and printed, not asserted: here it does not grow but shrinks,
 /// to 0.39 dp (the bed starts at rho0 and the fluid sinks into it until its density balances
 /// the column).
@@ -161,10 +161,10 @@ fn still_tank(tmp: &Path, boundary: &str, rows: &str, coefsound: f64, window: [f
 /// - at DualSPHysics' default coefsound 20, within the 1 % of rho0 g (mean surface -
 ///   z) (measured +0.31 %).
 ///
-/// From SPEC.md's lattice start (rows dp apart carrying the hydrostatic density) mDBC measures
-/// +2.3 % at coefsound 10 over [1, 2] s, asserted within 3 %: the particle volumes m / rho do
-/// not tile the lattice, the rows close up, and continuity adds that compression to a density
-/// that already held it, so the pressure exceeds the weight of the water above (+2.5 %,
+/// From the lattice start (docs/physics.md §3.3: rows dp apart carrying the hydrostatic density)
+/// mDBC measures +2.3 % at coefsound 10 over [1, 2] s, asserted within 3 %: the particle volumes
+/// m / rho do not tile the lattice, the rows close up, and continuity adds that compression to a
+/// density that already held it, so the pressure exceeds the weight of the water above (+2.5 %,
 /// printed). DBC from hydrostatic rows, coefsound 10, [1, 2] s: printed (+0.63 %).
 #[test]
 fn mdbc_closes_the_gap_in_a_still_tank() {

@@ -311,7 +311,7 @@ flume:
     wave: {height: 0.2, period: 1.31, order: 2, phase: 0, ramp_periods: 1}
 ";
 
-/// The paddle's particles sit at rest + x_paddle(t) at every output time (SPEC.md section 3,
+/// The paddle's particles sit at rest + x_paddle(t) at every output time (docs/physics.md §8.2,
 /// the ramp included: the first frames fall inside the 1.31 s ramp), to f32 rounding of the
 /// frame's points (1e-6 m), and move with x_paddle'(t).
 #[test]
@@ -373,7 +373,7 @@ fn up_crossings(rows: &[(f64, f64)], t0: f64, t1: f64) -> Vec<f64> {
         .collect()
 }
 
-/// The reduced flume of DESIGN.md (dp 0.04, 6 m flat bed, 1:3 beach, CFL 0.2, 8 s, about
+/// The reduced flume (dp 0.04, 6 m flat bed, 1:3 beach, CFL 0.2, 8 s, about
 /// 2e8 particle-steps). At the gauge a wavelength (2.7 m) from the paddle, over t in [4, 8] s
 /// (after the wave front and the ramp): the mean zero-up-crossing period is within 2 % of
 /// T = 1.31 s and the mean crest-to-trough height within 25 % of H = 0.2 m. In each frame of

@@ -1,6 +1,6 @@
 //! The case file (YAML) that `gencase` reads: schema, defaults and validation.
 //!
-//! Every key but the geometry has a default (SPEC.md 1b). Unknown keys are errors
+//! Every key but the geometry has a default (docs/physics.md §1.3). Unknown keys are errors
 //! (`deny_unknown_fields`), reported with the nearest valid key. Errors name the file, the
 //! line and the field.
 
@@ -217,7 +217,7 @@ pub struct CaseFile {
     pub domain: Option<BoxSpec>,
 }
 
-/// Density diffusion term in the continuity equation (SPEC.md section 2).
+/// Density diffusion term in the continuity equation (docs/physics.md §4.4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum DensityDiffusion {
@@ -232,7 +232,7 @@ pub enum DensityDiffusion {
     FourtakasFull,
 }
 
-/// Physical and numerical constants, defaults from SPEC.md 1b.
+/// Physical and numerical constants, defaults in docs/physics.md §1.3.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Constants {
@@ -280,7 +280,7 @@ pub struct Constants {
     pub mdbc_form: MdbcForm,
 }
 
-/// The boundary condition (SPEC.md section 2; English et al. 2022 for mDBC).
+/// The boundary condition (docs/physics.md §6; English et al. 2022 for mDBC).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum BoundaryCondition {
@@ -622,7 +622,7 @@ pub struct FluidShape {
     /// Still surface for the hydrostatic initial density [m]; default the region's top.
     #[serde(default)]
     pub surface: Option<f64>,
-    /// Where the rows start: on the lattice (default, SPEC.md 1b) or compressed to
+    /// Where the rows start: on the lattice (default, docs/physics.md §3.3) or compressed to
     /// hydrostatic equilibrium.
     #[serde(default)]
     pub rows: Rows,
@@ -632,11 +632,11 @@ pub struct FluidShape {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Rows {
-    /// dp apart on the lattice, with the hydrostatic density (SPEC.md 1b, as DualSPHysics).
-    /// The volumes m / rho then fall short of dp^2 with depth, the rows close up as the run
-    /// starts, and continuity adds that compression to a density that already held it: the
-    /// settled pressure exceeds the weight of the water above (by 2.5 % near the bed of a
-    /// 0.5 m still tank at coefsound 10).
+    /// dp apart on the lattice, with the hydrostatic density (docs/physics.md §3.3, as
+    /// DualSPHysics). The volumes m / rho then fall short of dp^2 with depth, the rows close up as
+    /// the run starts, and continuity adds that compression to a density that already held it: the
+    /// settled pressure exceeds the weight of the water above (by 2.5 % near the bed of a 0.5 m
+    /// still tank at coefsound 10).
     #[default]
     Lattice,
     /// Rows moved down to `dp rho0 / rho` apart (same densities): the column starts in

@@ -1,4 +1,4 @@
-//! Tait equation of state and the hydrostatic initial density (SPEC.md sections 1b and 2).
+//! Tait equation of state and the hydrostatic initial density (docs/physics.md §3).
 
 use num_traits::Float;
 

@@ -1,5 +1,6 @@
-//! MeasureTool-style interpolation (SPEC.md section 5): Shepard-normalised Wendland sums over
-//! fluid particles, and the free-surface elevation by the kernel-sum crossing along a vertical.
+//! MeasureTool-style interpolation (docs/physics.md §9.1-9.2): Shepard-normalised Wendland
+//! sums over fluid particles, and the free-surface elevation by the kernel-sum crossing along a
+//! vertical.
 //!
 //! The solver's gauges and `post` both sample through [`Sampler`], so they cannot disagree.
 
@@ -43,8 +44,9 @@ pub struct InterpSettings {
 /// The smallest `step_dp`. The search costs one kernel sum per step, (z range) / (step_dp dp)
 /// of them per gauge and frame: at the default 0.25 a 2.4 m search at dp 0.02 takes 480 steps,
 /// at 1e-3 120 000. A finer step gains nothing: the linear interpolation between steps is
-/// already within 0.002 dp of its limit at dp/4 (SPEC.md 5), and f32 frame positions resolve no
-/// finer than about 1e-6 m. A step of 1e-12 dp would take 1e14 steps (days per gauge).
+/// already within 0.002 dp of its limit at dp/4 (docs/physics.md §9.2), and f32 frame
+/// positions resolve no finer than about 1e-6 m. A step of 1e-12 dp would take 1e14 steps
+/// (days per gauge).
 pub const MIN_STEP_DP: f64 = 1e-3;
 
 fn d_threshold() -> f64 {

@@ -1,4 +1,4 @@
-//! The 2-D Wendland (quintic) kernel, support 2h (SPEC.md section 2).
+//! The 2-D Wendland (quintic) kernel, support 2h (docs/physics.md §2.1).
 //!
 //! `W(q) = alpha_D (1 - q/2)^4 (2q + 1)`, `alpha_D = 7 / (4 pi h^2)`, `q = r / h`, and
 //! `grad_a W = F(r) r_ab` with `F = -(5 alpha_D / h^2) (1 - q/2)^3`. The functions are generic
@@ -62,7 +62,7 @@ impl<T: Float> Wendland<T> {
     }
 }
 
-/// Smoothing length `h = coefh sqrt(2) dp` in 2-D (SPEC.md section 2).
+/// Smoothing length `h = coefh sqrt(2) dp` in 2-D (docs/physics.md §2.2).
 pub fn smoothing_length(coefh: f64, dp: f64) -> f64 {
     coefh * std::f64::consts::SQRT_2 * dp
 }

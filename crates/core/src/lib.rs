@@ -7,8 +7,8 @@
 //! interpolation and free-surface elevation ([`interp`], over the cell grid in [`grid`]), and
 //! the case directory's layout ([`layout`]).
 //!
-//! Conventions (SPEC.md 1b): 2-D, x along the flume from the paddle's face at rest, z up from
-//! the bed's surface, SI units throughout (m, s, kg/m^3, Pa).
+//! Conventions (docs/physics.md §1.1): 2-D, x along the flume from the paddle's face at rest,
+//! z up from the bed's surface, SI units throughout (m, s, kg/m^3, Pa).
 
 pub mod case;
 pub mod csv_style;

@@ -15,7 +15,7 @@ pub const RESOLVED_VERSION: u32 = 1;
 /// (a dp far too small for the geometry), not a simulation this toolkit can run.
 pub const MAX_PARTICLES: usize = 1 << 31;
 
-/// Constants derived from the case (SPEC.md sections 1b and 2).
+/// Constants derived from the case (docs/physics.md §2, §3 and §5.2).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Derived {

@@ -1,5 +1,5 @@
 //! Water-wave theory: linear dispersion, the Madsen (1971) second-order piston paddle law,
-//! second-order Stokes surface elevation and the validity checks (SPEC.md section 3).
+//! second-order Stokes surface elevation and the validity checks (docs/physics.md §8).
 //!
 //! Used by gencase (warnings, domain sizing), the solver (the paddle's motion) and post
 //! (theory lines), so all three agree.
@@ -161,7 +161,7 @@ pub fn stokes2_eta(height: f64, wave: &LinearWave, theta: f64) -> f64 {
     0.5 * height * theta.cos() + a2 * (2.0 * theta).cos()
 }
 
-/// Warnings on the wave's validity for a second-order paddle (SPEC.md section 3).
+/// Warnings on the wave's validity for a second-order paddle (docs/physics.md §8.3).
 pub fn validity_warnings(height: f64, wave: &LinearWave) -> Vec<String> {
     let mut out = Vec::new();
     let d = wave.depth;

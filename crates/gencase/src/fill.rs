@@ -1,4 +1,4 @@
-//! Lattice fill of geometry primitives (SPEC.md 1b).
+//! Lattice fill of geometry primitives (docs/physics.md §1.1 and §3.3).
 //!
 //! Every particle sits on one global lattice, `x = (i + 1/2) dp`, `z = (j + 1/2) dp`, so that a
 //! wall whose interface lies on a multiple of dp has its particles at dp/2, 3dp/2, ... behind it

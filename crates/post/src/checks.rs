@@ -1,6 +1,6 @@
-//! Constantin's exact qualitative results for a steady periodic irrotational wave (SPEC.md
-//! section 4), checked one by one on sampled profiles, each with a measured figure and a
-//! verdict:
+//! Constantin's exact qualitative results for a steady periodic irrotational wave
+//! (docs/physics.md §9.7), checked one by one on sampled profiles, each with a measured figure
+//! and a verdict:
 //!
 //! - a monotonic trend is measured as the fraction of consecutive samples in the right order,
 //!   after thinning the samples to a spacing of at least `min_spacing` (2h by default: finer

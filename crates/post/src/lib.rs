@@ -1,5 +1,5 @@
 //! `post`: MeasureTool-style probes of a run's particle frames into CSV, VTK and plots, and
-//! the wave analysis the paper does by hand (SPEC.md section 5).
+//! the wave analysis the paper does by hand (docs/physics.md §9).
 //!
 //! The flow: the probes file ([`probes`]) names the case, the output times and the probe
 //! sets; [`sample`] reads the frames and samples every set through
@@ -411,7 +411,7 @@ fn run_lines(opts: &Options, lines_path: &Path) -> Result<Summary, PostError> {
             warnings.push(format!(
                 "waves skipped: no gauge has a whole wave in its window{} (the frames end at t = {} s): no waves file",
                 w.window.map_or(String::new(), |win| format!(" ({})", win.describe())),
-                fmt_coord(run_end)
+                fmt_num(run_end)
             ));
             waves.clear();
         } else if waves.iter().any(|g| g.stats.waves == 0) {
@@ -1422,15 +1422,15 @@ fn phase_samples(
     if frames.len() < 8 || span.is_nan() || span < 2.0 * wave.period {
         return Ok(Err(format!(
             "the window {} to {} s at x = {} m ({}) holds {} output frame(s) over {} s; the phase average needs two periods (2 T = {} s) and at least 8 frames (the frames run from {} to {} s)",
-            fmt_coord(window[0]),
-            fmt_coord(window[1]),
-            fmt_coord(pa.x),
+            fmt_num(window[0]),
+            fmt_num(window[1]),
+            fmt_num(pa.x),
             pa.window.map_or("steady".into(), |w| w.describe()),
             frames.len(),
-            fmt_coord((window[1] - window[0]).max(0.0)),
-            fmt_coord(2.0 * wave.period),
-            fmt_coord(t0),
-            fmt_coord(t1)
+            fmt_num((window[1] - window[0]).max(0.0)),
+            fmt_num(2.0 * wave.period),
+            fmt_num(t0),
+            fmt_num(t1)
         )));
     }
     let z = probes::spaced(

@@ -16,7 +16,7 @@ use std::process::ExitCode;
 ///
 /// Reads the probes file (LINES.yaml), samples the run's particle frames at its probe sets
 /// (Shepard-normalised Wendland interpolation over fluid particles; free-surface elevation by
-/// the kernel-sum crossing, SPEC.md section 5) and writes, under <case>/post/ by default:
+/// the kernel-sum crossing, docs/physics.md §9.1-9.2) and writes, under <case>/post/ by default:
 /// one CSV per probe set (header with units, rows per output time, columns per point; an empty
 /// cell where a probe has no fluid, never 0), a points file per set, a VTK series per set to
 /// overlay in ParaView, PNG and SVG plots, wave height and period by zero crossing, crests

@@ -47,7 +47,7 @@ pub struct LinesFile {
     /// Which output times to use (default all).
     #[serde(default)]
     pub times: TimesSpec,
-    /// Interpolation settings (SPEC.md section 5).
+    /// Interpolation settings (docs/physics.md §9.1-9.2).
     #[serde(default)]
     pub interp: InterpSettings,
     /// Include boundary particles in the sums (default false: fluid only, as MeasureTool).
@@ -1284,7 +1284,7 @@ pub fn expand(
                 return Err(e("height_h", format!("must be positive, got {}", num(hh))));
             }
             let z = hh * h;
-            note = format!("bed line at z = {z:.5} m = the bed's interface (z = 0) + {hh} h, h = {h:.5} m: a probe on the wall itself reads no fluid (SPEC.md 5)");
+            note = format!("bed line at z = {z:.5} m = the bed's interface (z = 0) + {hh} h, h = {h:.5} m: a probe on the wall itself reads no fluid (docs/physics.md §9.3)");
             let n = spaced_len(a, b, spec.count, spec.spacing.or(Some(dp)));
             match (spec.count, spec.spacing) {
                 (Some(c), _) => cap("count", n, format!("count {c}"))?,

@@ -28,7 +28,7 @@
 
 use crate::analysis::{self, CrestResult, WaveStats, ZeroCrossing};
 use crate::checks::{self, BedLine, Check, Field, Profile, Settings};
-use crate::csv_out::{fmt_coord, fmt_value, write_table};
+use crate::csv_out::{fmt_coord, fmt_num, fmt_value, write_table};
 use crate::plot::{self, Chart, Curve};
 use crate::probes::{TimeRef, WindowSpec};
 use crate::reflection::{self, Reflection};
@@ -976,9 +976,9 @@ pub fn build(inp: &Inputs) -> Result<Report, PostError> {
             "gauges",
             format!(
                 "no gauge has a whole wave in a steady window of more than two periods (T = {} s): the frames end at t = {} s, the earliest steady window starts at t = {} s; run longer for wave heights and periods at the gauges",
-                fmt_coord(tt),
-                fmt_coord(t_last),
-                fmt_coord(earliest)
+                fmt_num(tt),
+                fmt_num(t_last),
+                fmt_num(earliest)
             ),
         ));
         gauges.clear();
@@ -2186,7 +2186,7 @@ pub fn summary(r: &Report) -> String {
     let _ = writeln!(
         s,
         "\nreport at t = {} s: {} crests and troughs; mean spacing {} m (linear L {:.4}, exact L {:.4}); fitted phase x0 = {} m; Constantin's checks pass {}/{} on SPH, {}/{} on the exact wave",
-        fmt_coord(r.time),
+        fmt_num(r.time),
         r.extrema.len(),
         f4(r.mean_spacing),
         r.linear_length,

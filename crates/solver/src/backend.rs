@@ -6,7 +6,7 @@ use crate::motion::PaddleState;
 use flume_core::particles::{Kind, ParticleSet};
 use std::time::Duration;
 
-/// Maxima of one interaction pass, for the time step (SPEC.md section 2).
+/// Maxima of one interaction pass, for the time step (docs/physics.md §5.2).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct StageStats {
     /// max |a| over fluid particles, gravity excluded [m/s^2].

@@ -1,4 +1,4 @@
-//! The WCSPH solver (SPEC.md sections 2 and 3): reads a case directory written by `gencase`,
+//! The WCSPH solver (docs/physics.md §2-§8): reads a case directory written by `gencase`,
 //! steps the particles on a backend (the CPU one, rayon-parallel), writes VTK frames, the run
 //! log, the removal log and gauge records.
 //!

@@ -1,5 +1,6 @@
-//! The paddle's motion on the host, in f64 (SPEC.md 1b and 3): the backend is handed the
-//! displacement and velocity from the exact law at the half step and at the full step.
+//! The paddle's motion on the host, in f64 (docs/physics.md §1.2 and §8.2): the backend is
+//! handed the displacement and velocity from the exact law at the half step and at the full
+//! step.
 
 use flume_core::waves::PistonLaw;
 

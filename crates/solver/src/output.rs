@@ -1,7 +1,7 @@
-//! Output files (SPEC.md section 6): a legacy VTK frame per output time with the `.vtk.series`
-//! index, the run log and the removal log. Every file is written under a temporary name and
-//! renamed (the logs are rewritten whole at each flush; they hold one row per frame), so a crash
-//! never leaves a truncated file under a final name.
+//! Output files (docs/architecture.md §3): a legacy VTK frame per output time with the
+//! `.vtk.series` index, the run log and the removal log. Every file is written under a temporary
+//! name and renamed (the logs are rewritten whole at each flush; they hold one row per frame), so
+//! a crash never leaves a truncated file under a final name.
 //!
 //! Frames hold the particle types and point arrays the case's `run.output_types` and
 //! `run.output_arrays` select, ordered by particle id, with single-precision points (x, 0, z)

@@ -1,4 +1,5 @@
-//! The constants one run needs, gathered from the resolved case (SPEC.md sections 1b and 2).
+//! The constants one run needs, gathered from the resolved case (docs/physics.md §1.3 and
+//! §2-§7).
 
 use flume_core::case::{BoundaryCondition, BoxSpec, DensityDiffusion, Slip};
 use flume_core::ResolvedCase;

@@ -1,4 +1,4 @@
-//! The variable time step (SPEC.md section 2), as DualSPHysics chooses it:
+//! The variable time step (docs/physics.md §5.2), as DualSPHysics chooses it:
 //! `dt = CFL min(dt_f, dt_cv)`, `dt_f = sqrt(h / max|a|)` over fluid (acceleration without
 //! gravity), `dt_cv = h / (max(c0, 10 v_max) + h max_ab (v_ab . r_ab)/(r^2 + eta^2))`, the last
 //! maximum over separating pairs only; the next step uses the smaller of the predictor's and the

@@ -1,5 +1,5 @@
-//! The symplectic predictor/corrector (SPEC.md section 2), dynamic boundary conditions and the
-//! removal of fluid particles that leave the domain or the density bounds.
+//! The symplectic predictor/corrector (docs/physics.md §5.1), dynamic boundary conditions
+//! (§6.1) and the removal of fluid particles that leave the domain or the density bounds.
 //!
 //! - predictor: `v½ = vⁿ + dt/2 aⁿ`, `r½ = rⁿ + dt/2 vⁿ`, `rho½ = rhoⁿ + dt/2 (drho/dt)ⁿ`;
 //! - corrector: `vⁿ⁺¹ = vⁿ + dt a½`, `rⁿ⁺¹ = rⁿ + dt (vⁿ + vⁿ⁺¹)/2`,

@@ -1,4 +1,4 @@
-//! The fused interaction pass (SPEC.md section 2): one walk over the cell list per half step
+//! The fused interaction pass (docs/physics.md §4): one walk over the cell list per half step
 //! computes, for every particle, the acceleration, the density rate and the time-step maxima.
 //!
 //! Arithmetic is f32 on relative vectors: each particle carries its f32 offset from its cell's
