@@ -21,6 +21,15 @@ if [ ${#need[@]} -gt 0 ]; then
   fi
 fi
 
+# Mesa's Vulkan driver probes for a Wayland display when the GPU tests enumerate adapters and
+# libwayland prints "error: XDG_RUNTIME_DIR is invalid" without a runtime directory (CI, ssh):
+# give the tests a private one, so the log holds no error lines that are not errors.
+if [ -z "${XDG_RUNTIME_DIR:-}" ] || [ ! -d "${XDG_RUNTIME_DIR}" ]; then
+  XDG_RUNTIME_DIR=$(mktemp -d)
+  chmod 700 "$XDG_RUNTIME_DIR"
+  export XDG_RUNTIME_DIR
+fi
+
 echo "== cargo fmt --check"
 cargo fmt --all -- --check
 echo "== cargo clippy"

@@ -377,6 +377,82 @@ fn post_probes_a_synthetic_wave_into_csv() {
 }
 
 #[test]
+fn post_writes_the_spectra_of_the_wave_gauges() {
+    // 10 s of the regular wave (a = 0.03 m, T = 1 s) at frames every 0.05 s: 4 segments of 4 s,
+    // the wave on a bin. Hm0 = 2 sqrt(2) a within 5 %, Tp = T within 2 %, H1/3 = Hmax = 2 a and
+    // Tz = T as the zero crossing gives them; the short default window elsewhere is skipped.
+    let tmp = tempfile::tempdir().unwrap();
+    let case = synthetic_case_with(tmp.path(), 200, &["Vel", "Rhop", "Press", "Type"]);
+    std::fs::write(
+        tmp.path().join("lines.yaml"),
+        "case: case
+probes:
+  - {name: gauges, kind: elevation, x: [1.0, 2.25]}
+waves: {probes: gauges, window: [0.0, 10.0]}
+",
+    )
+    .unwrap();
+    run_ok("post", &["lines.yaml", "--decimal-comma"], tmp.path());
+    let post = case.join("post");
+    let summary = std::fs::read_to_string(post.join("summary.txt")).unwrap();
+    assert!(!summary.contains("no spectrum"), "{summary}");
+    assert!(summary.contains("wave spectra (Welch"), "{summary}");
+    let (h, rows) = read_csv(&post.join("waves_spectra.csv"), b';');
+    let col = |name: &str| {
+        h.iter()
+            .position(|c| c == name)
+            .unwrap_or_else(|| panic!("{name}: {h:?}"))
+    };
+    let n = |s: &str| num(&s.replace(',', "."));
+    assert_eq!(rows.len(), 2);
+    let hm0 = 2.0 * 2f64.sqrt() * AMP;
+    for (r, x) in rows.iter().zip([1.0, 2.25]) {
+        assert_eq!(n(&r[col("x [m]")]), x);
+        assert_eq!(r[col("segments")], "4");
+        let v = n(&r[col("Hm0 [m]")]);
+        assert!((v / hm0 - 1.0).abs() < 0.05, "Hm0 {v} vs {hm0}");
+        let v = n(&r[col("Tp [s]")]);
+        assert!((v / PERIOD - 1.0).abs() < 0.02, "Tp {v}");
+        for c in ["Tm01 [s]", "Tm02 [s]", "Tz [s]"] {
+            let v = n(&r[col(c)]);
+            assert!((v / PERIOD - 1.0).abs() < 0.03, "{c} {v}");
+        }
+        for c in ["H1/3 [m]", "Hmax [m]", "Hrms [m]"] {
+            let v = n(&r[col(c)]);
+            assert!((v / (2.0 * AMP) - 1.0).abs() < 0.05, "{c} {v}");
+        }
+        assert!(n(&r[col("waves")]) >= 9.0);
+    }
+    let (h, rows) = read_csv(&post.join("waves_spectrum.csv"), b';');
+    assert_eq!(h[0], "f at x=1 m [Hz]");
+    assert_eq!(h[3], "S at x=2.25 m [m^2/Hz]");
+    assert_eq!(rows.len(), 41, "bins 0 to 10 Hz every 0.25 Hz");
+    assert!(post.join("plots/waves_spectrum.png").is_file());
+
+    // the first test's window of 2 s: no spectrum, one warning, no file
+    std::fs::write(
+        tmp.path().join("short.yaml"),
+        "case: case
+probes:
+  - {name: gauges, kind: elevation, x: [1.0, 2.25]}
+waves: {probes: gauges, window: [1.0, 3.0]}
+output: short
+",
+    )
+    .unwrap();
+    let out = run("post", &["short.yaml"], tmp.path());
+    assert!(out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    let warned: Vec<&str> = err
+        .lines()
+        .filter(|l| l.starts_with("post: warning: waves: 2 of 2 gauges get no spectrum"))
+        .collect();
+    assert_eq!(warned.len(), 1, "{err}");
+    assert!(!tmp.path().join("short/waves_spectra.csv").exists());
+    assert!(tmp.path().join("short/waves_gauges.csv").is_file());
+}
+
+#[test]
 fn post_plots_every_gauge_with_rounded_times_and_the_solvers_gauges() {
     let tmp = tempfile::tempdir().unwrap();
     let case = synthetic_case_with(tmp.path(), 20, &["Vel", "Rhop", "Press", "Type"]);

@@ -25,6 +25,7 @@ pub mod particles;
 pub mod resolve;
 pub mod streamfn;
 pub mod vtk;
+pub mod wavegen;
 pub mod waves;
 pub mod yaml_input;
 

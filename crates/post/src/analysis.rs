@@ -89,16 +89,40 @@ fn refined_extremum(t: &[f64], y: &[f64], lo: usize, hi: usize, max: bool) -> (f
     }
 }
 
-/// Wave height and period by zero crossing of `eta(t)` (NaN samples skipped) about its mean
+/// One wave between two zero crossings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Wave {
+    /// Crest to trough [m].
+    pub height: f64,
+    /// Time between its two crossings [s].
+    pub period: f64,
+    /// Crest elevation [m] (same reference as the input).
+    pub crest: f64,
+    /// Trough elevation [m].
+    pub trough: f64,
+}
+
+/// The samples of a zero-crossing analysis and the waves found in them.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Waves {
+    /// Samples used (inside the window and with fluid).
+    pub samples: usize,
+    /// Mean level over the window [m] (time-weighted; NaN with fewer than two samples).
+    pub mean_level: f64,
+    /// The whole waves, in time order.
+    pub waves: Vec<Wave>,
+}
+
+/// The individual waves by zero crossing of `eta(t)` (NaN samples skipped) about its mean
 /// over `window` (all samples when None). Crests and troughs are refined by a parabola
 /// through the highest (lowest) sample and its neighbours; crossing times are linearly
 /// interpolated.
-pub fn zero_crossing(
+pub fn individual_waves(
     times: &[f64],
     eta: &[f64],
     window: Option<[f64; 2]>,
     crossing: ZeroCrossing,
-) -> WaveStats {
+) -> Waves {
     let (a, b) = window.map_or((f64::NEG_INFINITY, f64::INFINITY), |w| (w[0], w[1]));
     let (t, y): (Vec<f64>, Vec<f64>) = times
         .iter()
@@ -106,27 +130,18 @@ pub fn zero_crossing(
         .filter(|(t, e)| **t >= a && **t <= b && e.is_finite())
         .map(|(t, e)| (*t, *e))
         .unzip();
-    let mut st = WaveStats {
-        samples: t.len(),
-        ..Default::default()
-    };
     if t.len() < 2 {
-        st.mean_level = y.first().copied().unwrap_or(f64::NAN);
-        st.height = f64::NAN;
-        st.height_std = f64::NAN;
-        st.height_max = f64::NAN;
-        st.period = f64::NAN;
-        st.period_std = f64::NAN;
-        st.crest = f64::NAN;
-        st.trough = f64::NAN;
-        return st;
+        return Waves {
+            samples: t.len(),
+            mean_level: y.first().copied().unwrap_or(f64::NAN),
+            waves: Vec::new(),
+        };
     }
     let mut area = 0.0;
     for i in 0..t.len() - 1 {
         area += 0.5 * (y[i] + y[i + 1]) * (t[i + 1] - t[i]);
     }
     let mean = area / (t[t.len() - 1] - t[0]);
-    st.mean_level = mean;
     let e: Vec<f64> = y.iter().map(|v| v - mean).collect();
     // crossings: (time, index of the sample after it)
     let mut cross: Vec<(f64, usize)> = Vec::new();
@@ -140,7 +155,7 @@ pub fn zero_crossing(
             cross.push((tc, i + 1));
         }
     }
-    let (mut hs, mut ts, mut cs, mut trs) = (vec![], vec![], vec![], vec![]);
+    let mut waves = Vec::new();
     for w in cross.windows(2) {
         let (t0, i0) = w[0];
         let (t1, i1) = w[1];
@@ -152,17 +167,52 @@ pub fn zero_crossing(
         if !(crest > 0.0 && trough < 0.0) {
             continue;
         }
-        hs.push(crest - trough);
-        ts.push(t1 - t0);
-        cs.push(crest + mean);
-        trs.push(trough + mean);
+        waves.push(Wave {
+            height: crest - trough,
+            period: t1 - t0,
+            crest: crest + mean,
+            trough: trough + mean,
+        });
     }
+    Waves {
+        samples: t.len(),
+        mean_level: mean,
+        waves,
+    }
+}
+
+/// Wave height and period by zero crossing of `eta(t)`: the statistics of
+/// [`individual_waves`].
+pub fn zero_crossing(
+    times: &[f64],
+    eta: &[f64],
+    window: Option<[f64; 2]>,
+    crossing: ZeroCrossing,
+) -> WaveStats {
+    let w = individual_waves(times, eta, window, crossing);
+    let mut st = WaveStats {
+        samples: w.samples,
+        mean_level: w.mean_level,
+        ..Default::default()
+    };
+    if w.samples < 2 {
+        st.height = f64::NAN;
+        st.height_std = f64::NAN;
+        st.height_max = f64::NAN;
+        st.period = f64::NAN;
+        st.period_std = f64::NAN;
+        st.crest = f64::NAN;
+        st.trough = f64::NAN;
+        return st;
+    }
+    let hs: Vec<f64> = w.waves.iter().map(|w| w.height).collect();
+    let ts: Vec<f64> = w.waves.iter().map(|w| w.period).collect();
     st.waves = hs.len();
     (st.height, st.height_std) = mean_std(&hs);
     st.height_max = hs.iter().copied().fold(f64::NAN, f64::max);
     (st.period, st.period_std) = mean_std(&ts);
-    st.crest = mean_std(&cs).0;
-    st.trough = mean_std(&trs).0;
+    st.crest = mean_std(&w.waves.iter().map(|w| w.crest).collect::<Vec<_>>()).0;
+    st.trough = mean_std(&w.waves.iter().map(|w| w.trough).collect::<Vec<_>>()).0;
     st
 }
 

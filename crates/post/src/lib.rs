@@ -27,6 +27,7 @@ pub mod report;
 pub mod sample;
 pub mod sets;
 pub mod solver_gauges;
+pub mod spectrum;
 #[cfg(test)]
 pub(crate) mod testutil;
 
@@ -358,6 +359,8 @@ fn run_lines(opts: &Options, lines_path: &Path) -> Result<Summary, PostError> {
     // Wave statistics at elevation gauges.
     let mut waves = Vec::new();
     let mut wave_windows: Vec<(f64, [f64; 2])> = Vec::new();
+    // their spectra and zero-crossing statistics: (set, x, analysis or why none)
+    let mut spectra: Vec<(String, f64, Result<spectrum::GaugeAnalysis, String>)> = Vec::new();
     if let Some(w) = &lf.waves {
         for (k, set) in sets.iter().enumerate() {
             if set.kind != ProbeKind::Elevation || w.probes.as_ref().is_some_and(|n| n != &set.name)
@@ -371,6 +374,11 @@ fn run_lines(opts: &Options, lines_path: &Path) -> Result<Summary, PostError> {
                     wave_windows.push((p.x, win));
                 }
                 let stats = analysis::zero_crossing(&sampled.times, &eta, window, w.crossing);
+                spectra.push((
+                    set.name.clone(),
+                    p.x,
+                    spectrum::analyse(&sampled.times, &eta, window, w.crossing),
+                ));
                 waves.push(GaugeWaves {
                     set: set.name.clone(),
                     x: p.x,
@@ -428,6 +436,44 @@ fn run_lines(opts: &Options, lines_path: &Path) -> Result<Summary, PostError> {
             ));
         }
     }
+
+    // Gauges without a spectrum (too short a window, dry samples): one warning.
+    if waves.is_empty() {
+        spectra.clear();
+    }
+    let skipped: Vec<(f64, &String)> = spectra
+        .iter()
+        .filter_map(|(_, x, r)| r.as_ref().err().map(|e| (*x, e)))
+        .collect();
+    if let Some((_, why)) = skipped.first() {
+        warnings.push(format!(
+            "waves: {} of {} gauges get no spectrum (x = {} m){}: {why}",
+            skipped.len(),
+            spectra.len(),
+            skipped
+                .iter()
+                .map(|(x, _)| fmt_coord(*x))
+                .collect::<Vec<_>>()
+                .join(", "),
+            if skipped.len() == spectra.len() {
+                ", no waves_spectra file"
+            } else {
+                ""
+            },
+            why = if skipped.len() > 1 {
+                format!("at x = {} m: {why}", fmt_coord(skipped[0].0))
+            } else {
+                why.to_string()
+            }
+        ));
+    }
+    let spectra: Vec<spectrum::GaugeSpectrum> = spectra
+        .into_iter()
+        .filter_map(|(set, x, r)| {
+            r.ok()
+                .map(|analysis| spectrum::GaugeSpectrum { set, x, analysis })
+        })
+        .collect();
 
     let base = lines_path
         .parent()
@@ -535,6 +581,7 @@ fn run_lines(opts: &Options, lines_path: &Path) -> Result<Summary, PostError> {
     if !waves.is_empty() {
         files.extend(write_waves(&out_dir, &waves, &case, sep, lf.plots)?);
     }
+    files.extend(spectrum::write(&out_dir, &spectra, sep, lf.plots)?);
     for c in &crests {
         files.extend(write_crests(
             &out_dir,
@@ -588,6 +635,7 @@ fn run_lines(opts: &Options, lines_path: &Path) -> Result<Summary, PostError> {
         files.extend(report::write(&out_dir.join("report"), r, lf.plots, sep)?);
     }
     let mut report = summary_text(&dir, &case, &lf, &sets, &sampled.times, &waves, &crests);
+    report.push_str(&spectrum::summary(&spectra));
     for n in csv_out::dry_notes(&sets, &sampled.values) {
         let _ = writeln!(report, "note: {n}");
     }

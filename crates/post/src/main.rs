@@ -67,6 +67,13 @@ use std::process::ExitCode;
 /// with one `post: warning: ...` line each on stderr and a note in report.md and report.json
 /// (`skipped`), never a table of NaN; so are waves and crests with no wave found.
 ///
+/// The `waves` section's gauges also get their variance density spectrum (Welch: 4 Hann
+/// segments with 50 % overlap over the window, the series resampled to a uniform step) in
+/// waves_spectrum.csv and plots/waves_spectrum.png, and Hm0, Tp, Tm01, Tm02 with the
+/// zero-crossing H1/3, Hmax, Tz, Hrms and the number of waves in waves_spectra.csv and
+/// summary.txt; a gauge whose window is shorter than about 5 peak periods (a segment under 2)
+/// or that runs dry there gets none, with one warning.
+///
 /// Any key can be overridden on the command line: `--set report.time=10 --set
 /// crests.0.time=10` (dotted keys, a number indexes a list; YAML values; `--set
 /// 'report.time=end - 1'`), e.g. for a report at another time into another directory with
