@@ -203,27 +203,7 @@ pub fn parse_mem_available(text: &str) -> Option<u64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fill::FluidRegion;
-    use crate::geometry::WallLine;
-    use flume_core::case::{Rows, Side};
-
-    fn tank(dp: f64, layers: u32) -> Scene {
-        Scene {
-            dp,
-            fluid: vec![FluidRegion {
-                region: Region::Box([0.0, 0.0], [1.0, 0.5]),
-                surface: 0.5,
-                rows: Rows::Lattice,
-            }],
-            walls: vec![Wall::Line(
-                WallLine {
-                    points: vec![[0.0, 0.8], [0.0, 0.0], [1.0, 0.0], [1.0, 0.8]],
-                    side: Side::Right,
-                },
-                layers,
-            )],
-        }
-    }
+    use crate::fill::tests::tank;
 
     #[test]
     fn counts_area_and_walls() {

@@ -242,7 +242,7 @@ fn inside_a_wall(scene: &Scene, p: [f64; 2]) -> bool {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use flume_core::case::Side;
 
@@ -253,7 +253,9 @@ mod tests {
         gamma: 7.0,
     };
 
-    fn tank(dp: f64, layers: u32) -> Scene {
+    /// A 1 m x 0.5 m box of water in a tank with walls `layers` deep (also used by the
+    /// estimate's tests).
+    pub(crate) fn tank(dp: f64, layers: u32) -> Scene {
         Scene {
             dp,
             fluid: vec![FluidRegion {

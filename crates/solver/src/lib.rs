@@ -304,7 +304,7 @@ pub fn run(opts: &Options, cwd: &Path) -> Result<Outcome, SolverError> {
     let use_gpu = choose_device(opts.device, &mut early);
     let dir = case_dir(opts, cwd)?;
     let mut case = ResolvedCase::load(&dir.case_file())?;
-    apply_overrides(opts, &mut case)?;
+    apply_overrides(opts, &mut case);
     let log = if opts.bench.is_some() {
         console::RunLog::terminal(opts.quiet)
     } else {
@@ -403,7 +403,7 @@ fn choose_device(device: Device, notes: &mut Vec<(bool, String)>) -> bool {
 }
 
 /// The command line's overrides of the case's run settings (checked in [`check_options`]).
-fn apply_overrides(opts: &Options, case: &mut ResolvedCase) -> Result<(), SolverError> {
+fn apply_overrides(opts: &Options, case: &mut ResolvedCase) {
     if let Some(t) = opts.tmax {
         case.run.tmax = t;
     }
@@ -416,7 +416,6 @@ fn apply_overrides(opts: &Options, case: &mut ResolvedCase) -> Result<(), Solver
     if let Some(v) = opts.checkpoint_every {
         case.run.checkpoint_every = v;
     }
-    Ok(())
 }
 
 /// The newest good checkpoint, checked against the case and the requested tmax.
