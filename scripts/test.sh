@@ -5,9 +5,14 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 need=()
-[ -x /usr/bin/python3 ] && /usr/bin/python3 -c 'import vtk' 2>/dev/null || need+=(python3-vtk9)
 dpkg -s mesa-vulkan-drivers >/dev/null 2>&1 || need+=(mesa-vulkan-drivers)
-command -v pvbatch >/dev/null && command -v pvpython >/dev/null || need+=(paraview python3-paraview)
+# python3-paraview brings VTK's Python module and conflicts with python3-vtk9: ask for
+# python3-vtk9 only where ParaView is already there and VTK is not.
+if ! { command -v pvbatch >/dev/null && command -v pvpython >/dev/null; }; then
+  need+=(paraview python3-paraview)
+elif ! { [ -x /usr/bin/python3 ] && /usr/bin/python3 -c 'import vtk' 2>/dev/null; }; then
+  need+=(python3-vtk9)
+fi
 command -v xvfb-run >/dev/null || need+=(xvfb)
 command -v xauth >/dev/null || need+=(xauth)
 if [ ${#need[@]} -gt 0 ]; then

@@ -500,7 +500,7 @@ fn run_paddle(tmp: &Path, boundary: &str, form: &str) -> PaddleRun {
 /// dt and gives no boundary particle more than 1,015 kg/m^3 (the bed's hydrostatic density at
 /// its deepest layer is 1,010). This short flume's swash stays tame with either form (the
 /// extrapolated one, printed: 0 floors, 1,011.5 kg/m^3); the full flume's, where the
-/// extrapolated form reaches 1,145 kg/m^3 and floors dt 195 times by 6 s, is in the README.
+/// extrapolated form reaches 1,145 kg/m^3 and floors dt 195 times by 6 s, is in docs/results/README.md.
 #[test]
 fn mdbc_on_the_moving_paddle() {
     let tmp = tempfile::tempdir().unwrap();

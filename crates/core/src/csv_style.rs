@@ -2,7 +2,7 @@
 //! case file's `run.csv` section, `{separator: ",", decimal_comma: false}` by default. A
 //! German-locale spreadsheet wants `;` and a decimal comma (`3,927`), as DualSPHysics writes.
 
-use crate::case::CaseError;
+use crate::error::CaseError;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 

@@ -4,7 +4,7 @@
 //!
 //! The solver's gauges and `post` both sample through [`Sampler`], so they cannot disagree.
 
-use crate::case::CaseError;
+use crate::error::CaseError;
 use crate::grid::CellGrid;
 use crate::kernel::Wendland;
 use serde::{Deserialize, Serialize};

@@ -13,6 +13,7 @@
 pub mod case;
 pub mod csv_style;
 pub mod eos;
+pub mod error;
 pub mod fsio;
 pub mod grid;
 pub mod interp;

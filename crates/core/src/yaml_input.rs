@@ -6,6 +6,9 @@
 //! mark (which Windows editors write) is dropped. Parser messages about a tab or a decimal
 //! comma get a hint in plain words.
 
+use crate::error::CaseError;
+use std::path::Path;
+
 /// The largest input file read, in bytes (case and probes files are a few kB).
 pub const MAX_INPUT_BYTES: u64 = 4 << 20;
 /// The deepest nesting of maps and lists accepted (the case format needs 5).
@@ -91,6 +94,77 @@ pub fn hint(message: &str, line_text: Option<&str>) -> Option<String> {
         }
     }
     None
+}
+
+/// Reads a YAML file into `T`, with located errors. Files larger than
+/// [`MAX_INPUT_BYTES`](crate::yaml_input::MAX_INPUT_BYTES) are refused before they are read;
+/// a byte order mark is dropped (the returned text is without it, so lines match).
+pub fn read_yaml<T: serde::de::DeserializeOwned>(path: &Path) -> Result<(T, String), CaseError> {
+    use crate::yaml_input::MAX_INPUT_BYTES;
+    use std::io::Read;
+    let cannot =
+        |e: std::io::Error| CaseError::whole_file(path, format!("cannot read the file: {e}"));
+    let file = std::fs::File::open(path).map_err(cannot)?;
+    if file.metadata().map_err(cannot)?.is_dir() {
+        return Err(CaseError::whole_file(
+            path,
+            "is a directory, not a YAML file",
+        ));
+    }
+    let mut bytes = Vec::new();
+    file.take(MAX_INPUT_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(cannot)?;
+    if bytes.len() as u64 > MAX_INPUT_BYTES {
+        return Err(CaseError::whole_file(
+            path,
+            format!(
+                "the file is larger than {} MB: not a case or probes file",
+                MAX_INPUT_BYTES >> 20
+            ),
+        ));
+    }
+    let text = String::from_utf8(bytes).map_err(|e| {
+        CaseError::whole_file(
+            path,
+            format!(
+                "the file is not UTF-8 text (byte {} is not valid): save it as UTF-8",
+                e.utf8_error().valid_up_to() + 1
+            ),
+        )
+    })?;
+    let text = crate::yaml_input::strip_bom(&text).to_string();
+    let value = parse_yaml(path, &text)?;
+    Ok((value, text))
+}
+
+/// Parses YAML `text` (from `path`, for messages) into `T`, with located errors. Refuses input
+/// nested deeper than [`MAX_NESTING`](crate::yaml_input::MAX_NESTING) before parsing; adds a
+/// hint to a parser message about a tab or a decimal comma; long quoted values are elided.
+pub fn parse_yaml<T: serde::de::DeserializeOwned>(path: &Path, text: &str) -> Result<T, CaseError> {
+    use crate::yaml_input::{hint, strip_bom, too_deep, MAX_NESTING};
+    let text = strip_bom(text);
+    if text.trim().is_empty() {
+        return Err(CaseError::whole_file(path, "the file is empty"));
+    }
+    if let Some(line) = too_deep(text) {
+        return Err(CaseError {
+            line: Some(line),
+            ..CaseError::whole_file(
+                path,
+                format!("nested more than {MAX_NESTING} levels deep: not a case or probes file"),
+            )
+        });
+    }
+    serde_norway::from_str(text).map_err(|e| {
+        let mut err = CaseError::from_yaml(path, &e);
+        let line_text = err.line.and_then(|l| text.lines().nth(l.saturating_sub(1)));
+        if let Some(h) = hint(&err.message, line_text) {
+            err.message = format!("{} ({h})", err.message);
+        }
+        err.message = crate::message::elide_quoted(&err.message);
+        err
+    })
 }
 
 #[cfg(test)]

@@ -43,7 +43,7 @@ mod tests {
         let case: flume_core::CaseFile = flume_core::case::parse_yaml(p, text).unwrap();
         case.validate(p, text).unwrap();
         let g = crate::generate(&case, p, text).unwrap();
-        // measured (README): 188,824 steps to 17 s took 6,883 s on one busy thread and the
+        // measured (docs/results/README.md): 188,824 steps to 17 s took 6,883 s on one busy thread and the
         // idle 2-thread benchmark makes it about 47 min; the estimate steps from dt_initial
         let two = cpu_wall_seconds(&g.resolved, 2);
         assert!(two > 0.5 * 2820.0 && two < 2.0 * 2820.0, "{two}");

@@ -1,0 +1,178 @@
+//! The `constants:` section: physical and numerical constants, the density diffusion and
+//! boundary-condition choices, with their defaults and checks.
+
+use super::checks::{check_non_negative, check_positive};
+use crate::error::CaseError;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// Density diffusion term in the continuity equation (docs/physics.md §4.4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DensityDiffusion {
+    /// No diffusion (the paper's setting).
+    #[default]
+    None,
+    /// Molteni & Colagrossi (2009); none for fluid particles with boundary neighbours.
+    Molteni,
+    /// Fourtakas et al. (2019); none for fluid particles with boundary neighbours.
+    Fourtakas,
+    /// Fourtakas et al. (2019), keeping the fluid-fluid part next to walls.
+    FourtakasFull,
+}
+
+/// Physical and numerical constants, defaults in docs/physics.md §1.3.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Constants {
+    /// Gravity magnitude [m/s^2], acting in -z.
+    #[serde(default = "d_g")]
+    pub g: f64,
+    /// Reference density [kg/m^3].
+    #[serde(default = "d_rho0")]
+    pub rho0: f64,
+    /// Tait exponent.
+    #[serde(default = "d_gamma")]
+    pub gamma: f64,
+    /// c0 = coefsound sqrt(g hswl).
+    #[serde(default = "d_coefsound")]
+    pub coefsound: f64,
+    /// h = coefh sqrt(2) dp (default 1.2 unless `hdp` is given).
+    #[serde(default)]
+    pub coefh: Option<f64>,
+    /// h = hdp dp (alternative to coefh).
+    #[serde(default)]
+    pub hdp: Option<f64>,
+    /// Courant number.
+    #[serde(default = "d_cfl")]
+    pub cfl: f64,
+    /// Artificial viscosity alpha (fluid-fluid and fluid-boundary pairs).
+    #[serde(default = "d_alpha")]
+    pub alpha: f64,
+    /// Density diffusion: none, molteni, fourtakas, fourtakas_full.
+    #[serde(default)]
+    pub density_diffusion: DensityDiffusion,
+    /// Density diffusion coefficient delta.
+    #[serde(default = "d_delta")]
+    pub delta: f64,
+    /// Still-water depth for c0 [m]; default the flume's depth, or the fluid's height.
+    #[serde(default)]
+    pub hswl: Option<f64>,
+    /// Boundary condition: dynamic (dbc, the paper's) or modified dynamic (mdbc).
+    #[serde(default)]
+    pub boundary: BoundaryCondition,
+    /// mDBC: how boundary particles' velocity is set.
+    #[serde(default)]
+    pub slip: Slip,
+    /// mDBC: how the ghost node's density reaches the boundary particle.
+    #[serde(default)]
+    pub mdbc_form: MdbcForm,
+}
+
+/// The boundary condition (docs/physics.md §6; English et al. 2022 for mDBC).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BoundaryCondition {
+    /// Dynamic boundary conditions: boundary particles obey continuity, density clamped to rho0.
+    #[default]
+    Dbc,
+    /// Modified DBC: boundary density from a ghost node mirrored across the interface.
+    Mdbc,
+}
+
+/// How mDBC carries the ghost node's value to the boundary particle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MdbcForm {
+    /// English et al. (2022): the ghost's density and its gradient by the corrected
+    /// interpolation, extrapolated to the particle along the fitted gradient.
+    #[default]
+    Extrapolated,
+    /// As DualSPHysics 5.4 reformulated it: only the ghost's corrected density (where the
+    /// system's scaled condition number is at most 50 and the kernel sum at least 0.1, else
+    /// Shepard's), its pressure carried to the particle along the wall's momentum gradient
+    /// rho0 (g - a_wall) . n. No fitted gradient is extrapolated, which keeps thin water (the
+    /// swash on a beach) from giving the wall runaway densities.
+    Clone,
+}
+
+/// mDBC slip modes (DualSPHysics' numbering 1, 2, 3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Slip {
+    /// Boundary velocity = the wall's or paddle's velocity.
+    #[default]
+    Wall,
+    /// No slip: v_b = 2 v_wall - v_ghost.
+    NoSlip,
+    /// Free slip: the ghost's tangential velocity, the normal component mirrored.
+    FreeSlip,
+}
+
+fn d_g() -> f64 {
+    9.81
+}
+fn d_rho0() -> f64 {
+    1000.0
+}
+fn d_gamma() -> f64 {
+    7.0
+}
+fn d_coefsound() -> f64 {
+    10.0
+}
+fn d_cfl() -> f64 {
+    0.1
+}
+fn d_alpha() -> f64 {
+    0.01
+}
+fn d_delta() -> f64 {
+    0.1
+}
+
+impl Default for Constants {
+    fn default() -> Self {
+        Self {
+            g: d_g(),
+            rho0: d_rho0(),
+            gamma: d_gamma(),
+            coefsound: d_coefsound(),
+            coefh: None,
+            hdp: None,
+            cfl: d_cfl(),
+            alpha: d_alpha(),
+            density_diffusion: DensityDiffusion::None,
+            delta: d_delta(),
+            hswl: None,
+            boundary: BoundaryCondition::Dbc,
+            slip: Slip::Wall,
+            mdbc_form: MdbcForm::default(),
+        }
+    }
+}
+
+impl Constants {
+    /// Checks the constants' values (the fields' paths start with `constants.`). Whether both
+    /// `coefh` and `hdp` are given is not checked here: the resolved case holds both.
+    pub fn validate(&self, file: &Path, text: &str) -> Result<(), CaseError> {
+        let positive = |field: &str, v: f64| check_positive(file, text, field, v);
+        positive("constants.g", self.g)?;
+        positive("constants.rho0", self.rho0)?;
+        positive("constants.gamma", self.gamma)?;
+        positive("constants.coefsound", self.coefsound)?;
+        positive("constants.cfl", self.cfl)?;
+        if let Some(v) = self.coefh {
+            positive("constants.coefh", v)?;
+        }
+        if let Some(v) = self.hdp {
+            positive("constants.hdp", v)?;
+        }
+        if let Some(v) = self.hswl {
+            positive("constants.hswl", v)?;
+        }
+        check_non_negative(file, text, "constants.alpha", self.alpha)?;
+        check_non_negative(file, text, "constants.delta", self.delta)?;
+        Ok(())
+    }
+}

@@ -1,0 +1,200 @@
+//! The case file (YAML) that `gencase` reads: schema, defaults and validation.
+//!
+//! Every key but the geometry has a default (docs/physics.md §1.3). Unknown keys are errors
+//! (`deny_unknown_fields`), reported with the nearest valid key. Errors name the file, the
+//! line and the field.
+
+mod checks;
+mod constants;
+mod geometry;
+mod run;
+#[cfg(test)]
+mod tests;
+
+pub use crate::error::CaseError;
+pub use crate::yaml_input::{parse_yaml, read_yaml};
+pub use checks::*;
+pub use constants::*;
+pub use geometry::*;
+pub use run::*;
+
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// A case file: what to simulate and how.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CaseFile {
+    /// Case name (used for the default output directory `out/<name>`).
+    pub name: String,
+    /// Output directory (the case directory); default `out/<name>`, relative to the current
+    /// directory.
+    #[serde(default)]
+    pub output: Option<PathBuf>,
+    /// Particle spacing dp [m].
+    pub dp: f64,
+    /// Physical and numerical constants.
+    #[serde(default)]
+    pub constants: Constants,
+    /// Run settings: simulated time, output interval, removal bounds.
+    #[serde(default)]
+    pub run: RunSettings,
+    /// In-solver gauges.
+    #[serde(default)]
+    pub gauges: GaugeSpec,
+    /// The high-level wave flume (piston paddle, flat bed, beach).
+    #[serde(default)]
+    pub flume: Option<FlumeSpec>,
+    /// Primitives: fluid boxes and polygons, wall boxes and polylines.
+    #[serde(default)]
+    pub geometry: Option<Geometry>,
+    /// The simulation domain; default: every particle's and every moving boundary's whole path,
+    /// plus a margin.
+    #[serde(default)]
+    pub domain: Option<BoxSpec>,
+}
+
+impl CaseFile {
+    /// Reads and validates a case file.
+    pub fn load(path: &Path) -> Result<(Self, String), CaseError> {
+        let (case, text): (CaseFile, String) = read_yaml(path)?;
+        case.validate(path, &text)?;
+        Ok((case, text))
+    }
+
+    /// The output (case) directory.
+    pub fn output_dir(&self) -> PathBuf {
+        self.output
+            .clone()
+            .unwrap_or_else(|| PathBuf::from("out").join(&self.name))
+    }
+
+    /// Checks values that parse but make no sense; the first problem is returned.
+    pub fn validate(&self, file: &Path, text: &str) -> Result<(), CaseError> {
+        let err = |field: &str, msg: String| Err(CaseError::at_field(file, text, field, msg));
+        let positive = |field: &str, v: f64| check_positive(file, text, field, v);
+        check_name(file, text, &self.name)?;
+        if let Some(o) = &self.output {
+            check_output(file, text, "output", o)?;
+        }
+        positive("dp", self.dp)?;
+        let c = &self.constants;
+        if c.coefh.is_some() && c.hdp.is_some() {
+            return err("constants.hdp", "give either coefh or hdp, not both".into());
+        }
+        c.validate(file, text)?;
+        self.run.validate(file, text, c.rho0)?;
+        self.gauges.validate(file, text)?;
+        match (&self.flume, &self.geometry) {
+            (None, None) => {
+                return err(
+                    "flume",
+                    "the case needs a `flume:` or a `geometry:` section".into(),
+                )
+            }
+            (Some(_), Some(_)) => {
+                return err(
+                    "geometry",
+                    "give either `flume:` or `geometry:`, not both".into(),
+                )
+            }
+            _ => {}
+        }
+        if let Some(f) = &self.flume {
+            positive("flume.depth", f.depth)?;
+            positive("flume.flat_length", f.flat_length)?;
+            positive("flume.beach.slope", f.beach.slope)?;
+            if !(f.beach.length.is_finite() && f.beach.length >= 0.0) {
+                return err(
+                    "flume.beach.length",
+                    format!("must be >= 0, got {}", f.beach.length),
+                );
+            }
+            if let Some(l) = f.length {
+                positive("flume.length", l)?;
+                if f.flat_length + f.beach.length > l * (1.0 + 1e-12) {
+                    return err(
+                        "flume.beach.length",
+                        format!(
+                            "the beach ({} m from x = {} m) is longer than the flume (length {l} m)",
+                            f.beach.length, f.flat_length
+                        ),
+                    );
+                }
+            }
+            positive("flume.paddle.height", f.paddle.height)?;
+            positive("flume.paddle.wave.height", f.paddle.wave.height)?;
+            positive("flume.paddle.wave.period", f.paddle.wave.period)?;
+            if !matches!(f.paddle.wave.order, 1 | 2) {
+                return err(
+                    "flume.paddle.wave.order",
+                    format!("must be 1 or 2, got {}", f.paddle.wave.order),
+                );
+            }
+            if !(f.paddle.wave.ramp_periods.is_finite() && f.paddle.wave.ramp_periods >= 0.0) {
+                return err("flume.paddle.wave.ramp_periods", "must be >= 0".into());
+            }
+            if !f.paddle.wave.phase.is_finite() {
+                return err("flume.paddle.wave.phase", "must be a finite number".into());
+            }
+            if f.depth >= f.paddle.height {
+                return err(
+                    "flume.depth",
+                    format!(
+                        "the water ({} m) is above the paddle's top ({} m)",
+                        f.depth, f.paddle.height
+                    ),
+                );
+            }
+            if let Some(l) = f.layers {
+                check_layers(file, text, "flume.layers", None, l)?;
+            }
+            if let Some(b) = f.back_length {
+                positive("flume.back_length", b)?;
+            }
+        }
+        if let Some(g) = &self.geometry {
+            if g.fluid.is_empty() {
+                return err("geometry.fluid", "the case has no fluid region".into());
+            }
+            for (i, s) in g.fluid.iter().enumerate() {
+                match (&s.box_, &s.polygon) {
+                    (Some(b), None) => check_box(file, text, "geometry.fluid.box", i, b)?,
+                    (None, Some(p)) => {
+                        check_polygon(file, text, "geometry.fluid.polygon", i, p, 3)?
+                    }
+                    _ => {
+                        return err(
+                            "geometry.fluid",
+                            format!(
+                                "fluid region {} needs exactly one of `box` or `polygon`",
+                                i + 1
+                            ),
+                        )
+                    }
+                }
+            }
+            for (i, s) in g.walls.iter().enumerate() {
+                match (&s.box_, &s.polyline) {
+                    (Some(b), None) => check_box(file, text, "geometry.walls.box", i, b)?,
+                    (None, Some(p)) => {
+                        check_polygon(file, text, "geometry.walls.polyline", i, p, 2)?
+                    }
+                    _ => {
+                        return err(
+                            "geometry.walls",
+                            format!("wall {} needs exactly one of `box` or `polyline`", i + 1),
+                        )
+                    }
+                }
+                if let Some(l) = s.layers {
+                    check_layers(file, text, "geometry.walls.layers", Some(i), l)?;
+                }
+            }
+        }
+        if let Some(d) = &self.domain {
+            check_box(file, text, "domain", 0, d)?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,143 @@
+use super::*;
+
+fn parse(text: &str) -> Result<CaseFile, CaseError> {
+    let p = Path::new("case.yaml");
+    let c: CaseFile = parse_yaml(p, text)?;
+    c.validate(p, text)?;
+    Ok(c)
+}
+
+const MIN: &str = "name: t\ndp: 0.02\nflume:\n  depth: 1.4\n  flat_length: 11\n  beach: {slope: 0.1, length: 17}\n  paddle:\n    height: 2.0\n    wave: {height: 0.2, period: 1.31}\n";
+
+#[test]
+fn minimal_flume_gets_defaults() {
+    let c = parse(MIN).unwrap();
+    assert_eq!(c.constants, Constants::default());
+    assert_eq!(c.constants.cfl, 0.1);
+    assert_eq!(c.constants.coefsound, 10.0);
+    let f = c.flume.unwrap();
+    assert_eq!(f.paddle.wave.order, 2);
+    assert_eq!(f.paddle.wave.ramp_periods, 1.0);
+    assert!(c.output.is_none());
+}
+
+#[test]
+fn unknown_key_suggests_nearest() {
+    let e = parse(&format!("{MIN}constants:\n  coefsund: 20\n")).unwrap_err();
+    assert_eq!(e.line, Some(11));
+    assert_eq!(e.field, "constants.coefsund");
+    assert!(
+        e.message.contains("did you mean `coefsound`"),
+        "{}",
+        e.message
+    );
+}
+
+#[test]
+fn wrong_type_is_located() {
+    let e = parse("name: t\ndp: fine\nflume: {}\n").unwrap_err();
+    assert_eq!(e.line, Some(2));
+    assert_eq!(e.field, "dp");
+    assert!(e.message.contains("invalid type"), "{}", e.message);
+}
+
+#[test]
+fn syntax_error_is_located() {
+    let e = parse("name: t\ndp: [0.02\nflume:\n").unwrap_err();
+    assert!(e.line.is_some(), "{e}");
+}
+
+#[test]
+fn impossible_values() {
+    let e = parse(&MIN.replace("dp: 0.02", "dp: -0.02")).unwrap_err();
+    assert_eq!((e.field.as_str(), e.line), ("dp", Some(2)));
+    let e = parse(&MIN.replace("depth: 1.4", "depth: 2.4")).unwrap_err();
+    assert_eq!(e.field, "flume.depth");
+    assert!(e.message.contains("above the paddle"), "{}", e.message);
+    let e = parse(&MIN.replace("period: 1.31", "period: 0")).unwrap_err();
+    assert_eq!(
+        (e.field.as_str(), e.line),
+        ("flume.paddle.wave.period", Some(9))
+    );
+    let e = parse("name: t\ndp: 0.02\n").unwrap_err();
+    assert!(e.message.contains("flume"), "{e}");
+    let e = parse(&format!("{MIN}run:\n  output_arrays: [Vel, Rho]\n")).unwrap_err();
+    assert!(e.message.contains("did you mean `Rhop`"), "{e}");
+    assert_eq!(e.line, Some(11));
+}
+
+#[test]
+fn geometry_shapes_need_one_kind() {
+    let text = "name: t\ndp: 0.01\ngeometry:\n  fluid:\n    - box: {min: [0, 0], max: [0.5, 0.2]}\n      polygon: [[0,0],[1,0],[1,1]]\n";
+    let e = parse(text).unwrap_err();
+    assert!(e.message.contains("exactly one"), "{e}");
+    let text =
+        "name: t\ndp: 0.01\ngeometry:\n  fluid:\n    - box: {min: [0, 0], max: [-0.5, 0.2]}\n";
+    let e = parse(text).unwrap_err();
+    assert_eq!(e.line, Some(5), "{e}");
+}
+
+#[test]
+fn display_names_file_line_field() {
+    let e = parse(&MIN.replace("dp: 0.02", "dp: 0")).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "case.yaml:2: field `dp`: must be a positive number, got 0"
+    );
+}
+
+#[test]
+fn the_name_is_one_folder_name() {
+    for bad in [
+        "/",
+        "..",
+        ".",
+        "../../x",
+        "a/b",
+        "a\\\\b",
+        "\"\"",
+        "\"a\\0b\"",
+        "\" \"",
+    ] {
+        let e = parse(&MIN.replace("name: t", &format!("name: {bad}"))).unwrap_err();
+        assert_eq!((e.field.as_str(), e.line), ("name", Some(1)), "{bad}: {e}");
+    }
+    let e = parse(&MIN.replace("name: t", "name: ../../x")).unwrap_err();
+    assert!(
+        e.message.contains("one folder name") && e.message.contains("--out"),
+        "{e}"
+    );
+    for good in ["flume_dp002", "my case", "a.b", "..x"] {
+        parse(&MIN.replace("name: t", &format!("name: {good}"))).unwrap();
+    }
+    let e = parse(&format!("{MIN}output: \"\"\n")).unwrap_err();
+    assert_eq!(e.field, "output", "{e}");
+}
+
+#[test]
+fn layers_are_bounded_with_the_reason() {
+    let e = parse(&format!("{MIN}  layers: 4000000000\n")).unwrap_err();
+    assert_eq!(
+        (e.field.as_str(), e.line),
+        ("flume.layers", Some(10)),
+        "{e}"
+    );
+    assert!(
+        e.message.contains("at most 100") && e.message.contains("2h/dp"),
+        "{e}"
+    );
+    parse(&format!("{MIN}  layers: 100\n")).unwrap();
+    let e = parse(&format!("{MIN}  layers: 0\n")).unwrap_err();
+    assert!(e.message.contains("at least 1"), "{e}");
+}
+
+#[test]
+fn tiny_and_huge_numbers_are_shown_with_an_exponent() {
+    assert_eq!(show(1e-300), "1e-300");
+    assert_eq!(show(-2.5e20), "-2.5e20");
+    assert_eq!(show(0.02), "0.02");
+    assert_eq!(show(0.0), "0");
+    assert_eq!(show(f64::NAN), "NaN");
+    let e = parse(&MIN.replace("dp: 0.02", "dp: -1e-300")).unwrap_err();
+    assert!(e.message.ends_with("got -1e-300"), "{e}");
+}
