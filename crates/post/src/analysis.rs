@@ -2,21 +2,11 @@
 //! elevation gauges, the mean level and their change along the flume; crests and troughs along
 //! the flume at one time; profiles under them and along the bed from a crest to the next trough.
 
+pub use crate::probes::ZeroCrossing;
+
 use crate::probes::CrestSpec;
 use flume_core::interp::Sampler;
 use rayon::prelude::*;
-use serde::Deserialize;
-
-/// Which zero crossings delimit a wave.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ZeroCrossing {
-    /// Zero down-crossing (a wave is a crest followed by a trough).
-    #[default]
-    Down,
-    /// Zero up-crossing.
-    Up,
-}
 
 /// Wave statistics at one gauge over a time window.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -453,6 +443,13 @@ pub fn crest_analysis(
         bed,
         bed_z: z0,
     })
+}
+
+/// `crest1`, `trough2`, ...: the extremum's kind and its rank among those of its kind.
+pub fn crest_label(ex: &[Extremum], g: usize) -> String {
+    let e = ex[g];
+    let n = ex[..=g].iter().filter(|o| o.crest == e.crest).count();
+    format!("{}{n}", if e.crest { "crest" } else { "trough" })
 }
 
 #[cfg(test)]

@@ -14,7 +14,7 @@
 //! The same functions run on the exact stream-function wave (the report's sanity column),
 //! where every check must pass.
 
-use crate::compare::{nan_f64, nan_vec};
+use crate::nan_json::{nan_f64, nan_vec};
 use serde::{Deserialize, Serialize};
 
 /// A least-squares line with the standard error of its slope.
@@ -336,16 +336,147 @@ fn flip(t: &Trend) -> Vec<(f64, f64)> {
     t.samples.iter().map(|&(z, v)| (v, z)).collect()
 }
 
+/// Items and figure curves of one rule.
+type Measured = (Vec<Item>, Vec<(String, Vec<(f64, f64)>)>);
+
+/// One of Constantin's results as a rule: what it states, what it measures and how it
+/// passes (from the thresholds in [`Settings`]), the figure's axes, and the measurement.
+struct Rule {
+    /// Short identifier ([`Check::id`]).
+    id: &'static str,
+    /// The statement checked.
+    statement: &'static str,
+    /// What an item's value measures and the rule for passing.
+    measure: fn(&Settings) -> String,
+    /// Axis labels (x, y) of its figure.
+    axes: (&'static str, &'static str),
+    /// Measures every item of the field.
+    run: fn(&Field, &Settings) -> Measured,
+}
+
+/// The trend checks' rule text.
+fn trend_rule(s: &Settings) -> String {
+    format!(
+        "fraction of consecutive samples (thinned to >= {:.4} m) in order; passes at >= {} with the slope's sign beyond 2 standard errors",
+        s.min_spacing, s.min_fraction
+    )
+}
+
+/// The v = 0 checks' rule text.
+fn v_rule(s: &Settings) -> String {
+    format!(
+        "RMS(w) / ((H/2) omega = {:.4} m/s); passes below {}",
+        s.vel_scale, s.v_tolerance
+    )
+}
+
+/// Constantin's results, in the report's order.
+const RULES: [Rule; 10] = [
+    Rule {
+        id: "crest_u_depth",
+        statement: "under the crest, u decreases with depth (du/dz > 0 on the crest line)",
+        measure: trend_rule,
+        axes: ("u [m/s]", "z [m]"),
+        run: crest_u_depth,
+    },
+    Rule {
+        id: "bed_u_monotonic",
+        statement: "along the bed, u decreases monotonically from under the crest to under the trough, changing sign once",
+        measure: |s| format!("{}; and exactly one sign change", trend_rule(s)),
+        axes: ("distance from the crest [m]", "u [m/s]"),
+        run: bed_u_monotonic,
+    },
+    Rule {
+        id: "trough_u_depth",
+        statement: "under the trough, u is negative and |u| decreases with depth",
+        measure: |s| {
+            format!(
+                "{} (of |u| rising with z); and u < 0 at that fraction of the samples",
+                trend_rule(s)
+            )
+        },
+        axes: ("u [m/s]", "z [m]"),
+        run: trough_u_depth,
+    },
+    Rule {
+        id: "v_zero_crest",
+        statement: "w = 0 on the crest line",
+        measure: v_rule,
+        axes: ("v [m/s]", "z [m]"),
+        run: |f, s| v_zero_profiles(&f.crests, s),
+    },
+    Rule {
+        id: "v_zero_trough",
+        statement: "w = 0 on the trough line",
+        measure: v_rule,
+        axes: ("v [m/s]", "z [m]"),
+        run: |f, s| v_zero_profiles(&f.troughs, s),
+    },
+    Rule {
+        id: "v_zero_bed",
+        statement: "w = 0 on the bed",
+        measure: |s| {
+            format!(
+                "{} (on the bed line, interface + h, where the exact v is not quite 0)",
+                v_rule(s)
+            )
+        },
+        axes: ("distance from the crest [m]", "v [m/s]"),
+        run: v_zero_bed,
+    },
+    Rule {
+        id: "p_depth",
+        statement: "pressure strictly increases with depth",
+        measure: trend_rule,
+        axes: ("pressure [Pa]", "z [m]"),
+        run: p_depth,
+    },
+    Rule {
+        id: "p_horizontal",
+        statement: "pressure strictly decreases horizontally away from the crest line (on the bed line)",
+        measure: trend_rule,
+        axes: ("distance from the crest [m]", "pressure [Pa]"),
+        run: p_horizontal,
+    },
+    Rule {
+        id: "p_max_bed_crest",
+        statement: "the pressure's maximum is on the bed under the crest",
+        measure: |s| {
+            let sp = s.min_spacing;
+            format!("the largest pressure over all samples; passes within {sp:.4} m of a crest line and of the bed line")
+        },
+        axes: ("x [m]", "pressure on the bed line [Pa]"),
+        run: p_max_bed_crest,
+    },
+    Rule {
+        id: "p_min_surface",
+        statement: "the pressure's minimum (0 gauge) is on the free surface",
+        measure: |s| {
+            let sp = s.min_spacing;
+            format!(
+                "|p extrapolated to the surface| / (rho g H = {:.0} Pa); passes below {} with each profile's minimum within {sp:.4} m of its top sample",
+                s.p_scale, s.p_surface_tolerance
+            )
+        },
+        axes: ("pressure [Pa]", "z - z_surface [m]"),
+        run: p_min_surface,
+    },
+];
+
 /// Runs every check on `f`.
 pub fn constantin(f: &Field, s: &Settings) -> Vec<Check> {
-    let sp = s.min_spacing;
-    let trend_rule = format!(
-        "fraction of consecutive samples (thinned to >= {:.4} m) in order; passes at >= {} with the slope's sign beyond 2 standard errors",
-        sp, s.min_fraction
-    );
-    let mut out = Vec::new();
+    RULES
+        .iter()
+        .map(|r| {
+            let (items, curves) = (r.run)(f, s);
+            check(r.id, r.statement, (r.measure)(s), items, curves, r.axes)
+        })
+        .collect()
+}
 
-    // 1. under the crest, u decreases with depth: u increases with z
+/// 1. Under the crest, u decreases with depth: u increases with z.
+fn crest_u_depth(f: &Field, s: &Settings) -> Measured {
+    let sp = s.min_spacing;
     let mut items = vec![];
     let mut curves = vec![];
     for p in &f.crests {
@@ -359,16 +490,12 @@ pub fn constantin(f: &Field, s: &Settings) -> Vec<Check> {
         ));
         curves.push((p.label.clone(), flip(&t)));
     }
-    out.push(check(
-        "crest_u_depth",
-        "under the crest, u decreases with depth (du/dz > 0 on the crest line)",
-        trend_rule.clone(),
-        items,
-        curves,
-        ("u [m/s]", "z [m]"),
-    ));
+    (items, curves)
+}
 
-    // 2. along the bed, u decreases from under the crest to under the trough, changing sign once
+/// 2. Along the bed, u decreases from under the crest to under the trough, changing sign once.
+fn bed_u_monotonic(f: &Field, s: &Settings) -> Measured {
+    let sp = s.min_spacing;
     let mut items = vec![];
     let mut curves = vec![];
     for b in &f.beds {
@@ -390,16 +517,12 @@ pub fn constantin(f: &Field, s: &Settings) -> Vec<Check> {
         items.push(it);
         curves.push((b.label.clone(), t.samples.clone()));
     }
-    out.push(check(
-        "bed_u_monotonic",
-        "along the bed, u decreases monotonically from under the crest to under the trough, changing sign once",
-        format!("{trend_rule}; and exactly one sign change"),
-        items,
-        curves,
-        ("distance from the crest [m]", "u [m/s]"),
-    ));
+    (items, curves)
+}
 
-    // 3. under the trough, u < 0 and |u| decreases with depth
+/// 3. Under the trough, u < 0 and |u| decreases with depth.
+fn trough_u_depth(f: &Field, s: &Settings) -> Measured {
+    let sp = s.min_spacing;
     let mut items = vec![];
     let mut curves = vec![];
     for p in &f.troughs {
@@ -430,59 +553,44 @@ pub fn constantin(f: &Field, s: &Settings) -> Vec<Check> {
                 .collect(),
         ));
     }
-    out.push(check(
-        "trough_u_depth",
-        "under the trough, u is negative and |u| decreases with depth",
-        format!("{trend_rule} (of |u| rising with z); and u < 0 at that fraction of the samples"),
-        items,
-        curves,
-        ("u [m/s]", "z [m]"),
-    ));
+    (items, curves)
+}
 
-    // 4. v = 0 on the crest lines, the trough lines and the bed
-    let v_rule = format!(
-        "RMS(w) / ((H/2) omega = {:.4} m/s); passes below {}",
-        s.vel_scale, s.v_tolerance
-    );
-    let v_item = |label: &str, v: &[f64]| {
-        let r = rms(v) / s.vel_scale;
-        Item {
-            label: label.to_string(),
-            value: r,
-            slope: f64::NAN,
-            slope_se: f64::NAN,
-            detail: format!(
-                "RMS(w) = {:.5} m/s over {} samples",
-                rms(v),
-                v.iter().filter(|x| x.is_finite()).count()
-            ),
-            pass: r < s.v_tolerance,
-        }
-    };
-    for (id, statement, profs) in [
-        ("v_zero_crest", "w = 0 on the crest line", &f.crests),
-        ("v_zero_trough", "w = 0 on the trough line", &f.troughs),
-    ] {
-        let items = profs.iter().map(|p| v_item(&p.label, &p.v)).collect();
-        let curves = profs
-            .iter()
-            .map(|p| {
-                (
-                    p.label.clone(),
-                    p.v.iter().zip(&p.z).map(|(v, z)| (*v, *z)).collect(),
-                )
-            })
-            .collect();
-        out.push(check(
-            id,
-            statement,
-            v_rule.clone(),
-            items,
-            curves,
-            ("v [m/s]", "z [m]"),
-        ));
+/// One item of a v = 0 check: RMS(v) against the velocity scale.
+fn v_item(label: &str, v: &[f64], s: &Settings) -> Item {
+    let r = rms(v) / s.vel_scale;
+    Item {
+        label: label.to_string(),
+        value: r,
+        slope: f64::NAN,
+        slope_se: f64::NAN,
+        detail: format!(
+            "RMS(w) = {:.5} m/s over {} samples",
+            rms(v),
+            v.iter().filter(|x| x.is_finite()).count()
+        ),
+        pass: r < s.v_tolerance,
     }
-    let items = f.beds.iter().map(|b| v_item(&b.label, &b.v)).collect();
+}
+
+/// 4. v = 0 on the crest lines or the trough lines.
+fn v_zero_profiles(profs: &[Profile], s: &Settings) -> Measured {
+    let items = profs.iter().map(|p| v_item(&p.label, &p.v, s)).collect();
+    let curves = profs
+        .iter()
+        .map(|p| {
+            (
+                p.label.clone(),
+                p.v.iter().zip(&p.z).map(|(v, z)| (*v, *z)).collect(),
+            )
+        })
+        .collect();
+    (items, curves)
+}
+
+/// 4. v = 0 on the bed.
+fn v_zero_bed(f: &Field, s: &Settings) -> Measured {
+    let items = f.beds.iter().map(|b| v_item(&b.label, &b.v, s)).collect();
     let curves = f
         .beds
         .iter()
@@ -493,16 +601,12 @@ pub fn constantin(f: &Field, s: &Settings) -> Vec<Check> {
             )
         })
         .collect();
-    out.push(check(
-        "v_zero_bed",
-        "w = 0 on the bed",
-        format!("{v_rule} (on the bed line, interface + h, where the exact v is not quite 0)"),
-        items,
-        curves,
-        ("distance from the crest [m]", "v [m/s]"),
-    ));
+    (items, curves)
+}
 
-    // 5. pressure strictly increases with depth (decreases with z)
+/// 5. Pressure strictly increases with depth (decreases with z).
+fn p_depth(f: &Field, s: &Settings) -> Measured {
+    let sp = s.min_spacing;
     let mut items = vec![];
     let mut curves = vec![];
     for p in f.crests.iter().chain(&f.troughs) {
@@ -516,16 +620,12 @@ pub fn constantin(f: &Field, s: &Settings) -> Vec<Check> {
         ));
         curves.push((p.label.clone(), flip(&t)));
     }
-    out.push(check(
-        "p_depth",
-        "pressure strictly increases with depth",
-        trend_rule.clone(),
-        items,
-        curves,
-        ("pressure [Pa]", "z [m]"),
-    ));
+    (items, curves)
+}
 
-    // 6. pressure strictly decreases horizontally away from the crest line (on the bed)
+/// 6. Pressure strictly decreases horizontally away from the crest line (on the bed).
+fn p_horizontal(f: &Field, s: &Settings) -> Measured {
+    let sp = s.min_spacing;
     let mut items = vec![];
     let mut curves = vec![];
     for b in &f.beds {
@@ -542,16 +642,12 @@ pub fn constantin(f: &Field, s: &Settings) -> Vec<Check> {
         ));
         curves.push((b.label.clone(), t.samples.clone()));
     }
-    out.push(check(
-        "p_horizontal",
-        "pressure strictly decreases horizontally away from the crest line (on the bed line)",
-        trend_rule.clone(),
-        items,
-        curves,
-        ("distance from the crest [m]", "pressure [Pa]"),
-    ));
+    (items, curves)
+}
 
-    // 7. pressure maximum on the bed under the crest
+/// 7. The pressure's maximum is on the bed under the crest.
+fn p_max_bed_crest(f: &Field, s: &Settings) -> Measured {
+    let sp = s.min_spacing;
     let mut best: Option<(f64, f64, f64, String)> = None; // (p, x, z, where)
     let mut consider = |p: f64, x: f64, z: f64, w: &str| {
         if p.is_finite() && best.as_ref().is_none_or(|b| p > b.0) {
@@ -614,16 +710,12 @@ pub fn constantin(f: &Field, s: &Settings) -> Vec<Check> {
     if let Some(pt) = best_pt {
         curves.push(("maximum".into(), vec![pt]));
     }
-    out.push(check(
-        "p_max_bed_crest",
-        "the pressure's maximum is on the bed under the crest",
-        format!("the largest pressure over all samples; passes within {sp:.4} m of a crest line and of the bed line"),
-        items,
-        curves,
-        ("x [m]", "pressure on the bed line [Pa]"),
-    ));
+    (items, curves)
+}
 
-    // 8. pressure minimum (0 gauge) on the free surface
+/// 8. The pressure's minimum (0 gauge) is on the free surface.
+fn p_min_surface(f: &Field, s: &Settings) -> Measured {
+    let sp = s.min_spacing;
     let mut items = vec![];
     let mut curves = vec![];
     for pr in f.crests.iter().chain(&f.troughs) {
@@ -674,18 +766,7 @@ pub fn constantin(f: &Field, s: &Settings) -> Vec<Check> {
                 .collect(),
         ));
     }
-    out.push(check(
-        "p_min_surface",
-        "the pressure's minimum (0 gauge) is on the free surface",
-        format!(
-            "|p extrapolated to the surface| / (rho g H = {:.0} Pa); passes below {} with each profile's minimum within {sp:.4} m of its top sample",
-            s.p_scale, s.p_surface_tolerance
-        ),
-        items,
-        curves,
-        ("pressure [Pa]", "z - z_surface [m]"),
-    ));
-    out
+    (items, curves)
 }
 
 #[cfg(test)]

@@ -5,6 +5,8 @@
 //! included, goes through [`write_table`] with one [`CsvStyle`] (separator, decimal comma,
 //! dry text, column limit). Every file is written atomically (temp + rename).
 
+pub use crate::probes::parse_separator;
+
 use crate::probes::{ProbeKind, ProbeSet};
 use crate::PostError;
 use flume_core::fsio::write_atomic;
@@ -111,19 +113,6 @@ impl CsvStyle {
             b'\t' => "tab".into(),
             b => (b as char).to_string(),
         }
-    }
-}
-
-/// Parses a separator as the probes file or `--separator` gives it: `,`, `;`, or a tab (a tab
-/// character, `\t` or `tab`).
-pub fn parse_separator(s: &str) -> Result<u8, String> {
-    match s {
-        "," => Ok(b','),
-        ";" => Ok(b';'),
-        "\t" | "\\t" | "tab" | "TAB" => Ok(b'\t'),
-        _ => Err(format!(
-            "expected `,`, `;` or tab (`\\t` or `tab`), got `{s}`"
-        )),
     }
 }
 

@@ -1,0 +1,136 @@
+//! Each probe set's plots.
+
+use super::*;
+
+/// Up to `n` indices spread evenly over `0..len` (always including the last).
+pub(super) fn spread(len: usize, n: usize) -> Vec<usize> {
+    if len <= n {
+        return (0..len).collect();
+    }
+    let mut v: Vec<usize> = (0..n).map(|i| (i * (len - 1)) / (n - 1).max(1)).collect();
+    v.dedup();
+    v
+}
+
+pub(super) fn plot_set(
+    dir: &Path,
+    set: &ProbeSet,
+    times: &[f64],
+    values: &[Vec<f64>],
+) -> Result<Vec<PathBuf>, PostError> {
+    let nv = set.vars.len();
+    let mut files = Vec::new();
+    let col = |t: usize, i: usize, k: usize| values[t][i * nv + k];
+    let digits = plot::series_digits(times);
+    for (k, var) in set.vars.iter().enumerate() {
+        let ylab = var.header();
+        match set.kind {
+            ProbeKind::Elevation | ProbeKind::Points => {
+                // every probe its curve (split into panels past the palette's size)
+                let curves: Vec<Curve> = (0..set.points.len())
+                    .map(|i| Curve {
+                        label: csv_out::at(set.kind, set.points[i].x, set.points[i].z),
+                        points: times
+                            .iter()
+                            .enumerate()
+                            .map(|(t, &tt)| (tt, col(t, i, k)))
+                            .collect(),
+                    })
+                    .collect();
+                let title = format!("{}: {} against time", set.name, var.name());
+                files.extend(plot::write(
+                    &dir.join(format!("{}_{}", set.name, var.name())),
+                    &Chart {
+                        title: &title,
+                        x_label: "time [s]",
+                        y_label: &ylab,
+                        curves: &curves,
+                        markers: times.len() < 30,
+                    },
+                )?);
+                if set.kind == ProbeKind::Elevation && set.points.len() >= 4 {
+                    let curves: Vec<Curve> = spread(times.len(), 4)
+                        .into_iter()
+                        .map(|t| Curve {
+                            label: format!("t = {} s", plot::fmt_time(times[t], digits)),
+                            points: set
+                                .points
+                                .iter()
+                                .enumerate()
+                                .map(|(i, p)| (p.x, col(t, i, k)))
+                                .collect(),
+                        })
+                        .collect();
+                    let title = format!("{}: eta along the flume", set.name);
+                    files.extend(plot::write(
+                        &dir.join(format!("{}_{}_along_x", set.name, var.name())),
+                        &Chart {
+                            title: &title,
+                            x_label: "x [m]",
+                            y_label: &ylab,
+                            curves: &curves,
+                            markers: set.points.len() < 30,
+                        },
+                    )?);
+                }
+            }
+            ProbeKind::Line | ProbeKind::Bed | ProbeKind::Vertical => {
+                let vertical = set.kind == ProbeKind::Vertical;
+                let horizontal = set.points.iter().all(|p| p.z == set.points[0].z);
+                let x0 = (set.points[0].x, set.points[0].z);
+                let along = |p: &probes::Probe| {
+                    if vertical {
+                        p.z
+                    } else if horizontal {
+                        p.x
+                    } else {
+                        ((p.x - x0.0).powi(2) + (p.z - x0.1).powi(2)).sqrt()
+                    }
+                };
+                let curves: Vec<Curve> = spread(times.len(), 4)
+                    .into_iter()
+                    .map(|t| Curve {
+                        label: format!("t = {} s", plot::fmt_time(times[t], digits)),
+                        points: set
+                            .points
+                            .iter()
+                            .enumerate()
+                            .map(|(i, p)| {
+                                if vertical {
+                                    (col(t, i, k), along(p))
+                                } else {
+                                    (along(p), col(t, i, k))
+                                }
+                            })
+                            .collect(),
+                    })
+                    .collect();
+                let title = format!("{}: {} along the {}", set.name, var.name(), set.kind.name());
+                let a_label = if vertical {
+                    "z [m]"
+                } else if horizontal {
+                    "x [m]"
+                } else {
+                    "distance along the line [m]"
+                };
+                let (xl, yl) = if vertical {
+                    (ylab.as_str(), a_label)
+                } else {
+                    (a_label, ylab.as_str())
+                };
+                files.extend(plot::write(
+                    &dir.join(format!("{}_{}", set.name, var.name())),
+                    &Chart {
+                        title: &title,
+                        x_label: xl,
+                        y_label: yl,
+                        curves: &curves,
+                        markers: set.points.len() < 30,
+                    },
+                )?);
+            }
+            ProbeKind::Grid => {}
+        }
+    }
+    Ok(files)
+}

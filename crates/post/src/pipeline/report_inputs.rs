@@ -1,0 +1,239 @@
+//! The report's inputs: its crest analysis, the gauges' series and the phase-average samples.
+
+use super::*;
+
+#[allow(clippy::too_many_arguments)]
+pub(super) fn build_report(
+    r: &report::ReportSpec,
+    all_frames: &[sample::FrameRef],
+    sets: &[ProbeSet],
+    sampled: &sample::Sampled,
+    case: &ResolvedCase,
+    lf: &probes::LinesFile,
+    src: &Source,
+    depth: f64,
+    needs: &sample::Needs,
+    run_end: f64,
+) -> Result<report::Report, PostError> {
+    if report::wave_params(r, case).is_none() {
+        return Err(src
+            .err(
+                "report",
+                "the case has no paddle: give the wave as report.wave: {height, period}",
+            )
+            .into());
+    }
+    let spec = probes::TimesSpec {
+        nearest: Some(vec![r.time.resolve(run_end)]),
+        ..Default::default()
+    };
+    let fr = sample::select_times(all_frames, &spec, src)
+        .map_err(|e| src.err("report.time", e.message))?
+        .into_iter()
+        .next()
+        .ok_or_else(|| src.err("report.time", "no output frame"))?;
+    let dom = case.domain;
+    if r.x_range[0] < dom.min[0] || r.x_range[1] > dom.max[0] {
+        return Err(src
+            .err(
+                "report.x_range",
+                format!(
+                    "outside the case's domain (x {} to {} m)",
+                    fmt_num(dom.min[0]),
+                    fmt_num(dom.max[0])
+                ),
+            )
+            .into());
+    }
+    // the gauges: (x, eta series) of the named elevation set
+    let mut gauges: Vec<(f64, Vec<f64>)> = Vec::new();
+    if let Some(name) = &r.gauges {
+        let elevation_sets = || {
+            sets.iter()
+                .filter(|s| s.kind == ProbeKind::Elevation)
+                .map(|s| s.name.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let k = match sets.iter().position(|s| &s.name == name) {
+            Some(k) if sets[k].kind == ProbeKind::Elevation => k,
+            Some(k) => {
+                return Err(src
+                    .err(
+                        "report.gauges",
+                        format!(
+                            "`{name}` is a {} set, not an elevation set (elevation sets: {})",
+                            sets[k].kind.name(),
+                            elevation_sets()
+                        ),
+                    )
+                    .into())
+            }
+            None => {
+                return Err(src
+                    .err(
+                        "report.gauges",
+                        format!(
+                            "no probe set `{name}` (elevation sets: {})",
+                            elevation_sets()
+                        ),
+                    )
+                    .into())
+            }
+        };
+        for (i, p) in sets[k].points.iter().enumerate() {
+            gauges.push((p.x, sampled.values[k].iter().map(|v| v[i]).collect()));
+        }
+    }
+    let ff = sample::FluidFrame::read(&fr, case, lf.include_boundary, needs)?;
+    let s = ff.sampler(case, lf.interp);
+    let cs = probes::CrestSpec {
+        time: probes::TimeRef::At(fr.time),
+        x_range: r.x_range,
+        spacing: r.spacing,
+        profile_count: r.profile_count,
+        bed_count: r.bed_count,
+        height_h: r.height_h,
+    };
+    let crest = analysis::crest_analysis(
+        &s,
+        &cs,
+        fr.time,
+        depth,
+        case.derived.h,
+        r.spacing.unwrap_or(case.dp),
+        case.domain.max[1],
+    )
+    .map_err(|(key, m)| src.err(&format!("report.{key}"), m))?;
+    let mut skipped = Vec::new();
+    let phase = match &r.phase_average {
+        Some(pa) => match phase_samples(pa, r, all_frames, case, lf, src, depth, needs)? {
+            Ok(ps) => Some(ps),
+            Err(why) => {
+                skipped.push(report::Skipped::new("phase_average", why));
+                None
+            }
+        },
+        None => None,
+    };
+    report::build(&report::Inputs {
+        case,
+        spec: r,
+        crests: &crest,
+        times: &sampled.times,
+        phase,
+        run_end,
+        skipped,
+        gauges: gauges
+            .iter()
+            .map(|(x, e)| report::GaugeSeries { x: *x, eta: e })
+            .collect(),
+    })
+}
+
+/// Samples the phase-average line on every frame of its window; `Ok(Err(why))` when the
+/// window holds fewer than two periods or fewer than 8 frames (a short run: the section is
+/// skipped with a warning).
+#[allow(clippy::too_many_arguments)]
+pub(super) fn phase_samples(
+    pa: &report::PhaseAverageSpec,
+    r: &report::ReportSpec,
+    all_frames: &[sample::FrameRef],
+    case: &ResolvedCase,
+    lf: &probes::LinesFile,
+    src: &Source,
+    depth: f64,
+    needs: &sample::Needs,
+) -> Result<Result<report::PhaseSamples, String>, PostError> {
+    use rayon::prelude::*;
+    let dom = case.domain;
+    if pa.x < dom.min[0] || pa.x > dom.max[0] {
+        return Err(src
+            .err(
+                "report.phase_average.x",
+                format!(
+                    "outside the case's domain (x {} to {} m)",
+                    fmt_num(dom.min[0]),
+                    fmt_num(dom.max[0])
+                ),
+            )
+            .into());
+    }
+    let wave = report::wave_params(r, case)
+        .ok_or_else(|| src.err("report", "the case has no paddle: give report.wave"))?;
+    let (t0, t1) = (
+        all_frames.first().map_or(0.0, |f| f.time),
+        all_frames.last().map_or(0.0, |f| f.time),
+    );
+    let window = match pa.window {
+        Some(probes::WindowSpec::Range(_)) => {
+            pa.window.and_then(|w| w.range(t1)).unwrap_or_default()
+        }
+        Some(probes::WindowSpec::Steady) => {
+            report::steady_at(case, wave.period, pa.x, r.reflection_x, t0, t1)
+        }
+        None => report::window_at(r, case, wave, pa.x, t0, t1),
+    };
+    let frames: Vec<&sample::FrameRef> = all_frames
+        .iter()
+        .filter(|f| f.time >= window[0] && f.time <= window[1])
+        .collect();
+    let span = window[1] - window[0];
+    if frames.len() < 8 || span.is_nan() || span < 2.0 * wave.period {
+        return Ok(Err(format!(
+            "the window {} to {} s at x = {} m ({}) holds {} output frame(s) over {} s; the phase average needs two periods (2 T = {} s) and at least 8 frames (the frames run from {} to {} s)",
+            fmt_num(window[0]),
+            fmt_num(window[1]),
+            fmt_num(pa.x),
+            pa.window.map_or("steady".into(), |w| w.describe()),
+            frames.len(),
+            fmt_num((window[1] - window[0]).max(0.0)),
+            fmt_num(2.0 * wave.period),
+            fmt_num(t0),
+            fmt_num(t1)
+        )));
+    }
+    let z = probes::spaced(
+        r.height_h * case.derived.h,
+        depth + wave.height,
+        Some(pa.count),
+        None,
+    );
+    type Row = (f64, f64, Vec<f64>, Vec<f64>, Vec<f64>);
+    let rows: Vec<Row> = frames
+        .par_iter()
+        .map(|f| {
+            let ff = sample::FluidFrame::read(f, case, lf.include_boundary, needs)?;
+            let s = ff.sampler(case, lf.interp);
+            let eta = s
+                .elevation(pa.x, 0.0, dom.max[1])
+                .map_or(f64::NAN, |zs| zs - depth);
+            let (mut u, mut v, mut p) = (vec![], vec![], vec![]);
+            for &zz in &z {
+                let smp = s.sample([pa.x, zz]);
+                u.push(smp.vel.map_or(f64::NAN, |q| q[0]));
+                v.push(smp.vel.map_or(f64::NAN, |q| q[1]));
+                p.push(smp.press.unwrap_or(f64::NAN));
+            }
+            Ok((f.time, eta, u, v, p))
+        })
+        .collect::<Result<_, PostError>>()?;
+    let mut out = report::PhaseSamples {
+        x: pa.x,
+        window,
+        z,
+        times: vec![],
+        eta: vec![],
+        u: vec![],
+        v: vec![],
+        p: vec![],
+    };
+    for (t, e, u, v, p) in rows {
+        out.times.push(t);
+        out.eta.push(e);
+        out.u.push(u);
+        out.v.push(v);
+        out.p.push(p);
+    }
+    Ok(Ok(out))
+}

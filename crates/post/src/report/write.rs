@@ -1,0 +1,766 @@
+//! report.md, report.json, the report's CSV files and its plots ([`write`]).
+
+use super::*;
+
+/// Curves of quantity `k` (0: u, 1: v, 2: pressure) along labelled bed lines, x mapped by
+/// `x_of`.
+pub(super) fn bed_curves(
+    k: usize,
+    lines: [(String, &BedLine); 3],
+    x_of: impl Fn(f64) -> f64,
+) -> Vec<Curve> {
+    lines
+        .into_iter()
+        .map(|(label, bl)| Curve {
+            label,
+            points: bl
+                .x
+                .iter()
+                .zip([&bl.u, &bl.v, &bl.p][k])
+                .map(|(x, a)| (x_of(*x), *a))
+                .collect(),
+        })
+        .collect()
+}
+
+/// One decimal, `–` for NaN.
+pub(super) fn f1(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.1}")
+    } else {
+        "–".into()
+    }
+}
+
+pub(super) fn f4(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.4}")
+    } else {
+        "–".into()
+    }
+}
+
+/// Text for a markdown table cell (a `|` would end the cell).
+pub(super) fn cell(s: &str) -> String {
+    s.replace('|', "\\|")
+}
+
+pub(super) fn verdict(p: bool) -> &'static str {
+    if p {
+        "PASS"
+    } else {
+        "FAIL"
+    }
+}
+
+pub(super) fn strs(v: &[&str]) -> Vec<String> {
+    v.iter().map(|s| s.to_string()).collect()
+}
+
+/// Writes the report into `dir` (report.md, report.json, CSVs, and with `plots` the figures
+/// under `dir/plots`), every CSV in `style`; returns the files written.
+pub fn write(
+    dir: &Path,
+    r: &Report,
+    plots: bool,
+    style: &crate::csv_out::CsvStyle,
+) -> Result<Vec<PathBuf>, PostError> {
+    let io = |p: &Path| {
+        let p = p.to_path_buf();
+        move |source| PostError::Io { path: p, source }
+    };
+    let mut figs = Figs {
+        pd: dir.join("plots"),
+        plots,
+        files: Vec::new(),
+    };
+    let mut m = String::new();
+    intro(&mut m, r);
+    surface(&mut m, &mut figs, r)?;
+    gauges(&mut m, &mut figs, r)?;
+    profiles(&mut m, &mut figs, r)?;
+    phase_average(&mut m, &mut figs, r)?;
+    checks(&mut m, &mut figs, r)?;
+    let mut files = figs.files;
+    if let Some(c) = &r.comparison {
+        let (sec, fs) = crate::compare::write(dir, c, plots, "5. Runs compared", style)?;
+        m.push_str(&sec);
+        files.extend(fs);
+    }
+    if !r.notes.is_empty() {
+        let _ = writeln!(m, "## Notes\n");
+        for n in &r.notes {
+            let _ = writeln!(m, "- {n}");
+        }
+    }
+
+    let p = dir.join("report.md");
+    flume_core::fsio::write_string_atomic(&p, &m).map_err(io(&p))?;
+    files.push(p);
+    let p = dir.join("report.json");
+    let json = serde_json::to_string_pretty(r)
+        .map_err(|e| PostError::msg(format!("{}: {e}", p.display())))?;
+    flume_core::fsio::write_string_atomic(&p, &json).map_err(io(&p))?;
+    files.push(p);
+
+    let header = strs(&[
+        "check",
+        "data",
+        "item",
+        "value",
+        "slope",
+        "slope s.e.",
+        "pass",
+        "detail",
+    ]);
+    let mut rows = Vec::new();
+    for (src, cs) in [("sph", &r.checks), ("exact", &r.checks_exact)] {
+        for c in cs {
+            for it in &c.items {
+                rows.push(vec![
+                    c.id.to_string(),
+                    src.into(),
+                    it.label.clone(),
+                    fmt_value(it.value),
+                    fmt_value(it.slope),
+                    fmt_value(it.slope_se),
+                    it.pass.to_string(),
+                    it.detail.clone(),
+                ]);
+            }
+        }
+    }
+    let p = dir.join("checks.csv");
+    write_table(&p, style, &header, &rows)?;
+    files.push(p);
+    let header = strs(&[
+        "name",
+        "kind",
+        "x [m]",
+        "eta [m]",
+        "paper x [m]",
+        "fitted exact x [m]",
+        "local H [m]",
+    ]);
+    let rows: Vec<Vec<String>> = r
+        .extrema
+        .iter()
+        .map(|e| {
+            vec![
+                e.label.clone(),
+                if e.crest {
+                    "crest".into()
+                } else {
+                    "trough".into()
+                },
+                fmt_coord(e.x),
+                fmt_value(e.eta),
+                e.paper_x.map_or(String::new(), fmt_coord),
+                fmt_coord(e.fitted_x),
+                fmt_value(e.local_height),
+            ]
+        })
+        .collect();
+    let p = dir.join("extrema.csv");
+    write_table(&p, style, &header, &rows)?;
+    files.push(p);
+    let header = strs(&[
+        "x [m]",
+        "window from [s]",
+        "window to [s]",
+        "waves",
+        "H [m]",
+        "H / H_target [-]",
+        "T [s]",
+        "T / T_target [-]",
+    ]);
+    let rows: Vec<Vec<String>> = r
+        .gauges
+        .iter()
+        .map(|g| {
+            vec![
+                fmt_coord(g.x),
+                fmt_coord(g.window[0]),
+                fmt_coord(g.window[1]),
+                g.waves.to_string(),
+                fmt_value(g.height),
+                fmt_value(g.height / r.wave.height),
+                fmt_value(g.period),
+                fmt_value(g.period / r.wave.period),
+            ]
+        })
+        .collect();
+    let p = dir.join("gauges.csv");
+    write_table(&p, style, &header, &rows)?;
+    files.push(p);
+    Ok(files)
+}
+
+/// The report's figures: drawn under `pd` with `plots`, each file written listed in `files`.
+struct Figs {
+    pd: PathBuf,
+    plots: bool,
+    files: Vec<PathBuf>,
+}
+
+impl Figs {
+    /// Draws `chart` as `plots/STEM.png` (and .svg); returns the link for report.md, none
+    /// without plots.
+    fn fig(&mut self, stem: &str, chart: Chart) -> Result<Option<String>, PostError> {
+        if !self.plots {
+            return Ok(None);
+        }
+        self.files.extend(plot::write(&self.pd.join(stem), &chart)?);
+        Ok(Some(format!("plots/{stem}.png")))
+    }
+}
+
+/// A figure's image line in report.md, where it was drawn.
+fn img(m: &mut String, alt: &str, f: Option<String>) {
+    if let Some(f) = f {
+        let _ = writeln!(m, "\n![{alt}]({f})\n");
+    }
+}
+
+/// Why a section was skipped, where it was.
+fn skip_note(m: &mut String, r: &Report, section: &str) {
+    if let Some(sk) = r.skipped.iter().find(|k| k.section == section) {
+        let _ = writeln!(m, "Skipped: {}.\n", sk.reason);
+    }
+}
+
+/// The report's title, the run's and the theory's figures and the sections skipped.
+fn intro(m: &mut String, r: &Report) {
+    let _ = writeln!(
+        m,
+        "# Report: case `{}` at t = {} s\n",
+        r.case,
+        fmt_coord(r.time)
+    );
+    let _ =
+        writeln!(
+        m,
+        "dp = {} m, h = {:.4} m, still water d = {} m; wave H = {} m, T = {} s. Coordinates: {}\n",
+        r.dp, r.h, r.depth, r.wave.height, r.wave.period, flume_core::resolve::CONVENTIONS
+    );
+    let _ = writeln!(
+        m,
+        "Theory for this wave: linear L = {:.4} m, c_g = {:.4} m/s; exact steady wave (Fourier stream function, Rienecker & Fenton 1981; {}) L = {:.4} m, c = {:.4} m/s, crest {:.4} m, trough {:.4} m; second-order Stokes crest {:.4} m, trough {:.4} m.\n",
+        r.linear_length, r.group_velocity, r.current, r.exact_length, r.exact_celerity, r.exact_crest, r.exact_trough, r.stokes_crest, r.stokes_trough
+    );
+
+    if !r.skipped.is_empty() {
+        let _ = writeln!(m, "Skipped sections (this run cannot support them):\n");
+        for sk in &r.skipped {
+            let _ = writeln!(m, "- **{}** skipped: {}", sk.section, cell(&sk.reason));
+        }
+        let _ = writeln!(m);
+    }
+}
+
+/// Section 1: the surface along the flume, the crests and troughs, the fitted phase.
+fn surface(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError> {
+    // 1. surface
+    let _ = writeln!(
+        m,
+        "## 1. Surface elevation along the flume (the paper's Fig. 3)\n"
+    );
+    let mut curves = vec![Curve {
+        label: "SPH".into(),
+        points: r.surface.clone(),
+    }];
+    if !r.curves_exact.is_empty() {
+        curves.push(Curve {
+            label: "exact (stream function), fitted phase".into(),
+            points: r.curves_exact.clone(),
+        });
+        curves.push(Curve {
+            label: "Stokes 2nd order, fitted phase".into(),
+            points: r.curves_stokes.clone(),
+        });
+    }
+    let title = format!(
+        "surface elevation at t = {} s",
+        crate::plot::fmt_time(r.time, r.time_digits)
+    );
+    let f = figs.fig(
+        "surface",
+        Chart {
+            title: &title,
+            x_label: "x [m]",
+            y_label: "eta [m]",
+            curves: &curves,
+            markers: false,
+        },
+    )?;
+    img(m, "surface elevation", f);
+    let _ = writeln!(m, "| | x SPH [m] | eta [m] | paper x [m] | SPH - paper [m] | fitted exact x [m] | local H [m] |");
+    let _ = writeln!(m, "|---|---|---|---|---|---|---|");
+    for e in &r.extrema {
+        let px = e.paper_x.unwrap_or(f64::NAN);
+        let _ = writeln!(
+            m,
+            "| {} | {} | {} | {} | {} | {} | {} |",
+            e.label,
+            f4(e.x),
+            f4(e.eta),
+            f4(px),
+            f4(e.x - px),
+            f4(e.fitted_x),
+            f4(e.local_height)
+        );
+    }
+    if r.mean_spacing.is_finite() {
+        let _ = writeln!(
+            m,
+            "\nCrest-to-crest and trough-to-trough spacings: {} m; mean {} m, against linear L = {:.4} m ({:+.2} %) and exact L = {:.4} m ({:+.2} %). Absolute positions depend on the paddle's phase, its ramp and the x origin; the spacings do not.\n",
+            r.spacings.iter().map(|s| f4(*s)).collect::<Vec<_>>().join(", "),
+            f4(r.mean_spacing),
+            r.linear_length,
+            100.0 * (r.mean_spacing / r.linear_length - 1.0),
+            r.exact_length,
+            100.0 * (r.mean_spacing / r.exact_length - 1.0)
+        );
+    } else {
+        let _ = writeln!(
+            m,
+            "\nCrest spacings: fewer than two crests (or two troughs) along x_range at this time: no spacing to compare with the wavelengths.\n"
+        );
+    }
+    if let Some(p) = r.phase {
+        let _ = writeln!(
+            m,
+            "Fitted phase: eta(x) = eta_exact(x - x0) by least squares over the flat bed gives x0 = {:.4} m (mod L), phase k x0 = {:.4} rad, RMS residual {:.4} m; second-order Stokes fits x0 = {:.4} m with RMS {:.4} m.\n",
+            p.x0, p.phase, p.rms, p.stokes_x0, p.stokes_rms
+        );
+    }
+    Ok(())
+}
+
+/// Section 2: wave height and period at the gauges, generation and reflection.
+fn gauges(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError> {
+    // 2. gauges
+    let _ = writeln!(m, "## 2. Wave height and period along the flume\n");
+    let _ = writeln!(m, "Steady window per gauge: {}.\n", r.window_rule);
+    if r.skipped.iter().any(|k| k.section == "gauges") {
+        skip_note(m, r, "gauges");
+    } else if r.gauges.is_empty() {
+        let _ = writeln!(m, "No gauges (report.gauges names no elevation set).\n");
+    } else {
+        let _ = writeln!(
+            m,
+            "| x [m] | window [s] | waves | H [m] | H / H_target | T [s] | T / T_target |"
+        );
+        let _ = writeln!(m, "|---|---|---|---|---|---|---|");
+        for g in &r.gauges {
+            let _ = writeln!(
+                m,
+                "| {} | {} to {} | {} | {} | {} | {} | {} |",
+                fmt_coord(g.x),
+                f4(g.window[0]),
+                f4(g.window[1]),
+                g.waves,
+                f4(g.height),
+                f4(g.height / r.wave.height),
+                f4(g.period),
+                f4(g.period / r.wave.period)
+            );
+        }
+        let hp: Vec<(f64, f64)> = r.gauges.iter().map(|g| (g.x, g.height)).collect();
+        let x_ends = (r.gauges[0].x, r.gauges[r.gauges.len() - 1].x);
+        let curves = vec![
+            Curve {
+                label: "H (zero down-crossing, steady window)".into(),
+                points: hp,
+            },
+            Curve {
+                label: "H target".into(),
+                points: vec![(x_ends.0, r.wave.height), (x_ends.1, r.wave.height)],
+            },
+        ];
+        let f = figs.fig(
+            "gauges_height",
+            Chart {
+                title: "wave height along the flume",
+                x_label: "x [m]",
+                y_label: "H [m]",
+                curves: &curves,
+                markers: true,
+            },
+        )?;
+        img(m, "wave height", f);
+        let curves = vec![
+            Curve {
+                label: "T (zero down-crossing)".into(),
+                points: r.gauges.iter().map(|g| (g.x, g.period)).collect(),
+            },
+            Curve {
+                label: "T target".into(),
+                points: vec![(x_ends.0, r.wave.period), (x_ends.1, r.wave.period)],
+            },
+        ];
+        let f = figs.fig(
+            "gauges_period",
+            Chart {
+                title: "wave period along the flume",
+                x_label: "x [m]",
+                y_label: "T [s]",
+                curves: &curves,
+                markers: true,
+            },
+        )?;
+        img(m, "wave period", f);
+    }
+    match r.generation {
+        Some(g) => {
+            let _ = writeln!(m, "Generation check: H one to two wavelengths from the paddle is {:.4} of the target ({:+.2} %), separating the paddle's error from the decay along the flume.\n", g, 100.0 * (g - 1.0));
+        }
+        None if r.gauges.is_empty() => {}
+        None => {
+            let _ = writeln!(m, "Generation check: no gauge one to two wavelengths from the paddle with a steady window.\n");
+        }
+    }
+    skip_note(m, r, "reflection");
+    if !r.reflection.is_empty() {
+        let _ = writeln!(m, "Reflection (two gauges, Goda & Suzuki 1976; first harmonic at omega = 2 pi / T by least squares, exact k = 2 pi / {:.4} m):\n", r.exact_length);
+        let _ = writeln!(m, "| x1 [m] | x2 [m] | dx / L | a_I [m] | a_R [m] | Kr |");
+        let _ = writeln!(m, "|---|---|---|---|---|---|");
+        for q in &r.reflection {
+            let _ = writeln!(
+                m,
+                "| {} | {} | {:.3} | {:.4} | {:.4} | {:.3} |",
+                fmt_coord(q.x1),
+                fmt_coord(q.x2),
+                q.spacing_over_l,
+                q.incident,
+                q.reflected,
+                q.kr
+            );
+        }
+        if let Some(kr) = r.kr {
+            let _ = writeln!(m, "\nMean reflection coefficient Kr = {kr:.3}.\n");
+        }
+    }
+    Ok(())
+}
+
+/// Section 3: profiles under crests and troughs and along the bed.
+fn profiles(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError> {
+    // 3. profiles
+    let _ = writeln!(
+        m,
+        "## 3. Profiles under crests and troughs and along the bed (the paper's Figs. 9 to 14)\n"
+    );
+    skip_note(m, r, "crests");
+    let _ = writeln!(m, "SPH against the exact wave with H nominal ({} m) and with H measured locally, second-order Stokes beside (velocities only; not stretched above still water). RMS differences over the samples at least 2h below the local surface (nearer it the surface truncates the kernel):\n", r.wave.height);
+    let _ = writeln!(m, "| | x [m] | local H [m] | RMS du, H nominal [m/s] | RMS du, H local [m/s] | RMS dp, H nominal [Pa] | RMS dp, H local [Pa] | u SPH at z [m/s] | u exact there [m/s] | z [m] |");
+    let _ = writeln!(m, "|---|---|---|---|---|---|---|---|---|---|");
+    for p in &r.profiles {
+        let _ = writeln!(
+            m,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            p.label,
+            f4(p.x),
+            f4(p.local_height),
+            f4(p.u_rms_nominal),
+            f4(p.u_rms_local),
+            f1(p.p_rms_nominal),
+            f1(p.p_rms_local),
+            f4(p.u_top),
+            f4(p.u_top_exact),
+            f4(p.z_top)
+        );
+    }
+    let all: Vec<&Profile> = r.sph.crests.iter().chain(&r.sph.troughs).collect();
+    for (k, (name, unit)) in [("u", "m/s"), ("w", "m/s"), ("p", "Pa")].iter().enumerate() {
+        let pick = |p: &Profile| -> Vec<(f64, f64)> {
+            let v = [&p.u, &p.v, &p.p][k];
+            v.iter().zip(&p.z).map(|(a, z)| (*a, *z)).collect()
+        };
+        for sp in &all {
+            let i = r
+                .exact_nominal
+                .iter()
+                .position(|p| p.label == sp.label)
+                .unwrap_or(0);
+            let mut curves = vec![
+                Curve {
+                    label: "SPH".into(),
+                    points: pick(sp),
+                },
+                Curve {
+                    label: format!("exact, H = {} m", r.wave.height),
+                    points: pick(&r.exact_nominal[i]),
+                },
+                Curve {
+                    label: format!("exact, H local = {} m", f4(r.profiles[i].local_height)),
+                    points: pick(&r.exact_local[i]),
+                },
+            ];
+            if k < 2 {
+                curves.push(Curve {
+                    label: "Stokes 2nd order".into(),
+                    points: pick(&r.stokes[i]),
+                });
+            }
+            let title = format!(
+                "{name} under {} (x = {:.3} m), t = {} s",
+                sp.label,
+                sp.x,
+                crate::plot::fmt_time(r.time, r.time_digits)
+            );
+            let xl = format!("{name} [{unit}]");
+            let f = figs.fig(
+                &format!("profile_{}_{name}", sp.label),
+                Chart {
+                    title: &title,
+                    x_label: &xl,
+                    y_label: "z [m]",
+                    curves: &curves,
+                    markers: false,
+                },
+            )?;
+            if k == 0 || k == 2 {
+                img(m, &title, f);
+            }
+        }
+        for (bi, b) in r.sph.beds.iter().enumerate() {
+            let curves = bed_curves(
+                k,
+                [
+                    ("SPH".into(), b),
+                    (format!("exact, H = {} m", r.wave.height), &r.bed_exact[bi]),
+                    ("exact, H local (crest's)".into(), &r.bed_exact_local[bi]),
+                ],
+                |x| x,
+            );
+            let title = format!("{name} along the bed (z = {:.4} m), {}", b.z, b.label);
+            let yl = format!("{name} [{unit}]");
+            let f = figs.fig(
+                &format!("bed_{}_{name}", b.label),
+                Chart {
+                    title: &title,
+                    x_label: "x [m]",
+                    y_label: &yl,
+                    curves: &curves,
+                    markers: false,
+                },
+            )?;
+            if k != 1 {
+                img(m, &title, f);
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Section 3b: the phase-averaged profiles.
+fn phase_average(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError> {
+    // 3b. phase-averaged profiles
+    if r.phase_average.is_none() && r.skipped.iter().any(|k| k.section == "phase_average") {
+        let _ = writeln!(m, "## 3b. Phase-averaged profiles\n");
+        skip_note(m, r, "phase_average");
+    }
+    if let Some(pa) = &r.phase_average {
+        let _ = writeln!(
+            m,
+            "## 3b. Phase-averaged profiles at x = {} m\n\n{} frames from t = {} to {} s: at each height u, v and p fitted with a mean and four harmonics of T (least squares), evaluated at the crest's and the trough's phase of the elevation fitted alike there (crest {:.4} m, trough {:.4} m: local H = {:.4} m). Heights dry in any frame are left out; RMS differences over heights at least 2h below the surface. The bed line is the lowest height's fit from the crest's phase to the trough's, read as the line from the crest back to the trough behind it (distance s = (phase - phase of the crest) / k: the fields travel as k x - omega t). This is the clean comparison: the snapshot's noise averages out, the wave's own phase does not.\n",
+            fmt_coord(pa.x),
+            pa.frames,
+            fmt_coord(pa.window[0]),
+            fmt_coord(pa.window[1]),
+            pa.crest_eta,
+            pa.trough_eta,
+            pa.local_height
+        );
+        let _ = writeln!(m, "| | RMS du, H nominal [m/s] | RMS du, H local [m/s] | RMS dp, H nominal [Pa] | RMS dp, H local [Pa] | u at z [m/s] | u exact there [m/s] | z [m] |");
+        let _ = writeln!(m, "|---|---|---|---|---|---|---|---|");
+        for p in &pa.rows {
+            let _ = writeln!(
+                m,
+                "| {} | {} | {} | {:.1} | {:.1} | {} | {} | {} |",
+                p.label,
+                f4(p.u_rms_nominal),
+                f4(p.u_rms_local),
+                p.p_rms_nominal,
+                p.p_rms_local,
+                f4(p.u_top),
+                f4(p.u_top_exact),
+                f4(p.z_top)
+            );
+        }
+        let _ = writeln!(
+            m,
+            "\n| check | SPH (phase-averaged) | exact wave |\n|---|---|---|"
+        );
+        for c in &pa.checks {
+            let ex = r
+                .checks_exact
+                .iter()
+                .find(|e| e.id == c.id)
+                .is_some_and(|e| e.pass);
+            let vals: Vec<String> = c
+                .items
+                .iter()
+                .map(|i| format!("{} {}", i.label, f4(i.value)))
+                .collect();
+            let _ = writeln!(
+                m,
+                "| `{}` | {} ({}) | {} |",
+                c.id,
+                verdict(c.pass),
+                cell(&vals.join("; ")),
+                verdict(ex)
+            );
+        }
+        let _ = writeln!(m);
+        for (k, (name, unit)) in [("u", "m/s"), ("w", "m/s"), ("p", "Pa")].iter().enumerate() {
+            let pick = |p: &Profile| -> Vec<(f64, f64)> {
+                let v = [&p.u, &p.v, &p.p][k];
+                v.iter().zip(&p.z).map(|(a, z)| (*a, *z)).collect()
+            };
+            let mut curves = Vec::new();
+            for i in 0..pa.sph.len() {
+                curves.push(Curve {
+                    label: format!("SPH {}", pa.sph[i].label),
+                    points: pick(&pa.sph[i]),
+                });
+                curves.push(Curve {
+                    label: format!(
+                        "exact H = {} m, {}",
+                        r.wave.height,
+                        if i == 0 { "crest" } else { "trough" }
+                    ),
+                    points: pick(&pa.nominal[i]),
+                });
+                curves.push(Curve {
+                    label: format!(
+                        "exact H local = {:.4} m, {}",
+                        pa.local_height,
+                        if i == 0 { "crest" } else { "trough" }
+                    ),
+                    points: pick(&pa.local[i]),
+                });
+            }
+            let title = format!("phase-averaged {name} at x = {} m", fmt_coord(pa.x));
+            let xl = format!("{name} [{unit}]");
+            let f = figs.fig(
+                &format!("phase_average_{name}"),
+                Chart {
+                    title: &title,
+                    x_label: &xl,
+                    y_label: "z [m]",
+                    curves: &curves,
+                    markers: false,
+                },
+            )?;
+            img(m, &title, f);
+            if let (Some(b), [en, el]) = (&pa.bed, &pa.bed_exact[..]) {
+                let curves = bed_curves(
+                    k,
+                    [
+                        ("SPH (phase-averaged)".into(), b),
+                        (format!("exact, H = {} m", r.wave.height), en),
+                        (format!("exact, H local = {:.4} m", pa.local_height), el),
+                    ],
+                    |x| (x - pa.x).abs(),
+                );
+                let title = format!(
+                    "phase-averaged {name} along the bed (z = {:.4} m), crest to trough",
+                    b.z
+                );
+                let yl = format!("{name} [{unit}]");
+                let f = figs.fig(
+                    &format!("phase_average_bed_{name}"),
+                    Chart {
+                        title: &title,
+                        x_label: "distance from the crest [m]",
+                        y_label: &yl,
+                        curves: &curves,
+                        markers: false,
+                    },
+                )?;
+                img(m, &title, f);
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Section 4: Constantin's checks, one by one.
+fn checks(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError> {
+    // 4. checks
+    let _ = writeln!(m, "## 4. Constantin's exact results, one by one\n");
+    skip_note(m, r, "checks");
+    skip_note(m, r, "crests");
+    let _ = writeln!(m, "Trends are sampled at least {:.4} m ({} h) apart; the exact column runs the same checks on the exact wave (H nominal) sampled alike and must pass.\n", r.settings.min_spacing, crate::csv_out::fmt_num(r.settings.min_spacing / r.h));
+    let _ = writeln!(m, "| check | statement | SPH | exact wave |");
+    let _ = writeln!(m, "|---|---|---|---|");
+    for (a, b) in r.checks.iter().zip(&r.checks_exact) {
+        let _ = writeln!(
+            m,
+            "| `{}` | {} | {} | {} |",
+            a.id,
+            cell(a.statement),
+            verdict(a.pass),
+            verdict(b.pass)
+        );
+    }
+    let _ = writeln!(m);
+    for (a, b) in r.checks.iter().zip(&r.checks_exact) {
+        let _ = writeln!(
+            m,
+            "### `{}`: {}\n\nMeasure: {}.\n",
+            a.id, a.statement, a.measure
+        );
+        let _ = writeln!(
+            m,
+            "| data | item | value | slope | slope s.e. | detail | verdict |"
+        );
+        let _ = writeln!(m, "|---|---|---|---|---|---|---|");
+        for (src, c) in [("SPH", a), ("exact", b)] {
+            for it in &c.items {
+                let _ = writeln!(
+                    m,
+                    "| {src} | {} | {} | {} | {} | {} | {} |",
+                    it.label,
+                    f4(it.value),
+                    f4(it.slope),
+                    f4(it.slope_se),
+                    cell(&it.detail),
+                    verdict(it.pass)
+                );
+            }
+        }
+        let mut curves: Vec<Curve> = a
+            .curves
+            .iter()
+            .map(|(l, p)| Curve {
+                label: format!("SPH {l}"),
+                points: p.clone(),
+            })
+            .collect();
+        curves.extend(b.curves.iter().map(|(l, p)| Curve {
+            label: format!("exact {l}"),
+            points: p.clone(),
+        }));
+        let title = format!(
+            "{}: SPH {} / exact {}",
+            a.id,
+            verdict(a.pass),
+            verdict(b.pass)
+        );
+        let f = figs.fig(
+            &format!("check_{}", a.id),
+            Chart {
+                title: &title,
+                x_label: a.axes.0,
+                y_label: a.axes.1,
+                curves: &curves,
+                markers: true,
+            },
+        )?;
+        img(m, a.id, f);
+    }
+    Ok(())
+}
