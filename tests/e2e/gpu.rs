@@ -11,7 +11,7 @@ use std::path::Path;
 
 /// Whether a GPU adapter (any, lavapipe included) exists; panics in CI without one.
 fn adapter_or_skip(test: &str) -> bool {
-    match solver::gpu::device::probe_adapter() {
+    match solver::device::probe_adapter() {
         Ok(a) => {
             eprintln!("{test}: adapter {a}");
             true
@@ -132,7 +132,7 @@ fn gpu_benchmark_refuses_cpu_adapters() {
     if !adapter_or_skip("gpu_benchmark_refuses_cpu_adapters") {
         return;
     }
-    let a = solver::gpu::device::probe_adapter().unwrap();
+    let a = solver::device::probe_adapter().unwrap();
     let tmp = tempfile::tempdir().unwrap();
     let d = generate(tmp.path(), "bench");
     let dir = d.root.to_str().unwrap();

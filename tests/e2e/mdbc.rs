@@ -270,7 +270,7 @@ geometry:
 /// on lavapipe on a loaded 2-core machine.
 #[test]
 fn mdbc_on_the_gpu_closes_the_gap() {
-    match solver::gpu::device::probe_adapter() {
+    match solver::device::probe_adapter() {
         Ok(a) => eprintln!("mdbc_on_the_gpu_closes_the_gap: adapter {a}"),
         Err(e) if std::env::var("CI").as_deref() == Ok("true") => {
             panic!("CI=true but no GPU adapter (is mesa-vulkan-drivers installed?): {e}")

@@ -2,9 +2,9 @@
 //! the steps, then one frame written to a temporary directory to time the output. Prints
 //! particle-steps per second, wall seconds per simulated second and the time by phase.
 
-use crate::backend::{Backend, HostParticles, Selection};
 use crate::motion::Paddle;
-use crate::params::SimParams;
+use crate::step::backend::{Backend, HostParticles, Selection};
+use crate::step::params::SimParams;
 use crate::timestep::{DtParams, TimeStep};
 use crate::SolverError;
 use flume_core::ResolvedCase;

@@ -19,7 +19,7 @@
 //! hostile file gets one clear message and never a panic or an absurd allocation. Files are
 //! written atomically (temp file + rename); the last two are kept.
 
-use crate::backend::{RemovalReason, Removed, SimState, StateParticle};
+use crate::step::backend::{RemovalReason, Removed, SimState, StateParticle};
 use flume_core::particles::Kind;
 use flume_core::vtk::SeriesEntry;
 use std::path::{Path, PathBuf};

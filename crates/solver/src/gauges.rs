@@ -9,7 +9,7 @@
 //! `gauges/<name>.csv` when the run ends, so a file under the final name is always whole.
 //! A point without fluid (Shepard sum below the threshold) is written as an empty cell.
 
-use crate::backend::HostParticles;
+use crate::step::backend::HostParticles;
 use crate::SolverError;
 use flume_core::case::{BoxSpec, GaugeSpec};
 use flume_core::csv_style::CsvSettings;

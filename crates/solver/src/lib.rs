@@ -4,7 +4,7 @@
 //!
 //! Precision, and why:
 //! - positions f64 (at x = 28 m one f32 step is 1.9e-6 m, more than a slow particle near the
-//!   bed moves in one step; see `cpu::integrate`'s test), time f64, the paddle law f64;
+//!   bed moves in one step; see `equations::integration`'s test), time f64, the paddle law f64;
 //! - density f64 in the state (an f32 step near 1000 kg/m^3 is 6.1e-5, comparable to its
 //!   change per step at fine dp); pressure is computed from it in f64;
 //! - velocity f32, and all pair arithmetic f32 on relative vectors built from cell-relative
@@ -18,21 +18,41 @@ macro_rules! outln {
     }};
 }
 
-pub mod backend;
+/// The full WGSL source of a pass: `shaders/common.wgsl` followed by the pass's own file.
+macro_rules! shader {
+    ($file:literal) => {
+        concat!(
+            include_str!(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/../../shaders/common.wgsl"
+            )),
+            "\n",
+            include_str!(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/../../shaders/",
+                $file
+            ))
+        )
+    };
+}
+
 pub mod bench;
 pub mod checkpoint;
 pub mod console;
 pub mod cpu;
+pub mod device;
+pub mod equations;
 pub mod gauges;
 pub mod gpu;
-pub mod mdbc;
 pub mod motion;
 pub mod output;
-pub mod params;
 pub mod resources;
 pub mod run;
 pub mod signals;
+pub mod step;
 pub mod timestep;
+
+pub use step::{backend, params};
 
 use flume_core::layout::CaseDir;
 use flume_core::ResolvedCase;
@@ -389,7 +409,7 @@ fn choose_device(device: Device, notes: &mut Vec<(bool, String)>) -> bool {
     match device {
         Device::Cpu => false,
         Device::Gpu => true,
-        Device::Auto => match gpu::device::auto_choice() {
+        Device::Auto => match device::auto_choice() {
             Ok(a) => {
                 notes.push((false, format!("device auto: GPU backend on {a}")));
                 true
@@ -592,7 +612,7 @@ fn make_backend(
         })?;
     log.info(&format!("GPU backend on {}", g.adapter()));
     if opts.bench.is_some() {
-        gpu::device::bench_guard(g.adapter(), opts.bench_allow_cpu_adapter)
+        device::bench_guard(g.adapter(), opts.bench_allow_cpu_adapter)
             .map_err(SolverError::Device)?;
         // one wait per step instead of six (the pure throughput), unless the phases are to
         // be timed apart

@@ -7,7 +7,7 @@
 //! `run.output_arrays` select, ordered by particle id, with single-precision points (x, 0, z)
 //! (enough for viewing and probes; the solver itself keeps f64 positions).
 
-use crate::backend::{HostParticles, Removed};
+use crate::step::backend::{HostParticles, Removed};
 use crate::SolverError;
 use flume_core::case::OutputTypes;
 use flume_core::csv_style::CsvSettings;

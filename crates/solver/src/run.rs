@@ -3,12 +3,12 @@
 //! (at the first step with t >= k tout, recording the actual time), gauges at their own
 //! interval, progress on a terminal or as plain log lines.
 
-use crate::backend::{Backend, HostParticles, PhaseTimes, Removed, Selection};
 use crate::console::RunLog;
 use crate::gauges::{Gauges, SamplerParams};
 use crate::motion::Paddle;
 use crate::output::{LogRow, Outputs};
-use crate::params::SimParams;
+use crate::step::backend::{Backend, HostParticles, PhaseTimes, Removed, Selection};
+use crate::step::params::SimParams;
 use crate::timestep::{DtParams, TimeStep};
 use crate::SolverError;
 use flume_core::layout::CaseDir;
@@ -687,7 +687,7 @@ pub fn run_case(
         {
             let dens = removed_buf
                 .iter()
-                .filter(|r| r.reason == crate::backend::RemovalReason::Density)
+                .filter(|r| r.reason == crate::step::backend::RemovalReason::Density)
                 .count();
             found = Some(BlowUpFound {
                 why: format!(

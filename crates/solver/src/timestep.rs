@@ -4,7 +4,7 @@
 //! maximum over separating pairs only; the next step uses the smaller of the predictor's and the
 //! corrector's values, floored at dt_min (with a count of how often the floor bit).
 
-use crate::backend::{StageStats, StepStats};
+use crate::step::backend::{StageStats, StepStats};
 
 /// What the dt formula needs.
 #[derive(Debug, Clone, Copy, PartialEq)]

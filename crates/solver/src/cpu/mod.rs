@@ -3,48 +3,23 @@
 //! over particles with rayon. Nothing is allocated in the step loop: every buffer is sized once
 //! and reused (a removal only shortens them).
 
-pub mod integrate;
-pub mod interact;
-pub mod neighbours;
+pub use crate::equations::Particle;
+pub use crate::equations::{integration as integrate, interaction as interact, neighbours};
 
-use crate::backend::{
+use crate::equations::integration::{Update, ALIVE, BAD_DENSITY, OUT_OF_DOMAIN};
+use crate::equations::interaction::{Consts, Hot, PassStats};
+use crate::equations::neighbours::CellList;
+use crate::motion::{PaddleKinematics, PaddleState};
+use crate::step::backend::{
     Backend, HostParticles, PhaseTimes, RemovalReason, Removed, Selection, StageStats, StepStats,
 };
-use crate::motion::{PaddleKinematics, PaddleState};
-use crate::params::SimParams;
+use crate::step::params::SimParams;
+use crate::step::Grid;
 use flume_core::case::BoundaryCondition;
 use flume_core::eos::tait_pressure;
 use flume_core::particles::{Kind, ParticleSet};
-use integrate::{Update, ALIVE, BAD_DENSITY, OUT_OF_DOMAIN};
-use interact::{Consts, Hot, PassStats};
-use neighbours::CellList;
 use rayon::prelude::*;
 use std::time::Instant;
-
-/// One particle's persistent state (array of structures: the sort moves one record).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Particle {
-    /// Position [m] (f64, see [`integrate`]).
-    pub pos: [f64; 2],
-    /// Position at the start of the step.
-    pub pos_pre: [f64; 2],
-    /// Rest position (moving boundary particles: `pos = rest + x_paddle(t)`).
-    pub rest: [f64; 2],
-    /// Density [kg/m^3].
-    pub rho: f64,
-    /// Density at the start of the step.
-    pub rho_pre: f64,
-    /// Velocity [m/s].
-    pub vel: [f32; 2],
-    /// Velocity at the start of the step.
-    pub vel_pre: [f32; 2],
-    /// Particle id.
-    pub id: u32,
-    /// Fluid, fixed or moving.
-    pub kind: Kind,
-    /// [`integrate::ALIVE`], or why the particle was removed.
-    pub removed: u8,
-}
 
 /// Errors building the CPU backend.
 #[derive(Debug, thiserror::Error)]
@@ -181,11 +156,11 @@ impl CpuBackend {
                 removed: ALIVE,
             });
         }
-        let cell = 2.0 * params.h;
-        let cells = CellList::new(&params.domain, cell);
+        let grid = Grid::new(&params);
+        let cells = CellList::on(&grid);
         let mut this = Self {
             params,
-            consts: Consts::new(&params, cell),
+            consts: Consts::new(&params, &grid),
             cells,
             scratch: parts.clone(),
             parts,
@@ -316,12 +291,12 @@ impl CpuBackend {
 
     /// mDBC (no-op with DBC): boundary densities and velocities from their ghost nodes, the
     /// paddle moving as `paddle` says, before an interaction pass (see
-    /// [`crate::mdbc::cpu_pass`]).
+    /// [`crate::equations::mdbc::cpu_pass`]).
     fn apply_mdbc(&mut self, paddle: PaddleKinematics) {
         let Some(m) = self.mdbc.as_mut() else { return };
         let t0 = Instant::now();
         m.paddle = paddle;
-        crate::mdbc::cpu_pass(
+        crate::equations::mdbc::cpu_pass(
             &self.cells,
             &mut self.hot,
             &mut self.parts,
@@ -397,11 +372,11 @@ impl Backend for CpuBackend {
         "cpu"
     }
 
-    fn export_state(&mut self) -> Result<crate::backend::SimState, String> {
+    fn export_state(&mut self) -> Result<crate::step::backend::SimState, String> {
         Ok(self.state_out())
     }
 
-    fn import_state(&mut self, state: &crate::backend::SimState) -> Result<(), String> {
+    fn import_state(&mut self, state: &crate::step::backend::SimState) -> Result<(), String> {
         self.state_in(state)
     }
 
@@ -512,12 +487,12 @@ impl Backend for CpuBackend {
 /// Checkpoint and blow-up support (additive: the full state in and out, the step's start).
 impl CpuBackend {
     /// The full state between steps, in the current particle order.
-    fn state_out(&self) -> crate::backend::SimState {
-        crate::backend::SimState {
+    fn state_out(&self) -> crate::step::backend::SimState {
+        crate::step::backend::SimState {
             particles: self
                 .parts
                 .iter()
-                .map(|p| crate::backend::StateParticle {
+                .map(|p| crate::step::backend::StateParticle {
                     pos: p.pos,
                     rest: p.rest,
                     rho: p.rho,
@@ -534,7 +509,7 @@ impl CpuBackend {
     /// particle with the same id (so per-id constants set at construction carry over) and takes
     /// the state's dynamic fields; the `_pre` fields equal the current ones (the predictor
     /// overwrites them before any use). Removal records gathered so far are dropped.
-    fn state_in(&mut self, state: &crate::backend::SimState) -> Result<(), String> {
+    fn state_in(&mut self, state: &crate::step::backend::SimState) -> Result<(), String> {
         let top = self.parts.iter().map(|p| p.id).max().unwrap_or(0) as usize;
         let mut by_id = vec![u32::MAX; top + 1];
         for (i, p) in self.parts.iter().enumerate() {

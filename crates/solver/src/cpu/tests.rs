@@ -1,8 +1,8 @@
 //! Tests of the CPU backend against analytic results.
 
 use super::*;
-use crate::backend::{Backend, StepStats};
 use crate::motion::PaddleState;
+use crate::step::backend::{Backend, StepStats};
 use crate::timestep::{DtParams, TimeStep};
 use flume_core::case::BoxSpec;
 

@@ -15,166 +15,57 @@
 //! Between steps the particles live in buffer A; the first sort moves them to B (predictor
 //! there), the second back to A (corrector there), so every bind group is built once.
 
-/// The full WGSL source of a pass: `shaders/common.wgsl` followed by the pass's own file.
-macro_rules! shader {
-    ($file:literal) => {
-        concat!(
-            include_str!("../../../../shaders/common.wgsl"),
-            "\n",
-            include_str!(concat!("../../../../shaders/", $file))
-        )
-    };
-}
-
-pub mod cell_index;
-pub mod corrector;
-pub mod device;
-pub mod interact;
-pub mod mdbc;
-pub mod paddle;
-pub mod predictor;
-pub mod remove;
-pub mod scan;
-pub mod sort;
-pub mod types;
-
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;
 
 #[cfg(test)]
 mod restart_tests;
 
-#[cfg(test)]
-mod mdbc_tests;
+pub use crate::device::{auto_choice, bench_guard, probe_adapter, AdapterSummary, Gpu, GpuError};
 
-pub use device::{auto_choice, bench_guard, probe_adapter, AdapterSummary, Gpu};
-
-use crate::backend::{
+use crate::device::layout::{
+    self as types, ConstsUniform, Particle, Record, StageUniform, StepUniform,
+};
+use crate::device::{compute_pass, Uniforms};
+use crate::equations::{integration, interaction, mdbc, neighbours};
+use crate::motion::{PaddleKinematics, PaddleState};
+use crate::step::backend::{
     Backend, HostParticles, PhaseTimes, RemovalReason, Removed, Selection, StageStats, StepStats,
 };
-use crate::motion::{PaddleKinematics, PaddleState};
-use crate::params::SimParams;
-use device::Pass;
+use crate::step::{Grid, SimParams};
 use flume_core::case::BoundaryCondition;
 use flume_core::eos::tait_pressure;
 use flume_core::particles::{Kind, ParticleSet};
 use std::time::{Duration, Instant};
-use types::{Consts, Grid, Particle, Record, StageUniform, StepUniform};
 
-/// Errors of the GPU backend.
-#[derive(Debug, thiserror::Error)]
-pub enum GpuError {
-    /// No adapter: no GPU driver, or none of the backends tried works here.
-    #[error("no GPU adapter found (tried {tried}): {detail}; run with --device cpu instead")]
-    NoAdapter {
-        /// The backends tried.
-        tried: &'static str,
-        /// wgpu's reason.
-        detail: String,
-    },
-    /// The adapter would not open a device.
-    #[error("cannot open a device on {adapter}: {detail}; run with --device cpu instead")]
-    Device {
-        /// The adapter, described.
-        adapter: String,
-        /// wgpu's reason.
-        detail: String,
-    },
-    /// The particle arrays differ in length.
-    #[error("the particle arrays have different lengths")]
-    Inconsistent,
-    /// No particles.
-    #[error("there are no particles")]
-    Empty,
-    /// A position or density is not finite.
-    #[error("particle {id} has a non-finite position or density")]
-    NotFinite {
-        /// Its id.
-        id: u32,
-    },
-    /// A particle id needs more than the 30 bits the GPU tags hold.
-    #[error("particle id {id} is too large for the GPU backend (at most 2^30 - 1)")]
-    IdTooLarge {
-        /// The id.
-        id: u32,
-    },
-    /// A buffer exceeds what the adapter allows in one binding.
-    #[error("{what} needs {bytes} bytes, more than this adapter allows in one buffer binding ({limit} bytes); use a coarser dp or --device cpu")]
-    TooLarge {
-        /// Which buffer.
-        what: &'static str,
-        /// Its size.
-        bytes: u64,
-        /// The adapter's limit.
-        limit: u64,
-    },
-    /// `boundary: mdbc` without boundary normals.
-    #[error("initial.vtk has no Normal array: run gencase again")]
-    NoNormals,
-    /// The normals do not match the particles.
-    #[error("the Normal array has {got} entries for {want} particles: run gencase again")]
-    NormalsLength {
-        /// Entries in the Normal array.
-        got: usize,
-        /// Particles.
-        want: usize,
-    },
-    /// Creating the device's resources failed (out of memory, or a validation error).
-    #[error("creating GPU resources failed: {0}")]
-    Resources(String),
-    /// The device was lost or a read-back failed.
-    #[error("the GPU device was lost or a read-back failed: {0}")]
-    Lost(String),
-}
-
-/// The passes, built once.
+/// The passes with their bind groups, built once (one per equation, see [`crate::equations`]).
 #[derive(Debug)]
 struct Passes {
-    cell_index: Pass,
-    sort: Pass,
-    interact: Pass,
-    predictor: Pass,
-    corrector: Pass,
-    paddle: Pass,
-    remove: Pass,
-    scan: scan::Scan,
+    sort: neighbours::gpu::Sort,
     /// With `boundary: mdbc` only.
-    mdbc: Option<Pass>,
-}
-
-/// The bind groups, built once ([0] serves the first half step, [1] the second).
-#[derive(Debug)]
-struct Binds {
-    cell_index: [wgpu::BindGroup; 2],
-    sort: [wgpu::BindGroup; 2],
-    interact: [wgpu::BindGroup; 2],
-    predictor: wgpu::BindGroup,
-    corrector: wgpu::BindGroup,
-    paddle: [wgpu::BindGroup; 2],
-    remove: wgpu::BindGroup,
-    /// With `boundary: mdbc` only ([0] on buffer B, [1] on buffer A).
-    mdbc: Option<[wgpu::BindGroup; 2]>,
+    mdbc: Option<mdbc::gpu::Mdbc>,
+    interaction: interaction::gpu::Interaction,
+    integration: integration::gpu::Integration,
 }
 
 /// The device buffers.
 #[derive(Debug)]
-struct Buffers {
-    step: wgpu::Buffer,
-    parts: [wgpu::Buffer; 2],
-    counts: wgpu::Buffer,
+pub(crate) struct Buffers {
+    pub(crate) step: wgpu::Buffer,
+    pub(crate) parts: [wgpu::Buffer; 2],
     #[allow(dead_code)] // read back by the tests
-    starts: wgpu::Buffer,
+    pub(crate) starts: wgpu::Buffer,
     #[allow(dead_code)] // read back by the tests
-    hot0: wgpu::Buffer,
+    pub(crate) hot0: wgpu::Buffer,
     #[allow(dead_code)] // read back by the tests
-    hot1: wgpu::Buffer,
+    pub(crate) hot1: wgpu::Buffer,
     #[allow(dead_code)] // read back by the tests
-    skey: wgpu::Buffer,
-    rates: wgpu::Buffer,
-    stats: wgpu::Buffer,
-    records: wgpu::Buffer,
-    stats_staging: wgpu::Buffer,
-    _other: Vec<wgpu::Buffer>,
+    pub(crate) skey: wgpu::Buffer,
+    pub(crate) rates: wgpu::Buffer,
+    pub(crate) stats: wgpu::Buffer,
+    pub(crate) records: wgpu::Buffer,
+    pub(crate) stats_staging: wgpu::Buffer,
+    pub(crate) _other: Vec<wgpu::Buffer>,
 }
 
 /// Words of the stats buffer: 4 per stage (|a|^2, |v|^2, visc, non-finite) and the removals.
@@ -191,14 +82,13 @@ enum Phase {
 pub struct GpuBackend {
     gpu: Gpu,
     params: SimParams,
-    grid: Grid,
+    pub(crate) grid: Grid,
     passes: Passes,
-    binds: Binds,
-    bufs: Buffers,
+    pub(crate) bufs: Buffers,
     /// Particles in buffer A, removed ones (tagged) included.
     slots: u32,
     /// Particles not removed.
-    alive: u32,
+    pub(crate) alive: u32,
     fluid: usize,
     removed: Vec<Removed>,
     times: PhaseTimes,
@@ -262,6 +152,231 @@ fn check_normals(
     }
 }
 
+/// The particles as uploaded (see [`GpuBackend::new`]): buffer A's records and the
+/// bookkeeping of those removed at upload.
+struct Upload {
+    host: Vec<Particle>,
+    removed: Vec<Removed>,
+    fluid: usize,
+    alive: u32,
+}
+
+/// Converts `set` into buffer A's records: moving particles at `rest + paddle.displacement`,
+/// fixed ones at rest, fluid already outside the domain or the density bounds removed.
+fn upload(set: &ParticleSet, params: &SimParams, grid: &Grid, paddle: &PaddleKinematics) -> Upload {
+    let n = set.len();
+    let d = params.domain;
+    let mut removed = Vec::new();
+    let mut host = Vec::with_capacity(n);
+    let mut fluid = 0usize;
+    let mut alive = 0u32;
+    for i in 0..n {
+        let (pos, kind, id) = (set.pos[i], set.kind[i], set.id[i]);
+        let (rc, ro) = grid.to_cell(pos);
+        let (cell, off, vel) = match kind {
+            Kind::Fluid => (rc, ro, set.vel[i]),
+            Kind::Fixed => (rc, ro, [0.0; 2]),
+            Kind::Moving => {
+                let (c, o) = grid.to_cell([pos[0] + paddle.displacement, pos[1]]);
+                (c, o, [paddle.velocity as f32, 0.0])
+            }
+        };
+        let rho = set.rho[i] as f64;
+        let mut tag = types::tag(id, kind);
+        if kind == Kind::Fluid {
+            let inside = pos[0] >= d.min[0]
+                && pos[0] <= d.max[0]
+                && pos[1] >= d.min[1]
+                && pos[1] <= d.max[1];
+            let reason = if !inside {
+                Some(RemovalReason::OutOfDomain)
+            } else if !(rho >= params.rho_min && rho <= params.rho_max) {
+                Some(RemovalReason::Density)
+            } else {
+                None
+            };
+            match reason {
+                Some(reason) => {
+                    removed.push(Removed {
+                        id,
+                        pos,
+                        rho,
+                        reason,
+                    });
+                    tag = (id & types::ID_MASK) | (types::REMOVED << 30);
+                }
+                None => fluid += 1,
+            }
+        }
+        if types::tag_kind(tag) != types::REMOVED {
+            alive += 1;
+        }
+        let drho = (rho - params.rho0) as f32;
+        host.push(Particle {
+            cell,
+            off,
+            vel,
+            rho: drho,
+            tag,
+            pre_cell: cell,
+            pre_off: off,
+            pre_vel: vel,
+            pre_rho: drho,
+            _pad: 0,
+            rest_cell: rc,
+            rest_off: ro,
+        });
+    }
+    Upload {
+        host,
+        removed,
+        fluid,
+        alive,
+    }
+}
+
+/// Fails where a buffer of `n` particles or `nb` buckets exceeds the adapter's binding limit.
+fn check_sizes(gpu: &Gpu, n: usize, nb: usize) -> Result<(), GpuError> {
+    let limit = gpu
+        .limits
+        .max_storage_buffer_binding_size
+        .min(gpu.limits.max_buffer_size);
+    for (what, bytes) in [
+        (
+            "the particle buffer",
+            (n * std::mem::size_of::<Particle>()) as u64,
+        ),
+        ("the cell table", (nb * 4) as u64),
+    ] {
+        if bytes > limit {
+            return Err(GpuError::TooLarge { what, bytes, limit });
+        }
+    }
+    if nb > u32::MAX as usize / 2 {
+        return Err(GpuError::TooLarge {
+            what: "the cell table",
+            bytes: (nb * 4) as u64,
+            limit,
+        });
+    }
+    Ok(())
+}
+
+/// Creates the device buffers (buffer A holding `host`) and the passes over them.
+fn build(
+    gpu: &Gpu,
+    params: &SimParams,
+    grid: &Grid,
+    host: &[Particle],
+    normals: Option<&[[f32; 2]]>,
+    nb: usize,
+) -> (Buffers, Passes) {
+    let n64 = host.len() as u64;
+    let consts = gpu.uniform("consts", &ConstsUniform::new(params, grid));
+    let step = gpu.uniform("step", &StepUniform::default());
+    let stage = [0, 1].map(|s| {
+        gpu.uniform(
+            &format!("stage {s}"),
+            &StageUniform {
+                stage: s,
+                _p: [0; 3],
+            },
+        )
+    });
+    let parts = [
+        gpu.storage_init("particles A", host),
+        gpu.storage("particles B", n64 * 80),
+    ];
+    let keys = gpu.storage("keys", n64 * 4);
+    let ranks = gpu.storage("ranks", n64 * 4);
+    let counts = gpu.storage("counts", nb as u64 * 4);
+    let starts = gpu.storage("starts", nb as u64 * 4);
+    let hot0 = gpu.storage("hot0", n64 * 16);
+    let hot1 = gpu.storage("hot1", n64 * 8);
+    let skey = gpu.storage("sorted keys", n64 * 4);
+    let rates = gpu.storage("rates", n64 * 16);
+    let stats = gpu.storage("stats", STATS_WORDS as u64 * 4);
+    let records = gpu.storage("removal records", n64 * 32);
+    let stats_staging = gpu.staging("stats read-back", STATS_WORDS as u64 * 4);
+    let normals = normals.map(|nv| gpu.storage_init("normals", nv));
+    let u = Uniforms {
+        consts: &consts,
+        step: &step,
+        stage: [&stage[0], &stage[1]],
+    };
+    let [a, b] = &parts;
+    let passes = Passes {
+        sort: neighbours::gpu::Sort::new(
+            gpu,
+            &u,
+            &neighbours::gpu::Buffers {
+                parts: [a, b],
+                keys: &keys,
+                ranks: &ranks,
+                counts: &counts,
+                starts: &starts,
+                hot0: &hot0,
+                hot1: &hot1,
+                skey: &skey,
+            },
+            nb as u32,
+        ),
+        mdbc: normals.as_ref().map(|nv| {
+            mdbc::gpu::Mdbc::new(
+                gpu,
+                &u,
+                &mdbc::gpu::Buffers {
+                    skey: &skey,
+                    starts: &starts,
+                    normals: nv,
+                    parts: [b, a],
+                    hot0: &hot0,
+                    hot1: &hot1,
+                },
+            )
+        }),
+        interaction: interaction::gpu::Interaction::new(
+            gpu,
+            &u,
+            &interaction::gpu::Buffers {
+                hot0: &hot0,
+                hot1: &hot1,
+                skey: &skey,
+                starts: &starts,
+                rates: &rates,
+                stats: &stats,
+            },
+        ),
+        integration: integration::gpu::Integration::new(
+            gpu,
+            &u,
+            &integration::gpu::Buffers {
+                parts: [a, b],
+                rates: &rates,
+                stats: &stats,
+                records: &records,
+            },
+        ),
+    };
+    let [s0, s1] = stage;
+    let mut other = vec![consts, keys, ranks, s0, s1];
+    other.extend(normals);
+    let bufs = Buffers {
+        step,
+        parts,
+        starts,
+        hot0,
+        hot1,
+        skey,
+        rates,
+        stats,
+        records,
+        stats_staging,
+        _other: other,
+    };
+    (bufs, passes)
+}
+
 impl GpuBackend {
     /// Opens the adapter (see [`Gpu::new`]) and uploads `set` as [`crate::cpu::CpuBackend::new`]
     /// does: moving particles at `rest + paddle.displacement` with the paddle's velocity, fixed
@@ -312,244 +427,35 @@ impl GpuBackend {
         check_normals(set, normals, &params)?;
         let grid = Grid::new(&params);
         let n = set.len();
-        let d = params.domain;
-        let (pcell, poff) = grid.split(paddle.displacement);
-        let mut removed = Vec::new();
-        let mut host = Vec::with_capacity(n);
-        let mut fluid = 0usize;
-        let mut alive = 0u32;
-        for i in 0..n {
-            let (pos, kind, id) = (set.pos[i], set.kind[i], set.id[i]);
-            let (rc, ro) = grid.to_cell(pos);
-            let (cell, off, vel) = match kind {
-                Kind::Fluid => (rc, ro, set.vel[i]),
-                Kind::Fixed => (rc, ro, [0.0; 2]),
-                Kind::Moving => {
-                    let (c, o) = grid.to_cell([pos[0] + paddle.displacement, pos[1]]);
-                    (c, o, [paddle.velocity as f32, 0.0])
-                }
-            };
-            let rho = set.rho[i] as f64;
-            let mut tag = types::tag(id, kind);
-            if kind == Kind::Fluid {
-                let inside = pos[0] >= d.min[0]
-                    && pos[0] <= d.max[0]
-                    && pos[1] >= d.min[1]
-                    && pos[1] <= d.max[1];
-                let reason = if !inside {
-                    Some(RemovalReason::OutOfDomain)
-                } else if !(rho >= params.rho_min && rho <= params.rho_max) {
-                    Some(RemovalReason::Density)
-                } else {
-                    None
-                };
-                match reason {
-                    Some(reason) => {
-                        removed.push(Removed {
-                            id,
-                            pos,
-                            rho,
-                            reason,
-                        });
-                        tag = (id & types::ID_MASK) | (types::REMOVED << 30);
-                    }
-                    None => fluid += 1,
-                }
-            }
-            if types::tag_kind(tag) != types::REMOVED {
-                alive += 1;
-            }
-            let drho = (rho - params.rho0) as f32;
-            host.push(Particle {
-                cell,
-                off,
-                vel,
-                rho: drho,
-                tag,
-                pre_cell: cell,
-                pre_off: off,
-                pre_vel: vel,
-                pre_rho: drho,
-                _pad: 0,
-                rest_cell: rc,
-                rest_off: ro,
-            });
-        }
-        let _ = (pcell, poff);
+        let up = upload(set, &params, &grid, &paddle);
         let nb = 2 * grid.ncell() + 2;
-        let limit = gpu
-            .limits
-            .max_storage_buffer_binding_size
-            .min(gpu.limits.max_buffer_size);
-        for (what, bytes) in [
-            (
-                "the particle buffer",
-                (n * std::mem::size_of::<Particle>()) as u64,
-            ),
-            ("the cell table", (nb * 4) as u64),
-        ] {
-            if bytes > limit {
-                return Err(GpuError::TooLarge { what, bytes, limit });
-            }
-        }
-        if nb > u32::MAX as usize / 2 {
-            return Err(GpuError::TooLarge {
-                what: "the cell table",
-                bytes: (nb * 4) as u64,
-                limit,
-            });
-        }
+        check_sizes(&gpu, n, nb)?;
 
         let dev = gpu.device.clone();
         let oom = dev.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let val = dev.push_error_scope(wgpu::ErrorFilter::Validation);
-
-        let consts = gpu.uniform("consts", &Consts::new(&params, &grid));
-        let step = gpu.uniform("step", &StepUniform::default());
-        let stage = [
-            gpu.uniform(
-                "stage 0",
-                &StageUniform {
-                    stage: 0,
-                    _p: [0; 3],
-                },
-            ),
-            gpu.uniform(
-                "stage 1",
-                &StageUniform {
-                    stage: 1,
-                    _p: [0; 3],
-                },
-            ),
-        ];
-        let n64 = n as u64;
-        let parts = [
-            gpu.storage_init("particles A", &host),
-            gpu.storage("particles B", n64 * 80),
-        ];
-        let keys = gpu.storage("keys", n64 * 4);
-        let ranks = gpu.storage("ranks", n64 * 4);
-        let counts = gpu.storage("counts", nb as u64 * 4);
-        let starts = gpu.storage("starts", nb as u64 * 4);
-        let hot0 = gpu.storage("hot0", n64 * 16);
-        let hot1 = gpu.storage("hot1", n64 * 8);
-        let skey = gpu.storage("sorted keys", n64 * 4);
-        let rates = gpu.storage("rates", n64 * 16);
-        let stats = gpu.storage("stats", STATS_WORDS as u64 * 4);
-        let records = gpu.storage("removal records", n64 * 32);
-        let stats_staging = gpu.staging("stats read-back", STATS_WORDS as u64 * 4);
         // mDBC's interface vectors by id (checked present above)
         let normals = match (params.boundary, normals) {
-            (BoundaryCondition::Mdbc, Some(nv)) => {
-                Some(gpu.storage_init("normals", &mdbc::normals_by_id(&set.id, nv)))
-            }
+            (BoundaryCondition::Mdbc, Some(nv)) => Some(mdbc::gpu::normals_by_id(&set.id, nv)),
             _ => None,
         };
-
-        let passes = Passes {
-            cell_index: cell_index::pass(&gpu),
-            sort: sort::pass(&gpu),
-            interact: interact::pass(&gpu),
-            predictor: predictor::pass(&gpu),
-            corrector: corrector::pass(&gpu),
-            paddle: paddle::pass(&gpu),
-            remove: remove::pass(&gpu),
-            scan: scan::Scan::new(&gpu, &consts, &counts, &starts, nb as u32),
-            mdbc: normals.as_ref().map(|_| mdbc::pass(&gpu)),
-        };
-        let [a, b] = &parts;
-        let ci = |s: usize, p: &wgpu::Buffer| {
-            passes.cell_index.bind(
-                &gpu,
-                "cell_index",
-                &[&consts, &step, &stage[s], p, &keys, &ranks, &counts],
-            )
-        };
-        let so = |s: usize, src: &wgpu::Buffer, dst: &wgpu::Buffer| {
-            passes.sort.bind(
-                &gpu,
-                "sort",
-                &[
-                    &consts, &step, &stage[s], src, &keys, &ranks, &starts, dst, &hot0, &hot1,
-                    &skey,
-                ],
-            )
-        };
-        let it = |s: usize| {
-            passes.interact.bind(
-                &gpu,
-                "interact",
-                &[
-                    &consts, &step, &stage[s], &hot0, &hot1, &skey, &starts, &rates, &stats,
-                ],
-            )
-        };
-        let pd = |s: usize, p: &wgpu::Buffer| {
-            passes
-                .paddle
-                .bind(&gpu, "paddle", &[&consts, &step, &stage[s], p])
-        };
-        let md = |s: usize, p: &wgpu::Buffer, pass: &Pass, nv: &wgpu::Buffer| {
-            pass.bind(
-                &gpu,
-                "mdbc",
-                &[
-                    &consts, &step, &stage[s], &skey, &starts, nv, p, &hot0, &hot1,
-                ],
-            )
-        };
-        let binds = Binds {
-            cell_index: [ci(0, a), ci(1, b)],
-            sort: [so(0, a, b), so(1, b, a)],
-            interact: [it(0), it(1)],
-            predictor: passes
-                .predictor
-                .bind(&gpu, "predictor", &[&consts, &step, b, &rates]),
-            corrector: passes
-                .corrector
-                .bind(&gpu, "corrector", &[&consts, &step, a, &rates]),
-            paddle: [pd(0, b), pd(1, a)],
-            remove: passes
-                .remove
-                .bind(&gpu, "remove", &[&consts, &step, a, &stats, &records]),
-            mdbc: match (&passes.mdbc, &normals) {
-                (Some(pass), Some(nv)) => Some([md(0, b, pass, nv), md(1, a, pass, nv)]),
-                _ => None,
-            },
-        };
+        let (bufs, passes) = build(&gpu, &params, &grid, &up.host, normals.as_deref(), nb);
         if let Some(e) = pollster::block_on(val.pop()) {
             return Err(GpuError::Resources(e.to_string()));
         }
         if let Some(e) = pollster::block_on(oom.pop()) {
             return Err(GpuError::Resources(e.to_string()));
         }
-        let mut other = vec![consts, keys, ranks, stage[0].clone(), stage[1].clone()];
-        other.extend(normals);
-        let bufs = Buffers {
-            step,
-            parts,
-            counts,
-            starts,
-            hot0,
-            hot1,
-            skey,
-            rates,
-            stats,
-            records,
-            stats_staging,
-            _other: other,
-        };
         Ok(Self {
             gpu,
             params,
             grid,
             passes,
-            binds,
             bufs,
             slots: n as u32,
-            alive,
-            fluid,
-            removed,
+            alive: up.alive,
+            fluid: up.fluid,
+            removed: up.removed,
             times: PhaseTimes::default(),
             phase_timing: true,
             read: Vec::new(),
@@ -584,7 +490,7 @@ impl GpuBackend {
         self.error.as_ref()
     }
 
-    fn encoder(&self) -> wgpu::CommandEncoder {
+    pub(crate) fn encoder(&self) -> wgpu::CommandEncoder {
         self.gpu
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -592,7 +498,7 @@ impl GpuBackend {
             })
     }
 
-    fn write_step(&self, dt: f64, paddle: &PaddleState) {
+    pub(crate) fn write_step(&self, dt: f64, paddle: &PaddleState) {
         let (hc, ho) = self.grid.split(paddle.half.displacement);
         let (fc, fo) = self.grid.split(paddle.full.displacement);
         let u = StepUniform {
@@ -619,64 +525,35 @@ impl GpuBackend {
     }
 
     /// Sort for half step `s` (0: from A to B over all slots, 1: from B to A over the alive).
-    fn encode_sort(&self, enc: &mut wgpu::CommandEncoder, s: usize) {
+    pub(crate) fn encode_sort(&self, enc: &mut wgpu::CommandEncoder, s: usize) {
         let n = if s == 0 { self.slots } else { self.alive };
-        enc.clear_buffer(&self.bufs.counts, 0, None);
-        let mut p = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
-            label: Some("sort"),
-            timestamp_writes: None,
-        });
-        self.passes
-            .cell_index
-            .dispatch(&self.gpu, &mut p, &self.binds.cell_index[s], n);
-        self.passes.scan.encode(&self.gpu, &mut p);
-        self.passes
-            .sort
-            .dispatch(&self.gpu, &mut p, &self.binds.sort[s], n);
+        self.passes.sort.encode(&self.gpu, enc, s, n);
     }
 
     /// mDBC (with `boundary: mdbc`, as the CPU backend's `apply_mdbc`) and the interaction pass
     /// for half step `s`, on the particles the sort just ordered.
-    fn encode_interact(&self, enc: &mut wgpu::CommandEncoder, s: usize) {
-        let mut p = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
-            label: Some("interact"),
-            timestamp_writes: None,
-        });
-        if let (Some(pass), Some(bind)) = (&self.passes.mdbc, &self.binds.mdbc) {
-            pass.dispatch(&self.gpu, &mut p, &bind[s], self.alive);
+    pub(crate) fn encode_interact(&self, enc: &mut wgpu::CommandEncoder, s: usize) {
+        let mut p = compute_pass(enc, "interact");
+        if let Some(m) = &self.passes.mdbc {
+            m.dispatch(&self.gpu, &mut p, s, self.alive);
         }
         self.passes
-            .interact
-            .dispatch(&self.gpu, &mut p, &self.binds.interact[s], self.alive);
+            .interaction
+            .dispatch(&self.gpu, &mut p, s, self.alive);
     }
 
-    fn encode_predictor(&self, enc: &mut wgpu::CommandEncoder) {
-        let mut p = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
-            label: Some("predictor"),
-            timestamp_writes: None,
-        });
+    /// The predictor and the paddle (first half step, buffer B).
+    pub(crate) fn encode_predictor(&self, enc: &mut wgpu::CommandEncoder) {
         self.passes
-            .predictor
-            .dispatch(&self.gpu, &mut p, &self.binds.predictor, self.alive);
-        self.passes
-            .paddle
-            .dispatch(&self.gpu, &mut p, &self.binds.paddle[0], self.alive);
+            .integration
+            .encode_predictor(&self.gpu, enc, self.alive);
     }
 
-    fn encode_corrector(&self, enc: &mut wgpu::CommandEncoder) {
-        let mut p = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
-            label: Some("corrector"),
-            timestamp_writes: None,
-        });
+    /// The corrector, the paddle and the removal (second half step, buffer A).
+    pub(crate) fn encode_corrector(&self, enc: &mut wgpu::CommandEncoder) {
         self.passes
-            .corrector
-            .dispatch(&self.gpu, &mut p, &self.binds.corrector, self.alive);
-        self.passes
-            .paddle
-            .dispatch(&self.gpu, &mut p, &self.binds.paddle[1], self.alive);
-        self.passes
-            .remove
-            .dispatch(&self.gpu, &mut p, &self.binds.remove, self.alive);
+            .integration
+            .encode_corrector(&self.gpu, enc, self.alive);
     }
 
     fn wait(&self) -> Result<(), GpuError> {
@@ -840,7 +717,7 @@ impl GpuBackend {
     }
 
     /// Copies the particle records of buffer A back (the current state, removed ones tagged).
-    fn download_raw(&mut self) -> Result<Vec<Particle>, GpuError> {
+    pub(crate) fn download_raw(&mut self) -> Result<Vec<Particle>, GpuError> {
         let size = std::mem::size_of::<Particle>() as u64;
         let len = self.slots as u64 * size;
         if len == 0 {
@@ -921,10 +798,10 @@ impl GpuBackend {
 /// rounding boundary of a tiny offset, so a GPU restart is equal to an uninterrupted run within
 /// rounding (and the GPU's own sums are not order-stable anyway).
 impl GpuBackend {
-    fn state_out(&mut self) -> Result<crate::backend::SimState, String> {
+    fn state_out(&mut self) -> Result<crate::step::backend::SimState, String> {
         let parts = self.download_raw().map_err(|e| e.to_string())?;
         let p = self.params;
-        Ok(crate::backend::SimState {
+        Ok(crate::step::backend::SimState {
             particles: parts
                 .iter()
                 .map(|q| {
@@ -934,7 +811,7 @@ impl GpuBackend {
                         types::REMOVED => (Kind::Fluid, 1),
                         _ => (Kind::Fluid, 0),
                     };
-                    crate::backend::StateParticle {
+                    crate::step::backend::StateParticle {
                         pos: self.grid.to_pos(q.cell, q.off),
                         rest: self.grid.to_pos(q.rest_cell, q.rest_off),
                         rho: p.rho0 + q.rho as f64,
@@ -948,7 +825,7 @@ impl GpuBackend {
         })
     }
 
-    fn state_in(&mut self, state: &crate::backend::SimState) -> Result<(), String> {
+    fn state_in(&mut self, state: &crate::step::backend::SimState) -> Result<(), String> {
         let cap = (self.bufs.parts[0].size() / std::mem::size_of::<Particle>() as u64) as usize;
         if state.particles.len() > cap {
             return Err(format!(
@@ -1007,11 +884,11 @@ impl Backend for GpuBackend {
         "gpu"
     }
 
-    fn export_state(&mut self) -> Result<crate::backend::SimState, String> {
+    fn export_state(&mut self) -> Result<crate::step::backend::SimState, String> {
         self.state_out()
     }
 
-    fn import_state(&mut self, state: &crate::backend::SimState) -> Result<(), String> {
+    fn import_state(&mut self, state: &crate::step::backend::SimState) -> Result<(), String> {
         self.state_in(state)
     }
 

@@ -3,8 +3,8 @@
 
 use super::tests::{dam_break, gpu_or_skip};
 use super::GpuBackend;
-use crate::backend::{Backend, HostParticles, Selection};
 use crate::motion::PaddleState;
+use crate::step::backend::{Backend, HostParticles, Selection};
 
 /// Dam break (400 fluid particles), 60 steps of a fixed dt; backend B is built fresh and
 /// imports A's state after 30: after 30 more steps each, every particle (by id) agrees within

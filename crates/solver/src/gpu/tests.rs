@@ -5,6 +5,7 @@
 //! adapter fails the test, elsewhere the test prints why it skips and passes.
 
 use super::*;
+use crate::device::{self, Pass};
 
 mod validate {
     //! Each pass's WGSL (common.wgsl + the pass) parses and validates with naga.
@@ -22,39 +23,39 @@ mod validate {
 
     #[test]
     fn cell_index_shader_validates() {
-        check("cell_index", super::cell_index::SOURCE);
+        check("cell_index", super::neighbours::gpu::CELL_INDEX_SOURCE);
     }
     #[test]
     fn scan_shader_validates() {
-        check("scan", super::scan::SOURCE);
+        check("scan", super::neighbours::scan::SOURCE);
     }
     #[test]
     fn sort_shader_validates() {
-        check("sort", super::sort::SOURCE);
+        check("sort", super::neighbours::gpu::SORT_SOURCE);
     }
     #[test]
     fn interact_shader_validates() {
-        check("interact", super::interact::SOURCE);
+        check("interact", super::interaction::gpu::SOURCE);
     }
     #[test]
     fn predictor_shader_validates() {
-        check("predictor", super::predictor::SOURCE);
+        check("predictor", super::integration::gpu::PREDICTOR_SOURCE);
     }
     #[test]
     fn corrector_shader_validates() {
-        check("corrector", super::corrector::SOURCE);
+        check("corrector", super::integration::gpu::CORRECTOR_SOURCE);
     }
     #[test]
     fn paddle_shader_validates() {
-        check("paddle", super::paddle::SOURCE);
+        check("paddle", super::integration::gpu::PADDLE_SOURCE);
     }
     #[test]
     fn remove_shader_validates() {
-        check("remove", super::remove::SOURCE);
+        check("remove", super::integration::gpu::REMOVE_SOURCE);
     }
     #[test]
     fn mdbc_shader_validates() {
-        check("mdbc", super::mdbc::SOURCE);
+        check("mdbc", super::mdbc::gpu::SOURCE);
     }
     #[test]
     fn eos_probe_shader_validates() {
@@ -177,7 +178,7 @@ fn common_wgsl_matches_core_eos_and_kernel() {
         },
     );
     let grid = Grid::new(&p);
-    let consts = gpu.uniform("consts", &Consts::new(&p, &grid));
+    let consts = gpu.uniform("consts", &ConstsUniform::new(&p, &grid));
     let mut seed = 5;
     let input: Vec<f32> = (0..4096)
         .map(|i| {
@@ -255,13 +256,13 @@ fn prefix_scan_matches_cpu() {
             max: [1.0, 1.0],
         },
     );
-    let consts = gpu.uniform("consts", &Consts::new(&p, &Grid::new(&p)));
+    let consts = gpu.uniform("consts", &ConstsUniform::new(&p, &Grid::new(&p)));
     let mut seed = 11;
     for &n in &[1usize, 7, 255, 256, 257, 4097, 65_536, 65_537, 200_003] {
         let input: Vec<u32> = (0..n).map(|_| (lcg(&mut seed) * 9.0) as u32).collect();
         let inb = gpu.storage_init("in", &input);
         let out = gpu.storage("out", n as u64 * 4);
-        let scan = scan::Scan::new(&gpu, &consts, &inb, &out, n as u32);
+        let scan = neighbours::scan::Scan::new(&gpu, &consts, &inb, &out, n as u32);
         let mut enc = gpu.device.create_command_encoder(&Default::default());
         {
             let mut cp = enc.begin_compute_pass(&Default::default());
@@ -318,7 +319,7 @@ fn cell_sort_matches_cpu() {
     let hot0: Vec<[f32; 4]> = read_vec(&gpu, &g.bufs.hot0, n);
     let hot1: Vec<[f32; 2]> = read_vec(&gpu, &g.bufs.hot1, n);
 
-    let mut cpu = crate::cpu::neighbours::CellList::new(&p.domain, 2.0 * p.h);
+    let mut cpu = crate::equations::neighbours::CellList::new(&p.domain, 2.0 * p.h);
     let mut pos = set.pos.clone();
     for (i, q) in pos.iter_mut().enumerate() {
         if set.kind[i] == Kind::Moving {
@@ -494,7 +495,7 @@ fn interaction_matches_cpu() {
 /// density deviations within 4 eps of their magnitudes, the same particles removed.
 #[test]
 fn integrator_matches_cpu() {
-    use crate::cpu::integrate::{corrector, predictor, Update, ALIVE};
+    use crate::equations::integration::{corrector, predictor, Update, ALIVE};
     let Some(gpu) = gpu_or_skip("integrator_matches_cpu") else {
         return;
     };
@@ -556,7 +557,7 @@ fn integrator_matches_cpu() {
     g.write_step(dt, &step);
 
     let eps = f32::EPSILON as f64;
-    let compare = |gp: &[Particle], cp: &[crate::cpu::Particle], what: &str| {
+    let compare = |gp: &[Particle], cp: &[crate::equations::Particle], what: &str| {
         for (i, (a, b)) in gp.iter().zip(cp).enumerate() {
             assert_eq!(a.tag & types::ID_MASK, b.id);
             let pos = g.grid.to_pos(a.cell, a.off);

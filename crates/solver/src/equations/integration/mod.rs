@@ -13,6 +13,8 @@
 //! 1.9e-6 m, more than a slow particle moves in a step; density: an f32 step near 1000 kg/m^3 is
 //! 6.1e-5, comparable to its change per step), velocities f32.
 
+pub mod gpu;
+
 use super::Particle;
 use crate::motion::PaddleKinematics;
 use flume_core::case::BoxSpec;

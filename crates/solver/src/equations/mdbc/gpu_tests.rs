@@ -2,23 +2,24 @@
 //! random input (a jittered fluid over a 4-layer bed, against a moving paddle and a sloping
 //! wall, in each slip mode), and parity of a whole mDBC dam break with the CPU backend.
 
-use super::tests::{dam_break, gpu_or_skip, lcg, side_by_side, SideBySide};
-use super::{types, GpuBackend};
 use crate::cpu::CpuBackend;
-use crate::mdbc::{
+use crate::device::layout as types;
+use crate::equations::mdbc::{
     beyond_support, clone_pressure, extrapolate, slip_velocity, Method, Neighbour, SlipMode, Tait,
 };
+use crate::gpu::tests::{dam_break, gpu_or_skip, lcg, side_by_side, SideBySide};
+use crate::gpu::GpuBackend;
 use crate::motion::PaddleKinematics;
-use crate::params::SimParams;
+use crate::step::params::SimParams;
 use flume_core::case::MdbcForm;
 use flume_core::case::{BoundaryCondition, BoxSpec};
 use flume_core::particles::{Kind, ParticleSet};
 
 /// The WGSL constants mDBC shares with the host (`common.wgsl`) have the values of
-/// [`crate::mdbc::DET_MIN`] and of `types`' `BC_*` / `SLIP_*`.
+/// [`crate::equations::mdbc::DET_MIN`] and of `types`' `BC_*` / `SLIP_*`.
 #[test]
 fn shared_constants_match_the_cpu() {
-    let src = super::mdbc::SOURCE;
+    let src = super::gpu::SOURCE;
     let module = naga::front::wgsl::parse_str(src).unwrap();
     let value = |name: &str| -> naga::Literal {
         let c = module
@@ -34,7 +35,7 @@ fn shared_constants_match_the_cpu() {
     };
     assert_eq!(
         value("MDBC_DET_MIN"),
-        naga::Literal::F32(crate::mdbc::DET_MIN as f32)
+        naga::Literal::F32(crate::equations::mdbc::DET_MIN as f32)
     );
     for (name, v) in [
         ("BC_DBC", types::BC_DBC),
@@ -136,7 +137,7 @@ fn mdbc_tank(dp: f64, seed: u64, slip: SlipMode) -> (ParticleSet, Vec<[f32; 2]>,
     (s, normals, p)
 }
 
-/// The mDBC pass against the CPU backend's ([`crate::mdbc::cpu_pass`], f64 arithmetic on the
+/// The mDBC pass against the CPU backend's ([`crate::equations::mdbc::cpu_pass`], f64 arithmetic on the
 /// same f32 inputs), one pass on [`mdbc_tank`] (390 boundary particles) with the paddle
 /// displaced by 4.3 mm and moving at 0.2 m/s, in each slip mode: per boundary particle (by id)
 /// the density within K = 4 f32 eps of the CPU's, relative (measured: 0.28 eps at worst; the
@@ -172,11 +173,11 @@ fn mdbc_pass_matches_cpu() {
         // without normals, or with too few, mDBC is refused (as on the CPU)
         assert!(matches!(
             GpuBackend::with_gpu(gpu.clone(), &set, p, paddle),
-            Err(super::GpuError::NoNormals)
+            Err(crate::device::GpuError::NoNormals)
         ));
         assert!(matches!(
             GpuBackend::with_gpu_normals(gpu.clone(), &set, Some(&normals[1..]), p, paddle),
-            Err(super::GpuError::NormalsLength { got, want }) if got + 1 == want
+            Err(crate::device::GpuError::NormalsLength { got, want }) if got + 1 == want
         ));
         let mut cpu = CpuBackend::with_normals(&set, Some(&normals), p, paddle).unwrap();
         cpu.compute_rates();
@@ -305,7 +306,7 @@ fn mdbc_pass_matches_cpu() {
     }
 }
 
-/// Parity: the dam break of [`super::tests::parity_with_cpu_dam_break`] (0.2 m column, dp
+/// Parity: the dam break of [`crate::gpu::tests::parity_with_cpu_dam_break`] (0.2 m column, dp
 /// 0.01, 400 fluid particles) with `boundary: mdbc` (the tank's interface vectors from its
 /// polyline) for 400 steps on both backends, each choosing its own dt: every dt within 1e-4
 /// relative of the CPU's, and at the end every particle (by id, boundary ones included) within

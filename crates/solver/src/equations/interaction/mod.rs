@@ -16,11 +16,12 @@
 //!   only; with `molteni` and `fourtakas` a fluid particle with any boundary neighbour within 2h
 //!   gets none, `fourtakas_full` keeps it.
 
+pub mod gpu;
+
 use super::neighbours::CellList;
-use crate::params::SimParams;
+pub use crate::step::Consts;
 use flume_core::case::DensityDiffusion;
 use flume_core::eos::hydrostatic_ratio_minus_one;
-use flume_core::kernel::Wendland;
 use rayon::prelude::*;
 
 /// The per-particle data the pass reads, in sorted order, single precision.
@@ -127,52 +128,6 @@ impl Lanes {
                     }
                 },
             );
-    }
-}
-
-/// Constants of the pass, in f32.
-#[derive(Debug, Clone, Copy)]
-pub struct Consts {
-    /// The kernel.
-    pub kernel: Wendland<f32>,
-    /// (2h)^2.
-    pub support2: f32,
-    /// eta^2 = 0.01 h^2.
-    pub eta2: f32,
-    /// Particle mass.
-    pub mass: f32,
-    /// 2 alpha c0 h: the viscosity term is `-visc dot/(r^2+eta^2) / (rho_a + rho_b)`.
-    pub visc: f32,
-    /// Cell side.
-    pub cell: f32,
-    /// 2 h delta c0, the diffusion prefactor.
-    pub ddt: f32,
-    /// rho0.
-    pub rho0: f32,
-    /// rho0 g / B, for the hydrostatic density difference of Fourtakas' term.
-    pub kg: f32,
-    /// 1 / gamma.
-    pub inv_gamma: f32,
-    /// The diffusion term.
-    pub diffusion: DensityDiffusion,
-}
-
-impl Consts {
-    /// The constants for `p` and cell side `cell`.
-    pub fn new(p: &SimParams, cell: f64) -> Self {
-        Self {
-            kernel: Wendland::new(p.h as f32),
-            support2: (4.0 * p.h * p.h) as f32,
-            eta2: p.eta2 as f32,
-            mass: p.mass as f32,
-            visc: (2.0 * p.alpha * p.c0 * p.h) as f32,
-            cell: cell as f32,
-            ddt: (2.0 * p.h * p.delta * p.c0) as f32,
-            rho0: p.rho0 as f32,
-            kg: (p.rho0 * p.g / p.b) as f32,
-            inv_gamma: (1.0 / p.gamma) as f32,
-            diffusion: p.diffusion,
-        }
     }
 }
 
@@ -395,7 +350,7 @@ fn rel(me: &Me, az: f32, base: usize, hot: &Lanes, k: &Consts) -> ([f32; L], [f3
 }
 
 /// The Wendland gradient factor of the lanes within the support (`m`), 0 elsewhere; the same
-/// arithmetic as [`Wendland::grad_factor`] without its branch.
+/// arithmetic as [`flume_core::kernel::Wendland::grad_factor`] without its branch.
 #[inline(always)]
 fn grad_factor(k: &Consts, r2: f32, m: bool) -> f32 {
     let q = r2.sqrt() * k.kernel.inv_h;
@@ -549,6 +504,7 @@ fn boundary(i: usize, cx: usize, cz: usize, cells: &CellList, hot: &Lanes, k: &C
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::step::SimParams;
     use flume_core::case::BoxSpec;
     use flume_core::eos::tait_pressure;
 
@@ -675,7 +631,7 @@ mod tests {
             p.alpha = 0.2;
             p.diffusion = diffusion;
             let (cells, mut hot, parts) = setup(&p);
-            let k = Consts::new(&p, cells.cell);
+            let k = Consts::new(&p, &crate::step::Grid::new(&p));
             let n = parts.len();
             let (mut ace, mut drho) = (vec![[0.0; 2]; n], vec![0.0; n]);
             let st = interact(&cells, &mut hot, &k, &mut ace, &mut drho);

@@ -2,7 +2,7 @@
 //! reduced into block sums, those are scanned recursively (one workgroup at the top), then each
 //! block is scanned with its block's offset. Bind groups and level buffers are built once.
 
-use super::device::{Gpu, Pass, Slot, WG};
+use crate::device::{Gpu, Pass, Slot, WG};
 
 /// The pass's WGSL.
 pub const SOURCE: &str = shader!("scan.wgsl");

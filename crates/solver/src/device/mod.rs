@@ -1,7 +1,14 @@
 //! Device setup (adapter, device, limits) and the small helpers every pass uses: buffers, bind
-//! group layouts, pipelines, 2-D dispatch and read-back.
+//! group layouts, pipelines, 2-D dispatch and read-back; the host mirrors of the WGSL structs
+//! ([`layout`]) and the GPU backend's errors ([`error`]).
+//!
+//! The equations' GPU bindings (`crate::equations::*::gpu`) and the GPU backend
+//! (`crate::gpu`) both build on this module; it imports neither.
 
-use super::GpuError;
+pub mod error;
+pub mod layout;
+
+pub use error::GpuError;
 use std::sync::mpsc;
 
 /// Invocations per workgroup of the 1-D passes (WGSL `WG`).
@@ -407,4 +414,24 @@ impl Pass {
     ) {
         gpu.dispatch(pass, &self.pipeline, bind, n);
     }
+}
+
+/// The uniforms every pass binds first: the run's constants (WGSL `Consts`), the step's values
+/// (`Step`) and, per half step, the stage number (`Stage`; [0] predictor, [1] corrector).
+#[derive(Debug, Clone, Copy)]
+pub struct Uniforms<'a> {
+    /// `Consts`.
+    pub consts: &'a wgpu::Buffer,
+    /// `Step`.
+    pub step: &'a wgpu::Buffer,
+    /// `Stage` of each half step.
+    pub stage: [&'a wgpu::Buffer; 2],
+}
+
+/// Begins a compute pass labelled `label`.
+pub fn compute_pass<'e>(enc: &'e mut wgpu::CommandEncoder, label: &str) -> wgpu::ComputePass<'e> {
+    enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+        label: Some(label),
+        timestamp_writes: None,
+    })
 }

@@ -1,10 +1,9 @@
 //! The host mirrors of the WGSL structs in `shaders/common.wgsl` (same field order, 4-byte
 //! scalars, `#[repr(C)]`), and the conversions between f64 positions and cell + f32 offset.
 
-use crate::params::SimParams;
+use crate::step::{Consts, Grid, SimParams};
 use bytemuck::{Pod, Zeroable};
 use flume_core::case::{BoundaryCondition, DensityDiffusion, Slip};
-use flume_core::kernel::Wendland;
 use flume_core::particles::Kind;
 
 /// Tag value of a fluid particle (the top two bits of `tag`).
@@ -44,11 +43,11 @@ pub fn tag_kind(tag: u32) -> u32 {
     tag >> 30
 }
 
-/// The run's constants (WGSL `Consts`).
+/// The run's constants (WGSL `Consts`): [`crate::step::Consts`] and the GPU's own, in WGSL order.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 #[allow(missing_docs)]
-pub struct Consts {
+pub struct ConstsUniform {
     pub alpha_d: f32,
     pub grad_coef: f32,
     pub inv_h: f32,
@@ -83,11 +82,12 @@ pub struct Consts {
     pub _c1: u32,
 }
 
-impl Consts {
-    /// The constants of `p` on the grid `grid` (the kernel's f32 constants are computed as
-    /// [`Wendland::new`] computes them in f32, as the CPU backend does).
+impl ConstsUniform {
+    /// The constants of `p` on the grid `grid`: the passes' f32 constants from
+    /// [`Consts::new`] (the CPU backend's, bit for bit), the rest from `p` and `grid`.
     pub fn new(p: &SimParams, grid: &Grid) -> Self {
-        let k = Wendland::new(p.h as f32);
+        let c = Consts::new(p, grid);
+        let k = c.kernel;
         let span = [
             p.domain.max[0] - p.domain.min[0],
             p.domain.max[1] - p.domain.min[1],
@@ -98,15 +98,15 @@ impl Consts {
             alpha_d: k.alpha_d,
             grad_coef: k.grad_coef,
             inv_h: k.inv_h,
-            support2: (4.0 * p.h * p.h) as f32,
-            eta2: p.eta2 as f32,
-            mass: p.mass as f32,
-            visc: (2.0 * p.alpha * p.c0 * p.h) as f32,
-            cell: grid.cell as f32,
-            ddt: (2.0 * p.h * p.delta * p.c0) as f32,
-            rho0: p.rho0 as f32,
-            kg: (p.rho0 * p.g / p.b) as f32,
-            inv_gamma: (1.0 / p.gamma) as f32,
+            support2: c.support2,
+            eta2: c.eta2,
+            mass: c.mass,
+            visc: c.visc,
+            cell: c.cell,
+            ddt: c.ddt,
+            rho0: c.rho0,
+            kg: c.kg,
+            inv_gamma: c.inv_gamma,
             b: p.b as f32,
             gamma7: (p.gamma == 7.0) as u32,
             gamma: p.gamma as f32,
@@ -211,107 +211,16 @@ pub struct Record {
     pub _pad: u32,
 }
 
-/// The cell grid: the CPU backend's (cells of side 2h from the domain's lower corner).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Grid {
-    /// Lower-left corner of cell (0, 0) [m].
-    pub origin: [f64; 2],
-    /// Cell side [m].
-    pub cell: f64,
-    /// Cells along x.
-    pub nx: usize,
-    /// Cells along z.
-    pub nz: usize,
-}
-
-impl Grid {
-    /// The grid of `p` (as [`crate::cpu::neighbours::CellList::new`] builds it).
-    pub fn new(p: &SimParams) -> Self {
-        let cell = 2.0 * p.h;
-        let cl = crate::cpu::neighbours::CellList::new(&p.domain, cell);
-        Self {
-            origin: cl.origin,
-            cell,
-            nx: cl.nx,
-            nz: cl.nz,
-        }
-    }
-
-    /// Number of cells.
-    pub fn ncell(&self) -> usize {
-        self.nx * self.nz
-    }
-
-    /// A length from the origin as whole cells plus an f32 remainder in [0, cell).
-    pub fn split(&self, d: f64) -> (i32, f32) {
-        let c = (d / self.cell).floor();
-        let mut ci = c as i32;
-        let mut o = (d - ci as f64 * self.cell) as f32;
-        let side = self.cell as f32;
-        if o >= side {
-            o -= side;
-            ci += 1;
-        }
-        if o < 0.0 {
-            o += side;
-            ci -= 1;
-        }
-        (ci, o)
-    }
-
-    /// Position [m] as cell + offset.
-    pub fn to_cell(&self, p: [f64; 2]) -> ([i32; 2], [f32; 2]) {
-        let (cx, ox) = self.split(p[0] - self.origin[0]);
-        let (cz, oz) = self.split(p[1] - self.origin[1]);
-        ([cx, cz], [ox, oz])
-    }
-
-    /// Cell + offset as a position [m].
-    pub fn to_pos(&self, c: [i32; 2], o: [f32; 2]) -> [f64; 2] {
-        [
-            self.origin[0] + c[0] as f64 * self.cell + o[0] as f64,
-            self.origin[1] + c[1] as f64 * self.cell + o[1] as f64,
-        ]
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use flume_core::case::BoxSpec;
 
     #[test]
     fn struct_sizes_match_wgsl() {
-        assert_eq!(std::mem::size_of::<Consts>(), 128);
+        assert_eq!(std::mem::size_of::<ConstsUniform>(), 128);
         assert_eq!(std::mem::size_of::<StepUniform>(), 64);
         assert_eq!(std::mem::size_of::<StageUniform>(), 16);
         assert_eq!(std::mem::size_of::<Particle>(), 80);
         assert_eq!(std::mem::size_of::<Record>(), 32);
-    }
-
-    /// Cell + f32 offset round-trips a position to 1e-8 m anywhere in a 30 m flume, and a
-    /// 9.16e-7 m move at x = 27 m survives (plain f32 rounds it away).
-    #[test]
-    fn cell_offset_resolution() {
-        let p = SimParams::for_test(
-            0.02,
-            1.4,
-            10.0,
-            BoxSpec {
-                min: [-0.5, -0.3],
-                max: [30.0, 2.0],
-            },
-        );
-        let g = Grid::new(&p);
-        for &x in &[-0.5, -0.123456789, 0.0, 1.0, 13.37, 27.0, 29.999999] {
-            let (c, o) = g.to_cell([x, 0.7]);
-            assert!(o[0] >= 0.0 && (o[0] as f64) < g.cell);
-            let back = g.to_pos(c, o);
-            assert!((back[0] - x).abs() < 1e-8, "{x} -> {back:?}");
-            assert!((back[1] - 0.7).abs() < 1e-8);
-        }
-        let (c, o) = g.to_cell([27.0, 0.7]);
-        let moved = g.to_pos(c, [o[0] + 9.16e-7, o[1]]);
-        assert!((moved[0] - 27.0 - 9.16e-7).abs() < 1e-8);
     }
 }

@@ -8,6 +8,10 @@
 //! neighbour lists. Particles outside the grid (boundary particles only; fluid outside the
 //! domain is removed) are clamped into the edge cells.
 
+pub mod gpu;
+pub mod scan;
+
+use crate::step::Grid;
 use flume_core::case::BoxSpec;
 use rayon::prelude::*;
 use std::ops::Range;
@@ -34,10 +38,19 @@ pub struct CellList {
 impl CellList {
     /// A grid of cells of side `cell` covering `domain`.
     pub fn new(domain: &BoxSpec, cell: f64) -> Self {
-        let nx = (((domain.max[0] - domain.min[0]) / cell).ceil() as usize).max(1);
-        let nz = (((domain.max[1] - domain.min[1]) / cell).ceil() as usize).max(1);
+        Self::on(&Grid::with_cell(domain, cell))
+    }
+
+    /// The cell list over `grid` (the run's one grid, [`Grid::new`]).
+    pub fn on(grid: &Grid) -> Self {
+        let Grid {
+            origin,
+            cell,
+            nx,
+            nz,
+        } = *grid;
         Self {
-            origin: domain.min,
+            origin,
             cell,
             nx,
             nz,

@@ -19,6 +19,11 @@
 //! the system is ill-conditioned (|det| < 1e-3, as DualSPHysics) the Shepard value
 //! `sum m W / sum V W` is used, and rho0 with no fluid neighbour at all.
 
+pub mod gpu;
+
+#[cfg(test)]
+mod gpu_tests;
+
 use flume_core::kernel::Wendland;
 use nalgebra::{Matrix3, Vector3};
 
@@ -284,12 +289,12 @@ pub fn slip_velocity(
 /// order. No allocation.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn cpu_pass(
-    cells: &crate::cpu::neighbours::CellList,
-    hot: &mut crate::cpu::interact::Hot,
-    parts: &mut [crate::cpu::Particle],
+    cells: &crate::equations::neighbours::CellList,
+    hot: &mut crate::equations::interaction::Hot,
+    parts: &mut [crate::equations::Particle],
     mrho: &mut [f64],
     normals: &[[f32; 2]],
-    p: &crate::params::SimParams,
+    p: &crate::step::params::SimParams,
     kernel: &Wendland<f64>,
     paddle: crate::motion::PaddleKinematics,
 ) {
@@ -538,7 +543,7 @@ mod tests {
         slip: SlipMode,
         vel: [f32; 2],
         paddle_vel: f64,
-    ) -> (crate::cpu::CpuBackend, crate::params::SimParams) {
+    ) -> (crate::cpu::CpuBackend, crate::step::params::SimParams) {
         use flume_core::case::{BoundaryCondition, BoxSpec};
         use flume_core::particles::{Kind, ParticleSet};
         let (dp, n) = (0.01, 30);
@@ -547,7 +552,7 @@ mod tests {
             min: [-0.1, -0.1],
             max: [depth + 0.1, depth + 0.1],
         };
-        let mut p = crate::params::SimParams::for_test(dp, depth, 10.0, domain);
+        let mut p = crate::step::params::SimParams::for_test(dp, depth, 10.0, domain);
         p.boundary = BoundaryCondition::Mdbc;
         p.slip = slip;
         let mut s = ParticleSet::default();

@@ -1,0 +1,68 @@
+//! The GPU backend's errors (in their own module, so that the device helpers, the passes and
+//! the backend all name them without importing one another).
+
+/// Errors of the GPU backend.
+#[derive(Debug, thiserror::Error)]
+pub enum GpuError {
+    /// No adapter: no GPU driver, or none of the backends tried works here.
+    #[error("no GPU adapter found (tried {tried}): {detail}; run with --device cpu instead")]
+    NoAdapter {
+        /// The backends tried.
+        tried: &'static str,
+        /// wgpu's reason.
+        detail: String,
+    },
+    /// The adapter would not open a device.
+    #[error("cannot open a device on {adapter}: {detail}; run with --device cpu instead")]
+    Device {
+        /// The adapter, described.
+        adapter: String,
+        /// wgpu's reason.
+        detail: String,
+    },
+    /// The particle arrays differ in length.
+    #[error("the particle arrays have different lengths")]
+    Inconsistent,
+    /// No particles.
+    #[error("there are no particles")]
+    Empty,
+    /// A position or density is not finite.
+    #[error("particle {id} has a non-finite position or density")]
+    NotFinite {
+        /// Its id.
+        id: u32,
+    },
+    /// A particle id needs more than the 30 bits the GPU tags hold.
+    #[error("particle id {id} is too large for the GPU backend (at most 2^30 - 1)")]
+    IdTooLarge {
+        /// The id.
+        id: u32,
+    },
+    /// A buffer exceeds what the adapter allows in one binding.
+    #[error("{what} needs {bytes} bytes, more than this adapter allows in one buffer binding ({limit} bytes); use a coarser dp or --device cpu")]
+    TooLarge {
+        /// Which buffer.
+        what: &'static str,
+        /// Its size.
+        bytes: u64,
+        /// The adapter's limit.
+        limit: u64,
+    },
+    /// `boundary: mdbc` without boundary normals.
+    #[error("initial.vtk has no Normal array: run gencase again")]
+    NoNormals,
+    /// The normals do not match the particles.
+    #[error("the Normal array has {got} entries for {want} particles: run gencase again")]
+    NormalsLength {
+        /// Entries in the Normal array.
+        got: usize,
+        /// Particles.
+        want: usize,
+    },
+    /// Creating the device's resources failed (out of memory, or a validation error).
+    #[error("creating GPU resources failed: {0}")]
+    Resources(String),
+    /// The device was lost or a read-back failed.
+    #[error("the GPU device was lost or a read-back failed: {0}")]
+    Lost(String),
+}

@@ -1,0 +1,88 @@
+//! The mDBC pass on the GPU (`shaders/mdbc.wgsl`): boundary densities and velocities from their
+//! ghost nodes, mirroring [`super::cpu_pass`] (see [`super`] for the method). Run after each
+//! sort, before the interaction pass, on the sorted buffer; only with `boundary: mdbc`.
+
+use crate::device::{Gpu, Pass, Slot, Uniforms};
+
+/// The pass's WGSL.
+pub const SOURCE: &str = shader!("mdbc.wgsl");
+
+/// Bindings: consts, step, stage, sorted keys, starts, normals by id (read); particles, hot0
+/// (offset, velocity), hot1 (density, pressure) (read-write: fluid entries are read, boundary
+/// ones written).
+pub const SLOTS: [Slot; 9] = [
+    Slot::Uniform,
+    Slot::Uniform,
+    Slot::Uniform,
+    Slot::Read,
+    Slot::Read,
+    Slot::Read,
+    Slot::ReadWrite,
+    Slot::ReadWrite,
+    Slot::ReadWrite,
+];
+
+/// Builds the pass.
+pub fn pass(gpu: &Gpu) -> Pass {
+    Pass::new(gpu, "mdbc", SOURCE, "main", &SLOTS)
+}
+
+/// The interface vectors of `normals` (in the order of `ids`) rearranged by particle id, zero
+/// for ids without one (the layout of the shader's `normals` binding and of the CPU backend's
+/// table).
+pub fn normals_by_id(ids: &[u32], normals: &[[f32; 2]]) -> Vec<[f32; 2]> {
+    let top = ids.iter().copied().max().unwrap_or(0) as usize;
+    let mut by_id = vec![[0.0f32; 2]; top + 1];
+    for (&id, &n) in ids.iter().zip(normals) {
+        by_id[id as usize] = n;
+    }
+    by_id
+}
+
+/// The buffers the pass reads and writes (beside the uniforms).
+#[derive(Debug, Clone, Copy)]
+pub struct Buffers<'a> {
+    /// Sorted bucket keys (read).
+    pub skey: &'a wgpu::Buffer,
+    /// Bucket starts (read).
+    pub starts: &'a wgpu::Buffer,
+    /// Interface vectors by id ([`normals_by_id`], read).
+    pub normals: &'a wgpu::Buffer,
+    /// The sorted particles of each half step ([0] buffer B, [1] buffer A).
+    pub parts: [&'a wgpu::Buffer; 2],
+    /// Offsets and velocities in sorted order.
+    pub hot0: &'a wgpu::Buffer,
+    /// Densities and pressures in sorted order.
+    pub hot1: &'a wgpu::Buffer,
+}
+
+/// The pass with its bind groups, built once ([0] first half step, [1] second).
+#[derive(Debug)]
+pub struct Mdbc {
+    pass: Pass,
+    binds: [wgpu::BindGroup; 2],
+}
+
+impl Mdbc {
+    /// Builds the pipeline and both bind groups.
+    pub fn new(gpu: &Gpu, u: &Uniforms<'_>, b: &Buffers<'_>) -> Self {
+        let pass = pass(gpu);
+        let bind = |s: usize| {
+            pass.bind(
+                gpu,
+                "mdbc",
+                &[
+                    u.consts, u.step, u.stage[s], b.skey, b.starts, b.normals, b.parts[s], b.hot0,
+                    b.hot1,
+                ],
+            )
+        };
+        let binds = [bind(0), bind(1)];
+        Self { pass, binds }
+    }
+
+    /// Dispatches half step `s` over `n` particles.
+    pub fn dispatch(&self, gpu: &Gpu, p: &mut wgpu::ComputePass<'_>, s: usize, n: u32) {
+        self.pass.dispatch(gpu, p, &self.binds[s], n);
+    }
+}

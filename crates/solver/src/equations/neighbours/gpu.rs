@@ -1,0 +1,126 @@
+//! The neighbour search on the GPU, mirroring the CPU cell list in this folder
+//! ([`super::CellList::sort`]): the cell index pass (`shaders/cell_index.wgsl`: each particle's
+//! bucket key `2 cell + fluid`, removed ones in the last bucket, and its rank in the bucket from
+//! an atomic counter), the prefix scan of the bucket counts ([`super::scan`]) and the sort pass
+//! (`shaders/sort.wgsl`: the counting sort's scatter to `starts[key] + rank`, moving whole
+//! particle records, and the interaction's packed inputs in sorted order). Within a bucket the
+//! order is whatever the atomics gave: tests compare by particle id.
+
+use super::scan::Scan;
+use crate::device::{compute_pass, Gpu, Pass, Slot, Uniforms};
+
+/// The cell index pass's WGSL.
+pub const CELL_INDEX_SOURCE: &str = shader!("cell_index.wgsl");
+/// The sort pass's WGSL.
+pub const SORT_SOURCE: &str = shader!("sort.wgsl");
+
+/// Cell index bindings: consts, step, stage, particles (read), keys, ranks, counts (atomic).
+pub const CELL_INDEX_SLOTS: [Slot; 7] = [
+    Slot::Uniform,
+    Slot::Uniform,
+    Slot::Uniform,
+    Slot::Read,
+    Slot::ReadWrite,
+    Slot::ReadWrite,
+    Slot::ReadWrite,
+];
+
+/// Sort bindings: consts, step, stage, src particles, keys, ranks, starts (read); dst
+/// particles, hot0 (offset, velocity), hot1 (density, pressure), sorted keys (write).
+pub const SORT_SLOTS: [Slot; 11] = [
+    Slot::Uniform,
+    Slot::Uniform,
+    Slot::Uniform,
+    Slot::Read,
+    Slot::Read,
+    Slot::Read,
+    Slot::Read,
+    Slot::ReadWrite,
+    Slot::ReadWrite,
+    Slot::ReadWrite,
+    Slot::ReadWrite,
+];
+
+/// The buffers the search reads and writes (beside the uniforms).
+#[derive(Debug, Clone, Copy)]
+pub struct Buffers<'a> {
+    /// Particles: [0] buffer A, [1] buffer B (the first sort goes from A to B, the second back).
+    pub parts: [&'a wgpu::Buffer; 2],
+    /// Bucket key per particle.
+    pub keys: &'a wgpu::Buffer,
+    /// Rank within the bucket per particle.
+    pub ranks: &'a wgpu::Buffer,
+    /// Bucket counts (cleared before each sort).
+    pub counts: &'a wgpu::Buffer,
+    /// Bucket starts (the scan of the counts).
+    pub starts: &'a wgpu::Buffer,
+    /// Offsets and velocities in sorted order.
+    pub hot0: &'a wgpu::Buffer,
+    /// Densities and pressures in sorted order.
+    pub hot1: &'a wgpu::Buffer,
+    /// Sorted bucket keys.
+    pub skey: &'a wgpu::Buffer,
+}
+
+/// Cell index, scan and sort with their bind groups, built once ([0] first half step, [1]
+/// second).
+#[derive(Debug)]
+pub struct Sort {
+    cell_index: Pass,
+    sort: Pass,
+    scan: Scan,
+    cell_index_binds: [wgpu::BindGroup; 2],
+    sort_binds: [wgpu::BindGroup; 2],
+    counts: wgpu::Buffer,
+}
+
+impl Sort {
+    /// Builds the pipelines and bind groups for `buckets` buckets (2 per cell and 2 more).
+    pub fn new(gpu: &Gpu, u: &Uniforms<'_>, b: &Buffers<'_>, buckets: u32) -> Self {
+        let cell_index = Pass::new(
+            gpu,
+            "cell_index",
+            CELL_INDEX_SOURCE,
+            "main",
+            &CELL_INDEX_SLOTS,
+        );
+        let sort = Pass::new(gpu, "sort", SORT_SOURCE, "main", &SORT_SLOTS);
+        let scan = Scan::new(gpu, u.consts, b.counts, b.starts, buckets);
+        let [a, bb] = b.parts;
+        let ci = |s: usize, p: &wgpu::Buffer| {
+            cell_index.bind(
+                gpu,
+                "cell_index",
+                &[u.consts, u.step, u.stage[s], p, b.keys, b.ranks, b.counts],
+            )
+        };
+        let so = |s: usize, src: &wgpu::Buffer, dst: &wgpu::Buffer| {
+            sort.bind(
+                gpu,
+                "sort",
+                &[
+                    u.consts, u.step, u.stage[s], src, b.keys, b.ranks, b.starts, dst, b.hot0,
+                    b.hot1, b.skey,
+                ],
+            )
+        };
+        Self {
+            cell_index_binds: [ci(0, a), ci(1, bb)],
+            sort_binds: [so(0, a, bb), so(1, bb, a)],
+            cell_index,
+            sort,
+            scan,
+            counts: b.counts.clone(),
+        }
+    }
+
+    /// Sort for half step `s` (0: from A to B, 1: from B to A) over `n` particles.
+    pub fn encode(&self, gpu: &Gpu, enc: &mut wgpu::CommandEncoder, s: usize, n: u32) {
+        enc.clear_buffer(&self.counts, 0, None);
+        let mut p = compute_pass(enc, "sort");
+        self.cell_index
+            .dispatch(gpu, &mut p, &self.cell_index_binds[s], n);
+        self.scan.encode(gpu, &mut p);
+        self.sort.dispatch(gpu, &mut p, &self.sort_binds[s], n);
+    }
+}
