@@ -15,6 +15,8 @@
 //! Between steps the particles live in buffer A; the first sort moves them to B (predictor
 //! there), the second back to A (corrector there), so every bind group is built once.
 
+mod setup;
+
 #[cfg(test)]
 pub(crate) mod tests;
 
@@ -23,10 +25,8 @@ mod restart_tests;
 
 pub use crate::device::{auto_choice, bench_guard, probe_adapter, AdapterSummary, Gpu, GpuError};
 
-use crate::device::layout::{
-    self as types, ConstsUniform, Particle, Record, StageUniform, StepUniform,
-};
-use crate::device::{compute_pass, Uniforms};
+use crate::device::compute_pass;
+use crate::device::layout::{self as types, Particle, Record, StepUniform};
 use crate::equations::{integration, interaction, mdbc, neighbours};
 use crate::motion::{PaddleKinematics, PaddleState};
 use crate::step::backend::{
@@ -113,270 +113,6 @@ impl std::fmt::Debug for GpuBackend {
     }
 }
 
-/// Checks the input as the CPU backend does.
-fn validate(set: &ParticleSet) -> Result<(), GpuError> {
-    if !set.is_consistent() {
-        return Err(GpuError::Inconsistent);
-    }
-    if set.is_empty() {
-        return Err(GpuError::Empty);
-    }
-    for i in 0..set.len() {
-        let (p, r) = (set.pos[i], set.rho[i]);
-        if !(p[0].is_finite() && p[1].is_finite() && r.is_finite()) {
-            return Err(GpuError::NotFinite { id: set.id[i] });
-        }
-        if set.id[i] > types::ID_MASK {
-            return Err(GpuError::IdTooLarge { id: set.id[i] });
-        }
-    }
-    Ok(())
-}
-
-/// mDBC needs one normal per particle (as [`crate::cpu::CpuBackend::with_normals`] checks).
-fn check_normals(
-    set: &ParticleSet,
-    normals: Option<&[[f32; 2]]>,
-    params: &SimParams,
-) -> Result<(), GpuError> {
-    match (params.boundary, normals) {
-        (BoundaryCondition::Dbc, _) => Ok(()),
-        (BoundaryCondition::Mdbc, None) => Err(GpuError::NoNormals),
-        (BoundaryCondition::Mdbc, Some(nv)) if nv.len() != set.len() => {
-            Err(GpuError::NormalsLength {
-                got: nv.len(),
-                want: set.len(),
-            })
-        }
-        (BoundaryCondition::Mdbc, Some(_)) => Ok(()),
-    }
-}
-
-/// The particles as uploaded (see [`GpuBackend::new`]): buffer A's records and the
-/// bookkeeping of those removed at upload.
-struct Upload {
-    host: Vec<Particle>,
-    removed: Vec<Removed>,
-    fluid: usize,
-    alive: u32,
-}
-
-/// Converts `set` into buffer A's records: moving particles at `rest + paddle.displacement`,
-/// fixed ones at rest, fluid already outside the domain or the density bounds removed.
-fn upload(set: &ParticleSet, params: &SimParams, grid: &Grid, paddle: &PaddleKinematics) -> Upload {
-    let n = set.len();
-    let d = params.domain;
-    let mut removed = Vec::new();
-    let mut host = Vec::with_capacity(n);
-    let mut fluid = 0usize;
-    let mut alive = 0u32;
-    for i in 0..n {
-        let (pos, kind, id) = (set.pos[i], set.kind[i], set.id[i]);
-        let (rc, ro) = grid.to_cell(pos);
-        let (cell, off, vel) = match kind {
-            Kind::Fluid => (rc, ro, set.vel[i]),
-            Kind::Fixed => (rc, ro, [0.0; 2]),
-            Kind::Moving => {
-                let (c, o) = grid.to_cell([pos[0] + paddle.displacement, pos[1]]);
-                (c, o, [paddle.velocity as f32, 0.0])
-            }
-        };
-        let rho = set.rho[i] as f64;
-        let mut tag = types::tag(id, kind);
-        if kind == Kind::Fluid {
-            let inside = pos[0] >= d.min[0]
-                && pos[0] <= d.max[0]
-                && pos[1] >= d.min[1]
-                && pos[1] <= d.max[1];
-            let reason = if !inside {
-                Some(RemovalReason::OutOfDomain)
-            } else if !(rho >= params.rho_min && rho <= params.rho_max) {
-                Some(RemovalReason::Density)
-            } else {
-                None
-            };
-            match reason {
-                Some(reason) => {
-                    removed.push(Removed {
-                        id,
-                        pos,
-                        rho,
-                        reason,
-                    });
-                    tag = (id & types::ID_MASK) | (types::REMOVED << 30);
-                }
-                None => fluid += 1,
-            }
-        }
-        if types::tag_kind(tag) != types::REMOVED {
-            alive += 1;
-        }
-        let drho = (rho - params.rho0) as f32;
-        host.push(Particle {
-            cell,
-            off,
-            vel,
-            rho: drho,
-            tag,
-            pre_cell: cell,
-            pre_off: off,
-            pre_vel: vel,
-            pre_rho: drho,
-            _pad: 0,
-            rest_cell: rc,
-            rest_off: ro,
-        });
-    }
-    Upload {
-        host,
-        removed,
-        fluid,
-        alive,
-    }
-}
-
-/// Fails where a buffer of `n` particles or `nb` buckets exceeds the adapter's binding limit.
-fn check_sizes(gpu: &Gpu, n: usize, nb: usize) -> Result<(), GpuError> {
-    let limit = gpu
-        .limits
-        .max_storage_buffer_binding_size
-        .min(gpu.limits.max_buffer_size);
-    for (what, bytes) in [
-        (
-            "the particle buffer",
-            (n * std::mem::size_of::<Particle>()) as u64,
-        ),
-        ("the cell table", (nb * 4) as u64),
-    ] {
-        if bytes > limit {
-            return Err(GpuError::TooLarge { what, bytes, limit });
-        }
-    }
-    if nb > u32::MAX as usize / 2 {
-        return Err(GpuError::TooLarge {
-            what: "the cell table",
-            bytes: (nb * 4) as u64,
-            limit,
-        });
-    }
-    Ok(())
-}
-
-/// Creates the device buffers (buffer A holding `host`) and the passes over them.
-fn build(
-    gpu: &Gpu,
-    params: &SimParams,
-    grid: &Grid,
-    host: &[Particle],
-    normals: Option<&[[f32; 2]]>,
-    nb: usize,
-) -> (Buffers, Passes) {
-    let n64 = host.len() as u64;
-    let consts = gpu.uniform("consts", &ConstsUniform::new(params, grid));
-    let step = gpu.uniform("step", &StepUniform::default());
-    let stage = [0, 1].map(|s| {
-        gpu.uniform(
-            &format!("stage {s}"),
-            &StageUniform {
-                stage: s,
-                _p: [0; 3],
-            },
-        )
-    });
-    let parts = [
-        gpu.storage_init("particles A", host),
-        gpu.storage("particles B", n64 * 80),
-    ];
-    let keys = gpu.storage("keys", n64 * 4);
-    let ranks = gpu.storage("ranks", n64 * 4);
-    let counts = gpu.storage("counts", nb as u64 * 4);
-    let starts = gpu.storage("starts", nb as u64 * 4);
-    let hot0 = gpu.storage("hot0", n64 * 16);
-    let hot1 = gpu.storage("hot1", n64 * 8);
-    let skey = gpu.storage("sorted keys", n64 * 4);
-    let rates = gpu.storage("rates", n64 * 16);
-    let stats = gpu.storage("stats", STATS_WORDS as u64 * 4);
-    let records = gpu.storage("removal records", n64 * 32);
-    let stats_staging = gpu.staging("stats read-back", STATS_WORDS as u64 * 4);
-    let normals = normals.map(|nv| gpu.storage_init("normals", nv));
-    let u = Uniforms {
-        consts: &consts,
-        step: &step,
-        stage: [&stage[0], &stage[1]],
-    };
-    let [a, b] = &parts;
-    let passes = Passes {
-        sort: neighbours::gpu::Sort::new(
-            gpu,
-            &u,
-            &neighbours::gpu::Buffers {
-                parts: [a, b],
-                keys: &keys,
-                ranks: &ranks,
-                counts: &counts,
-                starts: &starts,
-                hot0: &hot0,
-                hot1: &hot1,
-                skey: &skey,
-            },
-            nb as u32,
-        ),
-        mdbc: normals.as_ref().map(|nv| {
-            mdbc::gpu::Mdbc::new(
-                gpu,
-                &u,
-                &mdbc::gpu::Buffers {
-                    skey: &skey,
-                    starts: &starts,
-                    normals: nv,
-                    parts: [b, a],
-                    hot0: &hot0,
-                    hot1: &hot1,
-                },
-            )
-        }),
-        interaction: interaction::gpu::Interaction::new(
-            gpu,
-            &u,
-            &interaction::gpu::Buffers {
-                hot0: &hot0,
-                hot1: &hot1,
-                skey: &skey,
-                starts: &starts,
-                rates: &rates,
-                stats: &stats,
-            },
-        ),
-        integration: integration::gpu::Integration::new(
-            gpu,
-            &u,
-            &integration::gpu::Buffers {
-                parts: [a, b],
-                rates: &rates,
-                stats: &stats,
-                records: &records,
-            },
-        ),
-    };
-    let [s0, s1] = stage;
-    let mut other = vec![consts, keys, ranks, s0, s1];
-    other.extend(normals);
-    let bufs = Buffers {
-        step,
-        parts,
-        starts,
-        hot0,
-        hot1,
-        skey,
-        rates,
-        stats,
-        records,
-        stats_staging,
-        _other: other,
-    };
-    (bufs, passes)
-}
-
 impl GpuBackend {
     /// Opens the adapter (see [`Gpu::new`]) and uploads `set` as [`crate::cpu::CpuBackend::new`]
     /// does: moving particles at `rest + paddle.displacement` with the paddle's velocity, fixed
@@ -387,7 +123,7 @@ impl GpuBackend {
         params: SimParams,
         paddle: PaddleKinematics,
     ) -> Result<Self, GpuError> {
-        validate(set)?;
+        setup::validate(set)?;
         Self::with_gpu(Gpu::new()?, set, params, paddle)
     }
 
@@ -400,8 +136,8 @@ impl GpuBackend {
         params: SimParams,
         paddle: PaddleKinematics,
     ) -> Result<Self, GpuError> {
-        validate(set)?;
-        check_normals(set, normals, &params)?;
+        setup::validate(set)?;
+        setup::check_normals(set, normals, &params)?;
         Self::with_gpu_normals(Gpu::new()?, set, normals, params, paddle)
     }
 
@@ -423,13 +159,13 @@ impl GpuBackend {
         params: SimParams,
         paddle: PaddleKinematics,
     ) -> Result<Self, GpuError> {
-        validate(set)?;
-        check_normals(set, normals, &params)?;
+        setup::validate(set)?;
+        setup::check_normals(set, normals, &params)?;
         let grid = Grid::new(&params);
         let n = set.len();
-        let up = upload(set, &params, &grid, &paddle);
+        let up = setup::upload(set, &params, &grid, &paddle);
         let nb = 2 * grid.ncell() + 2;
-        check_sizes(&gpu, n, nb)?;
+        setup::check_sizes(&gpu, n, nb)?;
 
         let dev = gpu.device.clone();
         let oom = dev.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
@@ -439,7 +175,7 @@ impl GpuBackend {
             (BoundaryCondition::Mdbc, Some(nv)) => Some(mdbc::gpu::normals_by_id(&set.id, nv)),
             _ => None,
         };
-        let (bufs, passes) = build(&gpu, &params, &grid, &up.host, normals.as_deref(), nb);
+        let (bufs, passes) = setup::build(&gpu, &params, &grid, &up.host, normals.as_deref(), nb);
         if let Some(e) = pollster::block_on(val.pop()) {
             return Err(GpuError::Resources(e.to_string()));
         }

@@ -5,6 +5,7 @@
 //! adapter fails the test, elsewhere the test prints why it skips and passes.
 
 use super::*;
+use crate::device::layout::ConstsUniform;
 use crate::device::{self, Pass};
 
 mod validate {
