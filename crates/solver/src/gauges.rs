@@ -334,9 +334,13 @@ impl Gauges {
         Ok(())
     }
 
-    /// Flushes and renames the files to their final names.
-    pub fn finish(self) -> Result<(), SolverError> {
-        for f in [self.elevation, self.points].into_iter().flatten() {
+    /// Flushes and renames the files to their final names (once: afterwards there is nothing
+    /// left to write).
+    pub fn finish(&mut self) -> Result<(), SolverError> {
+        for f in [self.elevation.take(), self.points.take()]
+            .into_iter()
+            .flatten()
+        {
             f.finish()?;
         }
         Ok(())
