@@ -226,8 +226,68 @@ impl<'a> Cursor<'a> {
     }
 }
 
-/// Decodes a checkpoint file's bytes; the error says what is wrong (without the path).
-pub fn decode(bytes: &[u8]) -> Result<Checkpoint, String> {
+impl Cursor<'_> {
+    /// One pending removal: time, id, position, density, reason.
+    fn removal(&mut self) -> Result<(f64, Removed), String> {
+        let c = self;
+        let t = c.finite("removal time")?;
+        let id = c.u32("removal id")?;
+        let pos = [c.f64("removal position")?, c.f64("removal position")?];
+        let rho = c.f64("removal density")?;
+        let reason = match c.u8("removal reason")? {
+            1 => RemovalReason::OutOfDomain,
+            2 => RemovalReason::Density,
+            r => return Err(format!("unknown removal reason {r}")),
+        };
+        Ok((
+            t,
+            Removed {
+                id,
+                pos,
+                rho,
+                reason,
+            },
+        ))
+    }
+
+    /// One particle's state, checked (a known type and removal code; finite unless removed).
+    fn particle(&mut self) -> Result<StateParticle, String> {
+        let c = self;
+        let pos = [c.f64("particles")?, c.f64("particles")?];
+        let rest = [c.f64("particles")?, c.f64("particles")?];
+        let rho = c.f64("particles")?;
+        let vel = [c.f32("particles")?, c.f32("particles")?];
+        let id = c.u32("particles")?;
+        let kind = Kind::from_code(c.u8("particles")?)
+            .ok_or_else(|| format!("particle {id} has an unknown type"))?;
+        let removed = c.u8("particles")?;
+        if removed > 2 {
+            return Err(format!(
+                "particle {id} has an unknown removal code {removed}"
+            ));
+        }
+        let finite = pos.iter().chain(&rest).all(|v| v.is_finite())
+            && rho.is_finite()
+            && vel.iter().all(|v| v.is_finite());
+        if removed == 0 && !finite {
+            return Err(format!(
+                "particle {id} has a non-finite position, velocity or density"
+            ));
+        }
+        Ok(StateParticle {
+            pos,
+            rest,
+            rho,
+            vel,
+            id,
+            kind,
+            removed,
+        })
+    }
+}
+
+/// Checks the header (magic, version, length, checksum) and returns the payload.
+fn payload(bytes: &[u8]) -> Result<&[u8], String> {
     if bytes.len() < HEADER {
         if bytes.starts_with(MAGIC) || MAGIC.starts_with(bytes) {
             return Err(format!(
@@ -260,6 +320,12 @@ pub fn decode(bytes: &[u8]) -> Result<Checkpoint, String> {
     if crc32fast::hash(payload) != crc {
         return Err("corrupt: the checksum does not match (the file was damaged)".into());
     }
+    Ok(payload)
+}
+
+/// Decodes a checkpoint file's bytes; the error says what is wrong (without the path).
+pub fn decode(bytes: &[u8]) -> Result<Checkpoint, String> {
+    let payload = payload(bytes)?;
     let mut c = Cursor { b: payload, at: 0 };
     let stamp = CaseStamp {
         dp: c.finite("dp")?,
@@ -302,24 +368,7 @@ pub fn decode(bytes: &[u8]) -> Result<Checkpoint, String> {
     let npending = c.count(PENDING, "pending removals")?;
     let mut pending = Vec::with_capacity(npending);
     for _ in 0..npending {
-        let t = c.finite("removal time")?;
-        let id = c.u32("removal id")?;
-        let pos = [c.f64("removal position")?, c.f64("removal position")?];
-        let rho = c.f64("removal density")?;
-        let reason = match c.u8("removal reason")? {
-            1 => RemovalReason::OutOfDomain,
-            2 => RemovalReason::Density,
-            r => return Err(format!("unknown removal reason {r}")),
-        };
-        pending.push((
-            t,
-            Removed {
-                id,
-                pos,
-                rho,
-                reason,
-            },
-        ));
+        pending.push(c.removal()?);
     }
     let n = c.count(PARTICLE, "particles")?;
     if n as u64 > stamp.particles {
@@ -330,36 +379,7 @@ pub fn decode(bytes: &[u8]) -> Result<Checkpoint, String> {
     }
     let mut particles = Vec::with_capacity(n);
     for _ in 0..n {
-        let pos = [c.f64("particles")?, c.f64("particles")?];
-        let rest = [c.f64("particles")?, c.f64("particles")?];
-        let rho = c.f64("particles")?;
-        let vel = [c.f32("particles")?, c.f32("particles")?];
-        let id = c.u32("particles")?;
-        let kind = Kind::from_code(c.u8("particles")?)
-            .ok_or_else(|| format!("particle {id} has an unknown type"))?;
-        let removed = c.u8("particles")?;
-        if removed > 2 {
-            return Err(format!(
-                "particle {id} has an unknown removal code {removed}"
-            ));
-        }
-        let finite = pos.iter().chain(&rest).all(|v| v.is_finite())
-            && rho.is_finite()
-            && vel.iter().all(|v| v.is_finite());
-        if removed == 0 && !finite {
-            return Err(format!(
-                "particle {id} has a non-finite position, velocity or density"
-            ));
-        }
-        particles.push(StateParticle {
-            pos,
-            rest,
-            rho,
-            vel,
-            id,
-            kind,
-            removed,
-        });
+        particles.push(c.particle()?);
     }
     if c.at != payload.len() {
         return Err(format!(
