@@ -235,6 +235,51 @@ impl ResolvedCase {
         }
         self.run.validate(path, text, c.rho0)?;
         self.gauges.validate(path, text)?;
+        self.check_derived(path, text)?;
+        check_box(path, text, "domain", 0, &self.domain)?;
+        self.gauges.check_in_domain(path, text, &self.domain)?;
+        if let Some(p) = &self.paddle {
+            p.validate(path, text)?;
+        }
+        if let Some(z) = self.still_water_level {
+            if !z.is_finite() {
+                return err(
+                    "still_water_level",
+                    format!("must be a finite number, got {z}"),
+                );
+            }
+        }
+        let e = &self.estimates;
+        for (field, v) in [
+            ("estimates.memory_mb", e.memory_mb),
+            ("estimates.frame_mb", e.frame_mb),
+            ("estimates.disk_mb", e.disk_mb),
+        ] {
+            check_non_negative(path, text, field, v)?;
+        }
+        self.counts.validate(path, text)?;
+        let inside = !self.particles.as_os_str().is_empty()
+            && self
+                .particles
+                .components()
+                .all(|c| matches!(c, std::path::Component::Normal(_)));
+        if !inside {
+            return err(
+                "particles",
+                format!(
+                    "`{}` must be a file name inside the case directory (initial.vtk)",
+                    self.particles.display()
+                ),
+            );
+        }
+        Ok(())
+    }
+
+    /// The derived constants are positive and agree with dp and the constants.
+    fn check_derived(&self, path: &Path, text: &str) -> Result<(), CaseError> {
+        let err = |field: &str, msg: String| Err(CaseError::at_field(path, text, field, msg));
+        let positive = |field: &str, v: f64| crate::case::check_positive(path, text, field, v);
+        let c = &self.constants;
         let d = &self.derived;
         for (field, v) in [
             ("derived.h", d.h),
@@ -293,87 +338,6 @@ impl ResolvedCase {
                 );
             }
         }
-        check_box(path, text, "domain", 0, &self.domain)?;
-        self.gauges.check_in_domain(path, text, &self.domain)?;
-        if let Some(p) = &self.paddle {
-            for (field, v) in [
-                ("paddle.x0", p.x0),
-                ("paddle.law.stroke", p.law.stroke),
-                ("paddle.law.e2", p.law.e2),
-                ("paddle.law.omega", p.law.omega),
-                ("paddle.law.phase", p.law.phase),
-            ] {
-                if !v.is_finite() {
-                    return err(field, format!("must be a finite number, got {v}"));
-                }
-            }
-            check_non_negative(path, text, "paddle.law.ramp_time", p.law.ramp_time)?;
-            for (field, v) in [
-                ("paddle.wave_height", p.wave_height),
-                ("paddle.period", p.period),
-                ("paddle.depth", p.depth),
-                ("paddle.wavelength", p.wavelength),
-                ("paddle.k", p.k),
-            ] {
-                positive(field, v)?;
-            }
-        }
-        if let Some(z) = self.still_water_level {
-            if !z.is_finite() {
-                return err(
-                    "still_water_level",
-                    format!("must be a finite number, got {z}"),
-                );
-            }
-        }
-        let e = &self.estimates;
-        for (field, v) in [
-            ("estimates.memory_mb", e.memory_mb),
-            ("estimates.frame_mb", e.frame_mb),
-            ("estimates.disk_mb", e.disk_mb),
-        ] {
-            check_non_negative(path, text, field, v)?;
-        }
-        let n = &self.counts;
-        let sum = n
-            .fluid
-            .checked_add(n.fixed)
-            .and_then(|s| s.checked_add(n.moving));
-        if sum != Some(n.total) {
-            return err(
-                "counts.total",
-                format!(
-                    "{} is not fluid + fixed + moving = {} + {} + {}",
-                    n.total, n.fluid, n.fixed, n.moving
-                ),
-            );
-        }
-        if n.fluid == 0 {
-            return err("counts.fluid", "the case has no fluid particle".into());
-        }
-        if n.total > MAX_PARTICLES {
-            return err(
-                "counts.total",
-                format!(
-                    "{} particles: at most {MAX_PARTICLES} are supported",
-                    n.total
-                ),
-            );
-        }
-        let inside = !self.particles.as_os_str().is_empty()
-            && self
-                .particles
-                .components()
-                .all(|c| matches!(c, std::path::Component::Normal(_)));
-        if !inside {
-            return err(
-                "particles",
-                format!(
-                    "`{}` must be a file name inside the case directory (initial.vtk)",
-                    self.particles.display()
-                ),
-            );
-        }
         Ok(())
     }
 
@@ -402,5 +366,71 @@ impl ResolvedCase {
     /// The absolute path of the initial particles, given the case directory.
     pub fn particles_path(&self, case_dir: &Path) -> PathBuf {
         case_dir.join(&self.particles)
+    }
+}
+
+impl PaddleMotion {
+    /// The paddle's law and wave are finite, its lengths and period positive.
+    fn validate(&self, path: &Path, text: &str) -> Result<(), CaseError> {
+        use crate::case::{check_non_negative, check_positive};
+        let err = |field: &str, msg: String| Err(CaseError::at_field(path, text, field, msg));
+        let positive = |field: &str, v: f64| check_positive(path, text, field, v);
+        let p = self;
+        for (field, v) in [
+            ("paddle.x0", p.x0),
+            ("paddle.law.stroke", p.law.stroke),
+            ("paddle.law.e2", p.law.e2),
+            ("paddle.law.omega", p.law.omega),
+            ("paddle.law.phase", p.law.phase),
+        ] {
+            if !v.is_finite() {
+                return err(field, format!("must be a finite number, got {v}"));
+            }
+        }
+        check_non_negative(path, text, "paddle.law.ramp_time", p.law.ramp_time)?;
+        for (field, v) in [
+            ("paddle.wave_height", p.wave_height),
+            ("paddle.period", p.period),
+            ("paddle.depth", p.depth),
+            ("paddle.wavelength", p.wavelength),
+            ("paddle.k", p.k),
+        ] {
+            positive(field, v)?;
+        }
+        Ok(())
+    }
+}
+
+impl Counts {
+    /// The counts add up, include fluid and stay within [`MAX_PARTICLES`].
+    fn validate(&self, path: &Path, text: &str) -> Result<(), CaseError> {
+        let err = |field: &str, msg: String| Err(CaseError::at_field(path, text, field, msg));
+        let n = self;
+        let sum = n
+            .fluid
+            .checked_add(n.fixed)
+            .and_then(|s| s.checked_add(n.moving));
+        if sum != Some(n.total) {
+            return err(
+                "counts.total",
+                format!(
+                    "{} is not fluid + fixed + moving = {} + {} + {}",
+                    n.total, n.fluid, n.fixed, n.moving
+                ),
+            );
+        }
+        if n.fluid == 0 {
+            return err("counts.fluid", "the case has no fluid particle".into());
+        }
+        if n.total > MAX_PARTICLES {
+            return err(
+                "counts.total",
+                format!(
+                    "{} particles: at most {MAX_PARTICLES} are supported",
+                    n.total
+                ),
+            );
+        }
+        Ok(())
     }
 }

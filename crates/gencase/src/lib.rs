@@ -136,58 +136,13 @@ pub fn generate_with(
     limits: Limits,
 ) -> Result<Generated, CaseError> {
     let c = &case.constants;
-    let coefh = match (c.coefh, c.hdp) {
-        (Some(v), _) => v,
-        (None, Some(hdp)) => hdp / std::f64::consts::SQRT_2,
-        (None, None) => 1.2,
-    };
+    let coefh = c.resolved_coefh();
     let dp = case.dp;
     let h = flume_core::kernel::smoothing_length(coefh, dp);
     let start = Instant::now();
-    let uses_default_layers = match (&case.flume, &case.geometry) {
-        (Some(f), _) => f.layers.is_none(),
-        (_, Some(g)) => g
-            .walls
-            .iter()
-            .any(|w| w.polyline.is_some() && w.layers.is_none()),
-        _ => false,
-    };
-    if uses_default_layers && default_layers(h, dp) > MAX_LAYERS {
-        let field = if c.hdp.is_some() {
-            "constants.hdp"
-        } else {
-            "constants.coefh"
-        };
-        return Err(CaseError::at_field(
-            file,
-            text,
-            field,
-            format!(
-                "h/dp = {:.4} asks for {} boundary layers (ceil(2h/dp)), more than {MAX_LAYERS}: use a smaller h/dp, or give the walls' `layers`",
-                h / dp,
-                estimate::count(2.0 * h / dp)
-            ),
-        ));
-    }
-    let (scene, hswl_geom, paddle, extent, mut warnings, still) = if let Some(f) = &case.flume {
-        let layers = f.layers.unwrap_or_else(|| default_layers(h, dp));
-        let fl = flume::compile(f, dp, layers, c.g, h, file, text)?;
-        (
-            fl.scene,
-            f.depth,
-            Some(fl.paddle),
-            Some(fl.extent),
-            fl.warnings,
-            Some(f.depth),
-        )
-    } else {
-        let g = case
-            .geometry
-            .as_ref()
-            .expect("validated: flume or geometry");
-        let (scene, hswl) = primitives::compile(g, dp, default_layers(h, dp), file, text)?;
-        (scene, hswl, None, None, Vec::new(), None)
-    };
+    check_layers(case, h, file, text)?;
+    let (scene, hswl_geom, paddle, extent, mut warnings, still) =
+        compile_scene(case, h, file, text)?;
     let hswl = c.hswl.unwrap_or(hswl_geom);
     let mut constants = c.clone();
     constants.coefh = Some(coefh);
@@ -283,6 +238,73 @@ pub fn generate_with(
         fill_seconds,
         estimate: est,
         available: limits.available,
+    })
+}
+
+/// Refuses an h/dp whose default boundary layers (ceil(2h/dp)) exceed [`MAX_LAYERS`] where a
+/// wall uses the default.
+fn check_layers(case: &CaseFile, h: f64, file: &Path, text: &str) -> Result<(), CaseError> {
+    let (c, dp) = (&case.constants, case.dp);
+    let uses_default_layers = match (&case.flume, &case.geometry) {
+        (Some(f), _) => f.layers.is_none(),
+        (_, Some(g)) => g
+            .walls
+            .iter()
+            .any(|w| w.polyline.is_some() && w.layers.is_none()),
+        _ => false,
+    };
+    if uses_default_layers && default_layers(h, dp) > MAX_LAYERS {
+        let field = if c.hdp.is_some() {
+            "constants.hdp"
+        } else {
+            "constants.coefh"
+        };
+        return Err(CaseError::at_field(
+            file,
+            text,
+            field,
+            format!(
+                "h/dp = {:.4} asks for {} boundary layers (ceil(2h/dp)), more than {MAX_LAYERS}: use a smaller h/dp, or give the walls' `layers`",
+                h / dp,
+                estimate::count(2.0 * h / dp)
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// What compiling the geometry gives: the scene, the still-water depth the geometry implies,
+/// the paddle, the moving parts' extent, warnings and the still-water level (flumes).
+type Compiled = (
+    fill::Scene,
+    f64,
+    Option<flume_core::resolve::PaddleMotion>,
+    Option<([f64; 2], [f64; 2])>,
+    Vec<String>,
+    Option<f64>,
+);
+
+/// Compiles the case's `flume:` or `geometry:` into a scene to fill at spacing dp.
+fn compile_scene(case: &CaseFile, h: f64, file: &Path, text: &str) -> Result<Compiled, CaseError> {
+    let (c, dp) = (&case.constants, case.dp);
+    Ok(if let Some(f) = &case.flume {
+        let layers = f.layers.unwrap_or_else(|| default_layers(h, dp));
+        let fl = flume::compile(f, dp, layers, c.g, h, file, text)?;
+        (
+            fl.scene,
+            f.depth,
+            Some(fl.paddle),
+            Some(fl.extent),
+            fl.warnings,
+            Some(f.depth),
+        )
+    } else {
+        let g = case
+            .geometry
+            .as_ref()
+            .expect("validated: flume or geometry");
+        let (scene, hswl) = primitives::compile(g, dp, default_layers(h, dp), file, text)?;
+        (scene, hswl, None, None, Vec::new(), None)
     })
 }
 

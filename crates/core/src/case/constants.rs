@@ -153,6 +153,16 @@ impl Default for Constants {
 }
 
 impl Constants {
+    /// The coefficient of h = coefh sqrt(2) dp the case asks for: `coefh`, else the one `hdp`
+    /// implies, else the default 1.2.
+    pub fn resolved_coefh(&self) -> f64 {
+        match (self.coefh, self.hdp) {
+            (Some(v), _) => v,
+            (None, Some(hdp)) => hdp / std::f64::consts::SQRT_2,
+            (None, None) => 1.2,
+        }
+    }
+
     /// Checks the constants' values (the fields' paths start with `constants.`). Whether both
     /// `coefh` and `hdp` are given is not checked here: the resolved case holds both.
     pub fn validate(&self, file: &Path, text: &str) -> Result<(), CaseError> {
