@@ -32,6 +32,9 @@ const SLIP_FREE_SLIP: u32 = 2u;
 // mDBC: |det| of the corrected system below which the Shepard value is used (mirrors
 // solver::mdbc::DET_MIN; checked by a test).
 const MDBC_DET_MIN: f32 = 1e-3;
+// mirror solver::equations::mdbc::CLONE_SUM_MIN and CLONE_COND_MAX (the `clone` form)
+const MDBC_CLONE_SUM_MIN: f32 = 0.1;
+const MDBC_CLONE_COND_MAX: f32 = 50.0;
 
 // The run's constants (f32 conversions of SimParams; Rust: gpu::types::Consts).
 struct Consts {

@@ -73,20 +73,20 @@ fn inf_norm_rows(a: vec3<f32>, b: vec3<f32>, c: vec3<f32>) -> f32 {
     return max(s.x, max(s.y, s.z));
 }
 
-// The `clone` form (mirrors solver::mdbc::clone_pressure; constants CLONE_SUM_MIN 0.1 and
-// CLONE_COND_MAX 50): the ghost's density deviation from the corrected system (columns c0, c1,
-// c2, deviation right-hand side rhs) where its kernel sum is at least 0.1, |det| >= 1e-3 and
-// dp^2 |A|_inf |A^-1|_inf <= 50, else Shepard's (at least 0 where the kernel sum is small);
-// its pressure carried along rho0 (g - a_wall) . n_hat over (r_a - r_g) . n_hat = -2 |n|; the
-// particle's density deviation from the Tait law (its inverse by the series of
-// hydrostatic_ratio_minus_one).
+// The `clone` form (mirrors solver::equations::mdbc::clone_pressure): the ghost's density
+// deviation from the corrected system (columns c0, c1, c2, deviation right-hand side rhs)
+// where its kernel sum is at least MDBC_CLONE_SUM_MIN, |det| >= MDBC_DET_MIN and
+// dp^2 |A|_inf |A^-1|_inf <= MDBC_CLONE_COND_MAX, else Shepard's (at least 0 where the kernel
+// sum is small); its pressure carried along rho0 (g - a_wall) . n_hat over
+// (r_a - r_g) . n_hat = -2 |n|; the particle's density deviation from the Tait law (its
+// inverse by the series of hydrostatic_ratio_minus_one).
 fn clone_deviation(c0: vec3<f32>, c1: vec3<f32>, c2: vec3<f32>, rhs: vec3<f32>,
                    n: vec2<f32>, wall_acc: f32) -> f32 {
     let shepard = c0.x;
     var dev_g = rhs.x / shepard;
     let det = det3(c0, c1, c2);
     var corrected = false;
-    if (shepard >= 0.1 && abs(det) >= MDBC_DET_MIN) {
+    if (shepard >= MDBC_CLONE_SUM_MIN && abs(det) >= MDBC_DET_MIN) {
         // rows of the matrix and of its inverse (the inverse's rows: cross products of columns)
         let r0 = vec3<f32>(c0.x, c1.x, c2.x);
         let r1 = vec3<f32>(c0.y, c1.y, c2.y);
@@ -96,12 +96,12 @@ fn clone_deviation(c0: vec3<f32>, c1: vec3<f32>, c2: vec3<f32>, rhs: vec3<f32>,
         let i2 = cross(c0, c1) / det;
         let cond = K.dp * K.dp * inf_norm_rows(r0, r1, r2) * inf_norm_rows(i0, i1, i2);
         let x = det3(rhs, c1, c2) / det;
-        if (cond <= 50.0 && finite_bits(x)) {
+        if (cond <= MDBC_CLONE_COND_MAX && finite_bits(x)) {
             dev_g = x;
             corrected = true;
         }
     }
-    if (!corrected && shepard < 0.1) {
+    if (!corrected && shepard < MDBC_CLONE_SUM_MIN) {
         dev_g = max(dev_g, 0.0);
     }
     let len = sqrt(n.x * n.x + n.y * n.y);

@@ -215,6 +215,95 @@ pub struct Record {
 mod tests {
     use super::*;
 
+    /// (name, offset, size) of each named field of a host struct, in declaration order.
+    macro_rules! host_fields {
+        ($t:ty; $($f:ident),* $(,)?) => {{
+            let z = <$t as Zeroable>::zeroed();
+            vec![$((
+                stringify!($f).to_string(),
+                std::mem::offset_of!($t, $f) as u32,
+                std::mem::size_of_val(&z.$f) as u32,
+            )),*]
+        }};
+    }
+
+    /// (name, offset, size) of each field of the WGSL struct `name` not starting with `_`
+    /// (padding), and the struct's size.
+    fn wgsl_fields(
+        module: &naga::Module,
+        layouter: &naga::proc::Layouter,
+        name: &str,
+    ) -> (Vec<(String, u32, u32)>, u32) {
+        let (_, ty) = module
+            .types
+            .iter()
+            .find(|(_, t)| t.name.as_deref() == Some(name))
+            .unwrap_or_else(|| panic!("no struct {name} in the WGSL"));
+        let naga::TypeInner::Struct { members, span } = &ty.inner else {
+            panic!("{name} is not a struct");
+        };
+        let fields = members
+            .iter()
+            .filter_map(|m| {
+                let n = m.name.clone().unwrap_or_default();
+                (!n.starts_with('_')).then(|| (n, m.offset, layouter[m.ty].size))
+            })
+            .collect();
+        (fields, *span)
+    }
+
+    /// Every host mirror has its WGSL struct's fields by name, in the same order, at the same
+    /// offsets and with the same sizes, and the same total size (naga's layout of the structs in
+    /// `shaders/common.wgsl` and `shaders/remove.wgsl`).
+    #[test]
+    fn struct_layouts_match_wgsl_by_name() {
+        let src = crate::equations::integration::gpu::REMOVE_SOURCE;
+        let module = naga::front::wgsl::parse_str(src).expect("remove.wgsl parses");
+        let mut layouter = naga::proc::Layouter::default();
+        layouter.update(module.to_ctx()).expect("layout");
+        let cases = [
+            (
+                "Consts",
+                host_fields!(ConstsUniform; alpha_d, grad_coef, inv_h, support2, eta2, mass,
+                    visc, cell, ddt, rho0, kg, inv_gamma, b, gamma7, gamma, diffusion, nx, nz,
+                    max_cell_x, max_cell_z, max_off_x, max_off_z, drho_min, drho_max, g,
+                    removed_key, boundary, slip, mdbc_clone, dp),
+                std::mem::size_of::<ConstsUniform>(),
+            ),
+            (
+                "Step",
+                host_fields!(StepUniform; dt, half_dt, n_slots, n_alive, half_cell, half_off,
+                    half_vel, start_vel, full_cell, full_off, full_vel, start_acc, half_acc),
+                std::mem::size_of::<StepUniform>(),
+            ),
+            (
+                "Stage",
+                host_fields!(StageUniform; stage),
+                std::mem::size_of::<StageUniform>(),
+            ),
+            (
+                "Particle",
+                host_fields!(Particle; cell, off, vel, rho, tag, pre_cell, pre_off, pre_vel,
+                    pre_rho, rest_cell, rest_off),
+                std::mem::size_of::<Particle>(),
+            ),
+            (
+                "Record",
+                host_fields!(Record; id, reason, cell, off, rho),
+                std::mem::size_of::<Record>(),
+            ),
+        ];
+        for (name, host, host_size) in cases {
+            let (wgsl, span) = wgsl_fields(&module, &layouter, name);
+            assert_eq!(
+                host, wgsl,
+                "{name}: host fields (name, offset, size) against WGSL"
+            );
+            assert_eq!(host_size as u32, span, "{name}: size");
+        }
+    }
+
+    /// The sizes the buffers are allocated with (`gpu::setup`) and the WGSL strides.
     #[test]
     fn struct_sizes_match_wgsl() {
         assert_eq!(std::mem::size_of::<ConstsUniform>(), 128);

@@ -16,7 +16,8 @@ use flume_core::case::{BoundaryCondition, BoxSpec};
 use flume_core::particles::{Kind, ParticleSet};
 
 /// The WGSL constants mDBC shares with the host (`common.wgsl`) have the values of
-/// [`crate::equations::mdbc::DET_MIN`] and of `types`' `BC_*` / `SLIP_*`.
+/// [`crate::equations::mdbc::DET_MIN`], [`crate::equations::mdbc::CLONE_SUM_MIN`],
+/// [`crate::equations::mdbc::CLONE_COND_MAX`] and of `types`' `BC_*` / `SLIP_*`.
 #[test]
 fn shared_constants_match_the_cpu() {
     let src = super::gpu::SOURCE;
@@ -33,10 +34,16 @@ fn shared_constants_match_the_cpu() {
             ref e => panic!("{name} is {e:?}"),
         }
     };
-    assert_eq!(
-        value("MDBC_DET_MIN"),
-        naga::Literal::F32(crate::equations::mdbc::DET_MIN as f32)
-    );
+    for (name, v) in [
+        ("MDBC_DET_MIN", crate::equations::mdbc::DET_MIN),
+        ("MDBC_CLONE_SUM_MIN", crate::equations::mdbc::CLONE_SUM_MIN),
+        (
+            "MDBC_CLONE_COND_MAX",
+            crate::equations::mdbc::CLONE_COND_MAX,
+        ),
+    ] {
+        assert_eq!(value(name), naga::Literal::F32(v as f32), "{name}");
+    }
     for (name, v) in [
         ("BC_DBC", types::BC_DBC),
         ("BC_MDBC", types::BC_MDBC),
