@@ -207,3 +207,69 @@ pub(super) fn write_crests(
     }
     Ok(files)
 }
+
+/// The crests and troughs at each `crests:` time (its nearest frame), listing the resolved
+/// times; a time with none found is warned of and skipped.
+pub(super) fn crests_at_times(
+    inp: &Inputs,
+    src: &Source,
+    notes: &mut Notes,
+) -> Result<Vec<CrestResult>, PostError> {
+    let (lf, case) = (&inp.lf, &inp.case);
+    let mut crests = Vec::new();
+    for (i, c) in lf.crests.iter().enumerate() {
+        let spec = probes::TimesSpec {
+            nearest: Some(vec![c.time.resolve(inp.run_end)]),
+            ..Default::default()
+        };
+        let fr = sample::select_times(&inp.all_frames, &spec, src)
+            .map_err(|e| src.item_err("crests", i, Some("time"), e.message))?
+            .into_iter()
+            .next()
+            .ok_or_else(|| src.item_err("crests", i, Some("time"), "no output frame"))?;
+        let dom = case.domain;
+        if c.x_range[0] < dom.min[0] || c.x_range[1] > dom.max[0] {
+            return Err(src
+                .item_err(
+                    "crests",
+                    i,
+                    Some("x_range"),
+                    format!(
+                        "outside the case's domain (x {} to {} m)",
+                        fmt_num(dom.min[0]),
+                        fmt_num(dom.max[0])
+                    ),
+                )
+                .into());
+        }
+        let ff = sample::FluidFrame::read(&fr, case, lf.include_boundary, &inp.needs)?;
+        let s = ff.sampler(case, lf.interp);
+        let spacing = c.spacing.unwrap_or(case.dp);
+        let result = analysis::crest_analysis(
+            &s,
+            c,
+            fr.time,
+            inp.depth,
+            case.derived.h,
+            spacing,
+            case.domain.max[1],
+        )
+        .map_err(|(key, m)| src.item_err("crests", i, Some(key), m))?;
+        notes.resolved.push(format!(
+            "crests[{i}].time = {} -> frame t = {} s",
+            c.time.describe(),
+            fmt_coord(fr.time)
+        ));
+        if result.extrema.is_empty() {
+            notes.warnings.push(format!(
+                "crests[{i}] at t = {} s: no crest or trough found along x = {} to {} m: skipped (no crests file)",
+                fmt_coord(fr.time),
+                fmt_coord(c.x_range[0]),
+                fmt_coord(c.x_range[1])
+            ));
+            continue;
+        }
+        crests.push(result);
+    }
+    Ok(crests)
+}

@@ -237,3 +237,112 @@ pub(super) fn phase_samples(
     }
     Ok(Ok(out))
 }
+
+/// The report (when the file asks for one): its inputs built, its resolved times listed and
+/// its skipped sections warned of.
+pub(super) fn report_stage(
+    inp: &Inputs,
+    src: &Source,
+    notes: &mut Notes,
+) -> Result<Option<report::Report>, PostError> {
+    let Some(r) = &inp.lf.report else {
+        return Ok(None);
+    };
+    let rd = build_report(
+        r,
+        &inp.all_frames,
+        &inp.sets,
+        &inp.sampled,
+        &inp.case,
+        &inp.lf,
+        src,
+        inp.depth,
+        &inp.needs,
+        inp.run_end,
+    )?;
+    notes.resolved.push(format!(
+        "report.time = {} -> frame t = {} s",
+        rd.time_spec,
+        fmt_coord(rd.time)
+    ));
+    if let Some(pa) = &rd.phase_average {
+        notes.resolved.push(format!(
+            "report.phase_average.window -> {} to {} s ({} frames)",
+            fmt_coord(pa.window[0]),
+            fmt_coord(pa.window[1]),
+            pa.frames
+        ));
+    }
+    for sk in &rd.skipped {
+        notes
+            .warnings
+            .push(format!("report: {} skipped: {}", sk.section, sk.reason));
+    }
+    Ok(Some(rd))
+}
+
+/// Labels the run (default: the case directory's name) and compares it with the runs
+/// `report.compare` lists (a missing report is listed, not an error).
+pub(super) fn add_comparison(
+    opts: &Options,
+    dir: &CaseDir,
+    spec: &report::ReportSpec,
+    rd: &mut report::Report,
+    out_dir: &Path,
+) {
+    if spec.label.is_none() {
+        if let Some(n) = dir.root.file_name() {
+            rd.label = n.to_string_lossy().into_owned();
+        }
+    }
+    if spec.compare.is_empty() {
+        return;
+    }
+    let lines_arg = opts.lines.display().to_string();
+    let mut runs = vec![compare::Run {
+        label: rd.label.clone(),
+        dir: Some(dir.root.clone()),
+        report: out_dir.join("report").join("report.json"),
+        data: Ok(rd.as_run()),
+        info: Some(rd.run_info.clone()),
+    }];
+    runs.extend(
+        spec.compare
+            .iter()
+            .map(|c| compare::load(c, &opts.cwd, &lines_arg)),
+    );
+    rd.comparison = Some(compare::compare(&runs, &rd.reference()));
+}
+
+/// Warns (stderr, summary and report.md) of a report whose plots compare a wave still ramping
+/// up with the steady theory; only for a case with a paddle.
+pub(super) fn warn_unsteady(
+    case: &ResolvedCase,
+    spec: &report::ReportSpec,
+    rd: &mut report::Report,
+    notes: &mut Notes,
+) {
+    if case.paddle.is_none() {
+        return;
+    }
+    let steady = |x: f64| {
+        report::steady_at(
+            case,
+            rd.wave.period,
+            x,
+            spec.reflection_x,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+        )[0]
+    };
+    let phase = rd
+        .phase_average
+        .as_ref()
+        .map(|pa| (pa.x, pa.window, steady(pa.x)));
+    if let Some(w) =
+        solver_gauges::unsteady_warning(rd.time, spec.x_range[1], steady(spec.x_range[1]), phase)
+    {
+        rd.notes.push(format!("warning: {w}"));
+        notes.warnings.push(w);
+    }
+}

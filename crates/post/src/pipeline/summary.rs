@@ -146,3 +146,52 @@ pub(super) fn summary_text(
     }
     s
 }
+
+/// summary.txt: the summary text, the spectra, the dry-cell notes, the resolved times, the
+/// warnings (also on stderr) and the report's summary.
+pub(super) fn summary_report(
+    inp: &Inputs,
+    waves: &[GaugeWaves],
+    spectra: &[spectrum::GaugeSpectrum],
+    crests: &[CrestResult],
+    notes: &Notes,
+    report_data: Option<&report::Report>,
+    out_dir: &Path,
+) -> String {
+    let mut report = summary_text(
+        &inp.dir,
+        &inp.case,
+        &inp.lf,
+        &inp.sets,
+        &inp.sampled.times,
+        waves,
+        crests,
+    );
+    report.push_str(&spectrum::summary(spectra));
+    for n in csv_out::dry_notes(&inp.sets, &inp.sampled.values) {
+        let _ = writeln!(report, "note: {n}");
+    }
+    if !notes.resolved.is_empty() {
+        let _ = writeln!(
+            report,
+            "\ntimes resolved against this run (end = {} s):",
+            fmt_coord(inp.run_end)
+        );
+        for r in &notes.resolved {
+            let _ = writeln!(report, "  {r}");
+        }
+    }
+    for w in &notes.warnings {
+        let _ = writeln!(report, "warning: {w}");
+        eprintln!("post: warning: {w}");
+    }
+    if let Some(r) = report_data {
+        report.push_str(&report::summary(r));
+        let _ = writeln!(
+            report,
+            "report: {}",
+            out_dir.join("report").join("report.md").display()
+        );
+    }
+    report
+}

@@ -124,3 +124,160 @@ pub(super) fn waves_window(
     );
     Ok(Some(report::steady_at(case, period, x, x_r, t0, t1)))
 }
+
+/// Each gauge's spectrum and zero-crossing statistics, or why it has none: (set, x, analysis).
+type GaugeSpectra = Vec<(String, f64, Result<spectrum::GaugeAnalysis, String>)>;
+
+/// The wave statistics and spectra at the elevation gauges `waves:` names, listing the
+/// resolved window and warning of gauges without whole waves or a spectrum.
+pub(super) fn wave_stats(
+    inp: &Inputs,
+    src: &Source,
+    notes: &mut Notes,
+) -> Result<(Vec<GaugeWaves>, Vec<spectrum::GaugeSpectrum>), PostError> {
+    let mut waves = Vec::new();
+    let mut spectra: GaugeSpectra = Vec::new();
+    if let Some(w) = &inp.lf.waves {
+        let windows;
+        (waves, windows, spectra) = analyse_gauges(inp, src, w)?;
+        if let Some(win) = w.window {
+            notes
+                .resolved
+                .push(window_resolved(win, inp.run_end, &windows));
+        }
+        check_whole_waves(w, &mut waves, inp.run_end, &mut notes.warnings);
+    }
+    // Gauges without a spectrum (too short a window, dry samples): one warning.
+    if waves.is_empty() {
+        spectra.clear();
+    }
+    if let Some(m) = no_spectrum_warning(&spectra) {
+        notes.warnings.push(m);
+    }
+    let spectra = spectra
+        .into_iter()
+        .filter_map(|(set, x, r)| {
+            r.ok()
+                .map(|analysis| spectrum::GaugeSpectrum { set, x, analysis })
+        })
+        .collect();
+    Ok((waves, spectra))
+}
+
+/// Each gauge's statistics, window (x, [from, to]; where it has one) and spectrum.
+#[allow(clippy::type_complexity)]
+fn analyse_gauges(
+    inp: &Inputs,
+    src: &Source,
+    w: &probes::WavesSpec,
+) -> Result<(Vec<GaugeWaves>, Vec<(f64, [f64; 2])>, GaugeSpectra), PostError> {
+    let (times, run_end) = (&inp.sampled.times, inp.run_end);
+    let mut waves = Vec::new();
+    let mut windows = Vec::new();
+    let mut spectra = Vec::new();
+    for (k, set) in inp.sets.iter().enumerate() {
+        if set.kind != ProbeKind::Elevation || w.probes.as_ref().is_some_and(|n| n != &set.name) {
+            continue;
+        }
+        for (i, p) in set.points.iter().enumerate() {
+            let eta: Vec<f64> = inp.sampled.values[k].iter().map(|v| v[i]).collect();
+            let window = waves_window(w, &inp.lf, &inp.case, src, p.x, times, run_end)?;
+            if let Some(win) = window {
+                windows.push((p.x, win));
+            }
+            let stats = analysis::zero_crossing(times, &eta, window, w.crossing);
+            spectra.push((
+                set.name.clone(),
+                p.x,
+                spectrum::analyse(times, &eta, window, w.crossing),
+            ));
+            waves.push(GaugeWaves {
+                set: set.name.clone(),
+                x: p.x,
+                stats,
+            });
+        }
+    }
+    Ok((waves, windows, spectra))
+}
+
+/// `waves.window` as resolved: its range, or for `steady` the first and last gauges' windows.
+fn window_resolved(win: probes::WindowSpec, run_end: f64, windows: &[(f64, [f64; 2])]) -> String {
+    match (win.range(run_end), windows.first(), windows.last()) {
+        (Some(r), _, _) => format!(
+            "waves.window = {} -> {} to {} s",
+            win.describe(),
+            fmt_coord(r[0]),
+            fmt_coord(r[1])
+        ),
+        (None, Some(a), Some(b)) => format!(
+            "waves.window = steady -> {} to {} s at x = {} m ... {} to {} s at x = {} m",
+            fmt_coord(a.1[0]),
+            fmt_coord(a.1[1]),
+            fmt_coord(a.0),
+            fmt_coord(b.1[0]),
+            fmt_coord(b.1[1]),
+            fmt_coord(b.0)
+        ),
+        _ => "waves.window = steady".into(),
+    }
+}
+
+/// Warns of gauges with no whole wave in their window; when no gauge has one, drops them all
+/// (no waves file).
+fn check_whole_waves(
+    w: &probes::WavesSpec,
+    waves: &mut Vec<GaugeWaves>,
+    run_end: f64,
+    warnings: &mut Vec<String>,
+) {
+    if !waves.is_empty() && waves.iter().all(|g| g.stats.waves == 0) {
+        warnings.push(format!(
+            "waves skipped: no gauge has a whole wave in its window{} (the frames end at t = {} s): no waves file",
+            w.window.map_or(String::new(), |win| format!(" ({})", win.describe())),
+            fmt_num(run_end)
+        ));
+        waves.clear();
+    } else if waves.iter().any(|g| g.stats.waves == 0) {
+        let empty: Vec<String> = waves
+            .iter()
+            .filter(|g| g.stats.waves == 0)
+            .map(|g| fmt_coord(g.x))
+            .collect();
+        warnings.push(format!(
+            "waves: {} of {} gauges have no whole wave in their window (x = {} m): their cells are empty",
+            empty.len(),
+            waves.len(),
+            empty.join(", ")
+        ));
+    }
+}
+
+/// The one warning for the gauges that get no spectrum, if any.
+fn no_spectrum_warning(spectra: &GaugeSpectra) -> Option<String> {
+    let skipped: Vec<(f64, &String)> = spectra
+        .iter()
+        .filter_map(|(_, x, r)| r.as_ref().err().map(|e| (*x, e)))
+        .collect();
+    let (_, why) = skipped.first()?;
+    Some(format!(
+        "waves: {} of {} gauges get no spectrum (x = {} m){}: {why}",
+        skipped.len(),
+        spectra.len(),
+        skipped
+            .iter()
+            .map(|(x, _)| fmt_coord(*x))
+            .collect::<Vec<_>>()
+            .join(", "),
+        if skipped.len() == spectra.len() {
+            ", no waves_spectra file"
+        } else {
+            ""
+        },
+        why = if skipped.len() > 1 {
+            format!("at x = {} m: {why}", fmt_coord(skipped[0].0))
+        } else {
+            why.to_string()
+        }
+    ))
+}
