@@ -91,6 +91,20 @@ pub fn write(
     style: &crate::csv_out::CsvStyle,
 ) -> Result<(String, Vec<PathBuf>), PostError> {
     let mut files = Vec::new();
+    let mut m = section_text(c, heading);
+    if plots {
+        write_plots(&dir.join("plots"), c, &mut m, &mut files)?;
+    }
+    let rows: Vec<Vec<String>> = c.rows.iter().map(csv_row).collect();
+    let p = dir.join("compare.csv");
+    write_table(&p, style, &csv_header(&c.gauge_x), &rows)?;
+    files.push(p);
+    Ok((m, files))
+}
+
+/// The section's markdown before its plots: the heading, what was read, the table, the
+/// missing runs and the other notes.
+fn section_text(c: &Comparison, heading: &str) -> String {
     let mut m = String::new();
     let _ = writeln!(m, "## {heading}\n");
     let found = c.rows.iter().filter(|r| r.found).count();
@@ -123,144 +137,195 @@ pub fn write(
     if !other_notes.is_empty() {
         let _ = writeln!(m);
     }
-    if plots {
-        let pd = dir.join("plots");
-        let mut fig = |m: &mut String, stem: &str, chart: Chart| -> Result<(), PostError> {
-            files.extend(plot::write(&pd.join(stem), &chart)?);
-            let _ = writeln!(m, "![{}](plots/{stem}.png)\n", chart.title);
-            Ok(())
-        };
-        let rf = &c.reference;
-        let with = |f: fn(&Curves) -> &Vec<(f64, f64)>, time: bool| -> Vec<Curve> {
-            c.curves
-                .iter()
-                .filter(|k| !f(k).is_empty())
-                .map(|k| Curve {
-                    label: if time && k.time.is_finite() {
-                        format!("{} (t = {:.3} s)", k.label, k.time)
-                    } else {
-                        k.label.clone()
-                    },
-                    points: f(k).clone(),
-                })
-                .collect()
-        };
-        // 1. the surface
-        let mut curves = with(|k| &k.surface, true);
-        if !curves.is_empty() && rf.crest.is_finite() {
-            let xs = curves.iter().flat_map(|k| k.points.iter().map(|p| p.0));
-            let (lo, hi) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |a, x| {
-                (a.0.min(x), a.1.max(x))
-            });
-            curves.push(Curve {
-                label: format!("exact crest {:.4} m", rf.crest),
-                points: vec![(lo, rf.crest), (hi, rf.crest)],
-            });
-            curves.push(Curve {
-                label: format!("exact trough {:.4} m", rf.trough),
-                points: vec![(lo, rf.trough), (hi, rf.trough)],
-            });
-        }
-        if !curves.is_empty() {
-            fig(
-                &mut m,
-                "compare_surface",
-                Chart {
-                    title: "surface elevation along the flume at each run's analysis time",
-                    x_label: "x [m]",
-                    y_label: "eta [m]",
-                    curves: &curves,
-                    markers: false,
-                },
-            )?;
-        }
-        // 2. H along the flume
-        let mut curves = with(|k| &k.heights, false);
-        if !curves.is_empty() {
-            let (lo, hi) = (
-                c.gauge_x.first().copied().unwrap_or(0.0),
-                c.gauge_x.last().copied().unwrap_or(1.0),
-            );
-            if rf.height.is_finite() && rf.height > 0.0 {
-                curves.push(Curve {
-                    label: format!("H target {} m", rf.height),
-                    points: vec![(lo, rf.height), (hi, rf.height)],
-                });
-            }
-            fig(
-                &mut m,
-                "compare_height",
-                Chart {
-                    title: "wave height along the flume (zero down-crossing, steady window)",
-                    x_label: "x [m]",
-                    y_label: "H [m]",
-                    curves: &curves,
-                    markers: true,
-                },
-            )?;
-        }
-        // 3. u and v along the bed, crest to trough
-        for (stem, title, y_label, pick, ex) in [
-            (
-                "compare_bed_u",
-                "u along the bed line, crest 1 to the next trough",
-                "u [m/s]",
-                (|k: &Curves| &k.bed_u) as fn(&Curves) -> &Vec<(f64, f64)>,
-                rf.bed.as_ref().map(|b| b.u.clone()),
-            ),
-            (
-                "compare_bed_v",
-                "w along the bed line, crest 1 to the next trough",
-                "w [m/s]",
-                |k: &Curves| &k.bed_v,
-                rf.bed.as_ref().map(|b| b.v.clone()),
-            ),
-        ] {
-            let mut curves = with(pick, false);
-            if curves.is_empty() {
-                continue;
-            }
-            if let (Some(b), Some(vals)) = (&rf.bed, ex) {
-                curves.push(Curve {
-                    label: "exact (stream function)".into(),
-                    points: normalised(&b.x).into_iter().zip(vals).collect(),
-                });
-            }
-            fig(
-                &mut m,
-                stem,
-                Chart {
-                    title,
-                    x_label: "(x - x_crest) / (x_trough - x_crest) [-]",
-                    y_label,
-                    curves: &curves,
-                    markers: false,
-                },
-            )?;
-        }
-        // 4. u under crest 1
-        let mut curves = with(|k| &k.crest_u, false);
-        if !curves.is_empty() {
-            if let Some(p) = &rf.crest_profile {
-                curves.push(Curve {
-                    label: "exact (stream function)".into(),
-                    points: p.u.iter().copied().zip(p.z.iter().copied()).collect(),
-                });
-            }
-            fig(
-                &mut m,
-                "compare_crest_u",
-                Chart {
-                    title: "u under crest 1",
-                    x_label: "u [m/s]",
-                    y_label: "z [m]",
-                    curves: &curves,
-                    markers: false,
-                },
-            )?;
-        }
-    }
+    m
+}
 
+/// One of the comparison's plots: its file stem, its chart's text and its curves.
+struct Figure {
+    stem: &'static str,
+    title: &'static str,
+    x_label: &'static str,
+    y_label: &'static str,
+    markers: bool,
+    curves: Vec<Curve>,
+}
+
+/// Writes each plot that has curves under `pd`, linking it from the markdown `m`.
+fn write_plots(
+    pd: &Path,
+    c: &Comparison,
+    m: &mut String,
+    files: &mut Vec<PathBuf>,
+) -> Result<(), PostError> {
+    let figures = [
+        surface_figure(c),
+        height_figure(c),
+        bed_figure(
+            c,
+            "compare_bed_u",
+            "u along the bed line, crest 1 to the next trough",
+            "u [m/s]",
+            |k| &k.bed_u,
+            |b| &b.u,
+        ),
+        bed_figure(
+            c,
+            "compare_bed_v",
+            "w along the bed line, crest 1 to the next trough",
+            "w [m/s]",
+            |k| &k.bed_v,
+            |b| &b.v,
+        ),
+        crest_u_figure(c),
+    ];
+    for f in figures.iter().filter(|f| !f.curves.is_empty()) {
+        let chart = Chart {
+            title: f.title,
+            x_label: f.x_label,
+            y_label: f.y_label,
+            curves: &f.curves,
+            markers: f.markers,
+        };
+        files.extend(plot::write(&pd.join(f.stem), &chart)?);
+        let _ = writeln!(m, "![{}](plots/{}.png)\n", chart.title, f.stem);
+    }
+    Ok(())
+}
+
+/// Each run's curve that `pick` chooses (runs without one left out), labelled with the run's
+/// analysis time where `time` and the time is known.
+fn run_curves(c: &Comparison, pick: fn(&Curves) -> &Vec<(f64, f64)>, time: bool) -> Vec<Curve> {
+    c.curves
+        .iter()
+        .filter(|k| !pick(k).is_empty())
+        .map(|k| Curve {
+            label: if time && k.time.is_finite() {
+                format!("{} (t = {:.3} s)", k.label, k.time)
+            } else {
+                k.label.clone()
+            },
+            points: pick(k).clone(),
+        })
+        .collect()
+}
+
+/// A horizontal line at `y` from x = `lo` to `hi`.
+fn level(label: String, lo: f64, hi: f64, y: f64) -> Curve {
+    Curve {
+        label,
+        points: vec![(lo, y), (hi, y)],
+    }
+}
+
+/// Plot 1: the surface along the flume, with the exact wave's crest and trough levels.
+fn surface_figure(c: &Comparison) -> Figure {
+    let rf = &c.reference;
+    let mut curves = run_curves(c, |k| &k.surface, true);
+    if !curves.is_empty() && rf.crest.is_finite() {
+        let xs = curves.iter().flat_map(|k| k.points.iter().map(|p| p.0));
+        let (lo, hi) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |a, x| {
+            (a.0.min(x), a.1.max(x))
+        });
+        curves.push(level(
+            format!("exact crest {:.4} m", rf.crest),
+            lo,
+            hi,
+            rf.crest,
+        ));
+        curves.push(level(
+            format!("exact trough {:.4} m", rf.trough),
+            lo,
+            hi,
+            rf.trough,
+        ));
+    }
+    Figure {
+        stem: "compare_surface",
+        title: "surface elevation along the flume at each run's analysis time",
+        x_label: "x [m]",
+        y_label: "eta [m]",
+        markers: false,
+        curves,
+    }
+}
+
+/// Plot 2: H along the flume, with the target height.
+fn height_figure(c: &Comparison) -> Figure {
+    let rf = &c.reference;
+    let mut curves = run_curves(c, |k| &k.heights, false);
+    if !curves.is_empty() && rf.height.is_finite() && rf.height > 0.0 {
+        let (lo, hi) = (
+            c.gauge_x.first().copied().unwrap_or(0.0),
+            c.gauge_x.last().copied().unwrap_or(1.0),
+        );
+        curves.push(level(
+            format!("H target {} m", rf.height),
+            lo,
+            hi,
+            rf.height,
+        ));
+    }
+    Figure {
+        stem: "compare_height",
+        title: "wave height along the flume (zero down-crossing, steady window)",
+        x_label: "x [m]",
+        y_label: "H [m]",
+        markers: true,
+        curves,
+    }
+}
+
+/// Plot 3: a velocity (`pick`, the exact one `exact`) along the bed line, crest to trough, against
+/// the normalised position.
+fn bed_figure(
+    c: &Comparison,
+    stem: &'static str,
+    title: &'static str,
+    y_label: &'static str,
+    pick: fn(&Curves) -> &Vec<(f64, f64)>,
+    exact: fn(&BedLine) -> &Vec<f64>,
+) -> Figure {
+    let mut curves = run_curves(c, pick, false);
+    if let (false, Some(b)) = (curves.is_empty(), &c.reference.bed) {
+        curves.push(Curve {
+            label: "exact (stream function)".into(),
+            points: normalised(&b.x)
+                .into_iter()
+                .zip(exact(b).iter().copied())
+                .collect(),
+        });
+    }
+    Figure {
+        stem,
+        title,
+        x_label: "(x - x_crest) / (x_trough - x_crest) [-]",
+        y_label,
+        markers: false,
+        curves,
+    }
+}
+
+/// Plot 4: u under crest 1 against z, with the exact profile.
+fn crest_u_figure(c: &Comparison) -> Figure {
+    let mut curves = run_curves(c, |k| &k.crest_u, false);
+    if let (false, Some(p)) = (curves.is_empty(), &c.reference.crest_profile) {
+        curves.push(Curve {
+            label: "exact (stream function)".into(),
+            points: p.u.iter().copied().zip(p.z.iter().copied()).collect(),
+        });
+    }
+    Figure {
+        stem: "compare_crest_u",
+        title: "u under crest 1",
+        x_label: "u [m/s]",
+        y_label: "z [m]",
+        markers: false,
+        curves,
+    }
+}
+
+/// compare.csv's header: the run's columns, H at each gauge of `gauge_x`, the checks' columns.
+fn csv_header(gauge_x: &[f64]) -> Vec<String> {
     let mut header: Vec<String> = [
         "label",
         "found",
@@ -278,11 +343,7 @@ pub fn write(
     .iter()
     .map(|s| s.to_string())
     .collect();
-    header.extend(
-        c.gauge_x
-            .iter()
-            .map(|x| format!("H x={} [m]", fmt_coord(*x))),
-    );
+    header.extend(gauge_x.iter().map(|x| format!("H x={} [m]", fmt_coord(*x))));
     header.extend(
         [
             "checks passed",
@@ -298,50 +359,56 @@ pub fn write(
         .iter()
         .map(|s| s.to_string()),
     );
-    let o = |v: Option<f64>| v.map_or(String::new(), fmt_value);
-    let join = |v: &[f64]| {
-        v.iter()
-            .map(|x| fmt_coord(*x))
-            .collect::<Vec<_>>()
-            .join(" ")
-    };
-    let rows: Vec<Vec<String>> = c
-        .rows
-        .iter()
-        .map(|r| {
-            let mut v = vec![
-                r.label.clone(),
-                r.found.to_string(),
-                r.dir
-                    .as_ref()
-                    .map_or(String::new(), |d| d.display().to_string()),
-                r.report.display().to_string(),
-                r.dp.map_or(String::new(), |v| v.to_string()),
-                r.particles.map_or(String::new(), |v| v.to_string()),
-                r.time.map_or(String::new(), fmt_coord),
-                r.settings.clone().unwrap_or_default(),
-                join(&r.crests),
-                join(&r.troughs),
-                o(r.mean_spacing),
-                o(r.generation),
-            ];
-            v.extend(r.heights.iter().map(|h| o(*h)));
-            v.extend([
-                r.checks_passed.map_or(String::new(), |v| v.to_string()),
-                r.checks_applicable.map_or(String::new(), |v| v.to_string()),
-                r.bed_line.clone().unwrap_or_default(),
-                o(r.bed_u_fraction),
-                o(r.bed_v_rms),
-                r.bed_from.clone().unwrap_or_default(),
-                o(r.pa_bed_u_fraction),
-                o(r.pa_bed_v_rms),
-                r.missing.clone().unwrap_or_default(),
-            ]);
-            v
-        })
-        .collect();
-    let p = dir.join("compare.csv");
-    write_table(&p, style, &header, &rows)?;
-    files.push(p);
-    Ok((m, files))
+    header
+}
+
+/// A number's cell, empty for none.
+fn value_cell(v: Option<f64>) -> String {
+    v.map_or(String::new(), fmt_value)
+}
+
+/// A count's (or any plain value's) cell, empty for none.
+fn plain_cell<T: ToString>(v: Option<T>) -> String {
+    v.map_or(String::new(), |v| v.to_string())
+}
+
+/// Positions in one cell, separated by spaces.
+fn coords_cell(v: &[f64]) -> String {
+    v.iter()
+        .map(|x| fmt_coord(*x))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// One run's compare.csv row, in [`csv_header`]'s order.
+fn csv_row(r: &Row) -> Vec<String> {
+    let mut v = vec![
+        r.label.clone(),
+        r.found.to_string(),
+        r.dir
+            .as_ref()
+            .map_or(String::new(), |d| d.display().to_string()),
+        r.report.display().to_string(),
+        plain_cell(r.dp),
+        plain_cell(r.particles),
+        r.time.map_or(String::new(), fmt_coord),
+        r.settings.clone().unwrap_or_default(),
+        coords_cell(&r.crests),
+        coords_cell(&r.troughs),
+        value_cell(r.mean_spacing),
+        value_cell(r.generation),
+    ];
+    v.extend(r.heights.iter().map(|h| value_cell(*h)));
+    v.extend([
+        plain_cell(r.checks_passed),
+        plain_cell(r.checks_applicable),
+        r.bed_line.clone().unwrap_or_default(),
+        value_cell(r.bed_u_fraction),
+        value_cell(r.bed_v_rms),
+        r.bed_from.clone().unwrap_or_default(),
+        value_cell(r.pa_bed_u_fraction),
+        value_cell(r.pa_bed_v_rms),
+        r.missing.clone().unwrap_or_default(),
+    ]);
+    v
 }
