@@ -1,7 +1,10 @@
 //! The crests file and the profiles under the crests and troughs.
 
 use super::*;
+use analysis::ProfilePoint;
 
+/// Writes the crests, surface, profiles and bed CSVs of one crest analysis and, with `plots`,
+/// their plots; `digits` is the time's precision in the plots' titles.
 pub(super) fn write_crests(
     out: &Path,
     c: &CrestResult,
@@ -12,12 +15,73 @@ pub(super) fn write_crests(
     digits: usize,
 ) -> Result<Vec<PathBuf>, PostError> {
     let tag = format!("t{:.3}", c.time);
-    let t_text = plot::fmt_time(c.time, digits);
     let rho_g = case.constants.rho0 * case.constants.g;
-    let mut files = Vec::new();
+    let mut files = vec![
+        write_csv(
+            out.join(format!("crests_{tag}.csv")),
+            sep,
+            &["name", "kind", "x [m]", "eta [m]", "z_surface [m]"],
+            &extrema_rows(c, depth),
+        )?,
+        write_csv(
+            out.join(format!("surface_{tag}.csv")),
+            sep,
+            &["x [m]", "eta [m]"],
+            &surface_rows(c),
+        )?,
+        write_csv(
+            out.join(format!("profiles_{tag}.csv")),
+            sep,
+            &[
+                "profile",
+                "x [m]",
+                "z [m]",
+                "z/(d+eta) [-]",
+                "u [m/s]",
+                "w [m/s]",
+                "p [Pa]",
+                "rho0 g (d+eta-z) [Pa]",
+            ],
+            &profile_rows(c, depth, rho_g),
+        )?,
+        write_csv(
+            out.join(format!("bed_{tag}.csv")),
+            sep,
+            &[
+                "segment",
+                "x [m]",
+                "z [m]",
+                "(x-x_crest)/(x_trough-x_crest) [-]",
+                "u [m/s]",
+                "w [m/s]",
+                "p [Pa]",
+            ],
+            &bed_rows(c),
+        )?,
+    ];
+    if plots {
+        let t_text = plot::fmt_time(c.time, digits);
+        files.extend(write_crest_plots(&out.join("plots"), c, &tag, &t_text)?);
+    }
+    Ok(files)
+}
+
+/// Writes a CSV with header `cols` at `path`; returns the path.
+fn write_csv(
+    path: PathBuf,
+    sep: &CsvStyle,
+    cols: &[&str],
+    rows: &[Vec<String>],
+) -> Result<PathBuf, PostError> {
+    let header: Vec<String> = cols.iter().map(|s| s.to_string()).collect();
+    write_table(&path, sep, &header, rows)?;
+    Ok(path)
+}
+
+/// The crests file's rows: each crest and trough, its position, eta and surface height.
+fn extrema_rows(c: &CrestResult, depth: f64) -> Vec<Vec<String>> {
     let ex = &c.extrema;
-    let rows: Vec<Vec<String>> = ex
-        .iter()
+    ex.iter()
         .enumerate()
         .map(|(g, e)| {
             vec![
@@ -32,38 +96,21 @@ pub(super) fn write_crests(
                 fmt_value(depth + e.eta),
             ]
         })
-        .collect();
-    let header: Vec<String> = ["name", "kind", "x [m]", "eta [m]", "z_surface [m]"]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-    let p = out.join(format!("crests_{tag}.csv"));
-    write_table(&p, sep, &header, &rows)?;
-    files.push(p);
-    let header: Vec<String> = ["x [m]", "eta [m]"].iter().map(|s| s.to_string()).collect();
-    let rows: Vec<Vec<String>> = c
-        .surface
+        .collect()
+}
+
+/// The surface file's rows: (x, eta).
+fn surface_rows(c: &CrestResult) -> Vec<Vec<String>> {
+    c.surface
         .iter()
         .map(|(x, e)| vec![fmt_coord(*x), fmt_value(*e)])
-        .collect();
-    let p = out.join(format!("surface_{tag}.csv"));
-    write_table(&p, sep, &header, &rows)?;
-    files.push(p);
-    let header: Vec<String> = [
-        "profile",
-        "x [m]",
-        "z [m]",
-        "z/(d+eta) [-]",
-        "u [m/s]",
-        "w [m/s]",
-        "p [Pa]",
-        "rho0 g (d+eta-z) [Pa]",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
-    let rows: Vec<Vec<String>> = c
-        .profiles
+        .collect()
+}
+
+/// The profiles file's rows, with the hydrostatic pressure under each point's surface.
+fn profile_rows(c: &CrestResult, depth: f64, rho_g: f64) -> Vec<Vec<String>> {
+    let ex = &c.extrema;
+    c.profiles
         .iter()
         .map(|q| {
             let zs = depth + ex[q.group].eta;
@@ -78,35 +125,16 @@ pub(super) fn write_crests(
                 fmt_value(rho_g * (zs - q.z)),
             ]
         })
-        .collect();
-    let p = out.join(format!("profiles_{tag}.csv"));
-    write_table(&p, sep, &header, &rows)?;
-    files.push(p);
-    let header: Vec<String> = [
-        "segment",
-        "x [m]",
-        "z [m]",
-        "(x-x_crest)/(x_trough-x_crest) [-]",
-        "u [m/s]",
-        "w [m/s]",
-        "p [Pa]",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
-    let seg = |g: usize| {
-        format!(
-            "{}-{}",
-            analysis::crest_label(ex, g),
-            analysis::crest_label(ex, g + 1)
-        )
-    };
-    let rows: Vec<Vec<String>> = c
-        .bed
+        .collect()
+}
+
+/// The bed file's rows, named by their crest-to-trough segment.
+fn bed_rows(c: &CrestResult) -> Vec<Vec<String>> {
+    c.bed
         .iter()
         .map(|q| {
             vec![
-                seg(q.group),
+                segment_label(&c.extrema, q.group),
                 fmt_coord(q.x),
                 fmt_coord(q.z),
                 fmt_value(q.s),
@@ -115,97 +143,114 @@ pub(super) fn write_crests(
                 fmt_value(q.p),
             ]
         })
-        .collect();
-    let p = out.join(format!("bed_{tag}.csv"));
-    write_table(&p, sep, &header, &rows)?;
-    files.push(p);
-    if plots {
-        let pd = out.join("plots");
-        let surf = vec![
-            Curve {
-                label: "eta".into(),
-                points: c.surface.clone(),
-            },
-            Curve {
-                label: "crests and troughs".into(),
-                points: ex.iter().map(|e| (e.x, e.eta)).collect(),
-            },
-        ];
-        let title = format!("surface at t = {t_text} s");
-        files.extend(plot::write(
-            &pd.join(format!("surface_{tag}")),
-            &Chart {
-                title: &title,
-                x_label: "x [m]",
-                y_label: "eta [m]",
-                curves: &surf,
-                markers: false,
-            },
+        .collect()
+}
+
+/// The name of the bed segment from extremum `g` to the next (`crest1-trough1`).
+fn segment_label(ex: &[analysis::Extremum], g: usize) -> String {
+    format!(
+        "{}-{}",
+        analysis::crest_label(ex, g),
+        analysis::crest_label(ex, g + 1)
+    )
+}
+
+/// Writes a chart without markers at `stem`.
+fn write_chart(
+    stem: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    curves: &[Curve],
+) -> Result<Vec<PathBuf>, PostError> {
+    plot::write(
+        stem,
+        &Chart {
+            title,
+            x_label,
+            y_label,
+            curves,
+            markers: false,
+        },
+    )
+}
+
+/// The crest analysis's plots under `pd`: the surface, and u, w and p under the crests and
+/// troughs and along the bed.
+fn write_crest_plots(
+    pd: &Path,
+    c: &CrestResult,
+    tag: &str,
+    t_text: &str,
+) -> Result<Vec<PathBuf>, PostError> {
+    let ex = &c.extrema;
+    let surf = vec![
+        Curve {
+            label: "eta".into(),
+            points: c.surface.clone(),
+        },
+        Curve {
+            label: "crests and troughs".into(),
+            points: ex.iter().map(|e| (e.x, e.eta)).collect(),
+        },
+    ];
+    let mut files = write_chart(
+        &pd.join(format!("surface_{tag}")),
+        &format!("surface at t = {t_text} s"),
+        "x [m]",
+        "eta [m]",
+        &surf,
+    )?;
+    for (name, pick) in [("u", 0usize), ("w", 1), ("p", 2)] {
+        let val = |q: &ProfilePoint| [q.u, q.v, q.p][pick];
+        let unit = if pick == 2 { "Pa" } else { "m/s" };
+        let xl = format!("{name} [{unit}]");
+        let curves: Vec<Curve> = (0..ex.len())
+            .map(|g| Curve {
+                label: analysis::crest_label(ex, g),
+                points: group_points(&c.profiles, g, |q| (val(q), q.s)),
+            })
+            .collect();
+        files.extend(write_chart(
+            &pd.join(format!("profiles_{tag}_{name}")),
+            &format!("{name} under crests and troughs, t = {t_text} s"),
+            &xl,
+            "z/(d+eta) [-]",
+            &curves,
         )?);
-        for (name, pick) in [("u", 0usize), ("w", 1), ("p", 2)] {
-            let val = |q: &analysis::ProfilePoint| [q.u, q.v, q.p][pick];
-            let unit = if pick == 2 { "Pa" } else { "m/s" };
-            let groups: Vec<usize> = (0..ex.len()).collect();
-            let curves: Vec<Curve> = groups
-                .iter()
-                .map(|&g| Curve {
-                    label: analysis::crest_label(ex, g),
-                    points: c
-                        .profiles
-                        .iter()
-                        .filter(|q| q.group == g)
-                        .map(|q| (val(q), q.s))
-                        .collect(),
-                })
-                .collect();
-            let title = format!("{name} under crests and troughs, t = {t_text} s");
-            let xl = format!("{name} [{unit}]");
-            files.extend(plot::write(
-                &pd.join(format!("profiles_{tag}_{name}")),
-                &Chart {
-                    title: &title,
-                    x_label: &xl,
-                    y_label: "z/(d+eta) [-]",
-                    curves: &curves,
-                    markers: false,
-                },
-            )?);
-            let segs: Vec<usize> = {
-                let mut v: Vec<usize> = c.bed.iter().map(|q| q.group).collect();
-                v.dedup();
-                v
-            };
-            if !segs.is_empty() {
-                let curves: Vec<Curve> = segs
-                    .iter()
-                    .map(|&g| Curve {
-                        label: seg(g),
-                        points: c
-                            .bed
-                            .iter()
-                            .filter(|q| q.group == g)
-                            .map(|q| (q.s, val(q)))
-                            .collect(),
-                    })
-                    .collect();
-                let title = format!(
-                    "{name} along the bed (z = {:.4} m), crest to trough, t = {t_text} s",
-                    c.bed_z
-                );
-                files.extend(plot::write(
-                    &pd.join(format!("bed_{tag}_{name}")),
-                    &Chart {
-                        title: &title,
-                        x_label: "(x - x_crest)/(x_trough - x_crest) [-]",
-                        y_label: &xl,
-                        curves: &curves,
-                        markers: false,
-                    },
-                )?);
-            }
+        let mut segs: Vec<usize> = c.bed.iter().map(|q| q.group).collect();
+        segs.dedup();
+        if segs.is_empty() {
+            continue;
         }
+        let curves: Vec<Curve> = segs
+            .iter()
+            .map(|&g| Curve {
+                label: segment_label(ex, g),
+                points: group_points(&c.bed, g, |q| (q.s, val(q))),
+            })
+            .collect();
+        files.extend(write_chart(
+            &pd.join(format!("bed_{tag}_{name}")),
+            &format!(
+                "{name} along the bed (z = {:.4} m), crest to trough, t = {t_text} s",
+                c.bed_z
+            ),
+            "(x - x_crest)/(x_trough - x_crest) [-]",
+            &xl,
+            &curves,
+        )?);
     }
     Ok(files)
+}
+
+/// The points of group `g` of `pts`, each made a plot point by `point`.
+fn group_points(
+    pts: &[ProfilePoint],
+    g: usize,
+    point: impl Fn(&ProfilePoint) -> (f64, f64),
+) -> Vec<(f64, f64)> {
+    pts.iter().filter(|q| q.group == g).map(point).collect()
 }
 
 /// The crests and troughs at each `crests:` time (its nearest frame), listing the resolved
