@@ -24,7 +24,29 @@ pub fn validate(lf: &LinesFile, src: &Source) -> Result<(), CaseError> {
     if let Err(m) = parse_separator(&lf.csv.separator) {
         return Err(src.err("csv.separator", m));
     }
-    let t = &lf.times;
+    check_times(&lf.times, src)?;
+    if let Some(r) = &lf.report {
+        validate_report(r, src)?;
+    }
+    if lf.probes.is_empty() && lf.crests.is_empty() && lf.report.is_none() {
+        return Err(src.err(
+            "probes",
+            "no probe sets: add at least one under `probes:` (or a `crests:` entry)",
+        ));
+    }
+    check_set_names(&lf.probes, src)?;
+    if let Some(w) = &lf.waves {
+        check_waves(w, &lf.probes, src)?;
+    }
+    for (i, c) in lf.crests.iter().enumerate() {
+        check_crest(i, c, src)?;
+    }
+    Ok(())
+}
+
+/// Checks `times:`: one way of selecting, an ordered range of finite times, a positive
+/// `every` and lists of finite times that are not empty.
+fn check_times(t: &TimesSpec, src: &Source) -> Result<(), CaseError> {
     if t.list.is_some() as u8
         + t.nearest.is_some() as u8
         + (t.from.is_some() || t.to.is_some()) as u8
@@ -81,16 +103,12 @@ pub fn validate(lf: &LinesFile, src: &Source) -> Result<(), CaseError> {
             ));
         }
     }
-    if let Some(r) = &lf.report {
-        validate_report(r, src)?;
-    }
-    if lf.probes.is_empty() && lf.crests.is_empty() && lf.report.is_none() {
-        return Err(src.err(
-            "probes",
-            "no probe sets: add at least one under `probes:` (or a `crests:` entry)",
-        ));
-    }
-    for (i, p) in lf.probes.iter().enumerate() {
+    Ok(())
+}
+
+/// Checks that each probe set's name is a usable file name, used once.
+fn check_set_names(probes: &[ProbeSpec], src: &Source) -> Result<(), CaseError> {
+    for (i, p) in probes.iter().enumerate() {
         if p.name.is_empty()
             || !p
                 .name
@@ -107,7 +125,7 @@ pub fn validate(lf: &LinesFile, src: &Source) -> Result<(), CaseError> {
                 ),
             ));
         }
-        if let Some(j) = lf.probes[..i].iter().position(|q| q.name == p.name) {
+        if let Some(j) = probes[..i].iter().position(|q| q.name == p.name) {
             return Err(src.item_err(
                 "probes",
                 i,
@@ -116,95 +134,102 @@ pub fn validate(lf: &LinesFile, src: &Source) -> Result<(), CaseError> {
             ));
         }
     }
-    if let Some(w) = &lf.waves {
-        if let Some(name) = &w.probes {
-            match lf.probes.iter().find(|p| &p.name == name) {
-                None => return Err(src.err("waves.probes", format!("no probe set named `{name}`"))),
-                Some(p) if p.kind != ProbeKind::Elevation => {
-                    return Err(src.err(
-                        "waves.probes",
-                        format!(
-                            "`{name}` is a {} set; wave analysis needs an elevation set",
-                            p.kind.name()
-                        ),
-                    ))
-                }
-                _ => {}
+    Ok(())
+}
+
+/// Checks `waves:`: the elevation set it names (or that there is one) and its window.
+fn check_waves(w: &WavesSpec, probes: &[ProbeSpec], src: &Source) -> Result<(), CaseError> {
+    if let Some(name) = &w.probes {
+        match probes.iter().find(|p| &p.name == name) {
+            None => return Err(src.err("waves.probes", format!("no probe set named `{name}`"))),
+            Some(p) if p.kind != ProbeKind::Elevation => {
+                return Err(src.err(
+                    "waves.probes",
+                    format!(
+                        "`{name}` is a {} set; wave analysis needs an elevation set",
+                        p.kind.name()
+                    ),
+                ))
             }
-        } else if !lf.probes.iter().any(|p| p.kind == ProbeKind::Elevation) {
-            return Err(src.err(
-                "waves",
-                "wave analysis needs an elevation probe set (kind: elevation)",
-            ));
+            _ => {}
         }
-        if let Some(win) = w.window {
-            win.check().map_err(|m| src.err("waves.window", m))?;
+    } else if !probes.iter().any(|p| p.kind == ProbeKind::Elevation) {
+        return Err(src.err(
+            "waves",
+            "wave analysis needs an elevation probe set (kind: elevation)",
+        ));
+    }
+    if let Some(win) = w.window {
+        win.check().map_err(|m| src.err("waves.window", m))?;
+    }
+    Ok(())
+}
+
+/// Checks crest analysis `i`: a finite time, an ordered `x_range`, its point counts, its
+/// height and its spacing (and the search's size along x_range).
+fn check_crest(i: usize, c: &CrestSpec, src: &Source) -> Result<(), CaseError> {
+    if !c.time.is_finite() {
+        return Err(src.item_err(
+            "crests",
+            i,
+            Some("time"),
+            format!(
+                "{} is not a time: give a finite time in seconds, `end` or `end - SECONDS`",
+                c.time.describe()
+            ),
+        ));
+    }
+    if !(c.x_range[1] > c.x_range[0]) {
+        return Err(src.item_err(
+            "crests",
+            i,
+            Some("x_range"),
+            "expected [x_from, x_to] with x_to > x_from",
+        ));
+    }
+    if c.profile_count < 2 || c.bed_count < 2 {
+        return Err(src.item_err(
+            "crests",
+            i,
+            Some(if c.profile_count < 2 {
+                "profile_count"
+            } else {
+                "bed_count"
+            }),
+            "must be at least 2",
+        ));
+    }
+    for (key, n) in [
+        ("profile_count", c.profile_count),
+        ("bed_count", c.bed_count),
+    ] {
+        if n > MAX_PROFILE_POINTS {
+            return Err(src.item_err("crests", i, Some(key), profile_count_message(n)));
         }
     }
-    for (i, c) in lf.crests.iter().enumerate() {
-        if !c.time.is_finite() {
+    if !(c.height_h.is_finite() && c.height_h >= 0.0) {
+        return Err(src.item_err(
+            "crests",
+            i,
+            Some("height_h"),
+            format!("must be a number >= 0 (in h), got {}", num(c.height_h)),
+        ));
+    }
+    if let Some(s) = c.spacing {
+        if !(s.is_finite() && s > 0.0) {
             return Err(src.item_err(
                 "crests",
                 i,
-                Some("time"),
-                format!(
-                    "{} is not a time: give a finite time in seconds, `end` or `end - SECONDS`",
-                    c.time.describe()
-                ),
+                Some("spacing"),
+                format!("must be a positive length, got {}", num(s)),
             ));
         }
-        if !(c.x_range[1] > c.x_range[0]) {
-            return Err(src.item_err(
-                "crests",
-                i,
-                Some("x_range"),
-                "expected [x_from, x_to] with x_to > x_from",
-            ));
-        }
-        if c.profile_count < 2 || c.bed_count < 2 {
-            return Err(src.item_err(
-                "crests",
-                i,
-                Some(if c.profile_count < 2 {
-                    "profile_count"
-                } else {
-                    "bed_count"
-                }),
-                "must be at least 2",
-            ));
-        }
-        for (key, n) in [
-            ("profile_count", c.profile_count),
-            ("bed_count", c.bed_count),
-        ] {
-            if n > MAX_PROFILE_POINTS {
-                return Err(src.item_err("crests", i, Some(key), profile_count_message(n)));
-            }
-        }
-        if !(c.height_h.is_finite() && c.height_h >= 0.0) {
-            return Err(src.item_err(
-                "crests",
-                i,
-                Some("height_h"),
-                format!("must be a number >= 0 (in h), got {}", num(c.height_h)),
-            ));
-        }
-        if let Some(s) = c.spacing {
-            if !(s.is_finite() && s > 0.0) {
-                return Err(src.item_err(
-                    "crests",
-                    i,
-                    Some("spacing"),
-                    format!("must be a positive length, got {}", num(s)),
-                ));
-            }
-            let n = spaced_len(c.x_range[0], c.x_range[1], None, Some(s));
-            check_count(
-                n,
-                &format!("the elevation search along x_range (spacing {} m)", num(s)),
-            )
-            .map_err(|m| src.item_err("crests", i, Some("spacing"), format!("{m}: raise it")))?;
-        }
+        let n = spaced_len(c.x_range[0], c.x_range[1], None, Some(s));
+        check_count(
+            n,
+            &format!("the elevation search along x_range (spacing {} m)", num(s)),
+        )
+        .map_err(|m| src.item_err("crests", i, Some("spacing"), format!("{m}: raise it")))?;
     }
     Ok(())
 }
