@@ -220,50 +220,12 @@ fn finite(v: f64) -> Option<f64> {
 /// Compares `runs` (the main run first) against the exact wave `reference`.
 pub fn compare(runs: &[Run], reference: &Reference) -> Comparison {
     let mut notes = Vec::new();
-    let mut gauge_x: Vec<f64> = runs
-        .iter()
-        .filter_map(|r| r.data.as_ref().ok())
-        .flat_map(|d| d.gauges.iter())
-        // gauges without a steady window in any run are left out
-        .filter(|g| g.x.is_finite() && g.height.is_finite())
-        .map(|g| g.x)
-        .collect();
-    gauge_x.sort_by(f64::total_cmp);
-    gauge_x.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    let gauge_x = gauge_positions(runs);
     let main_wave = runs.first().and_then(|r| r.data.as_ref().ok()?.wave);
     let mut rows = Vec::new();
     let mut curves = Vec::new();
     for run in runs {
-        let mut row = Row {
-            label: run.label.clone(),
-            dir: run.dir.clone(),
-            report: run.report.clone(),
-            found: false,
-            missing: None,
-            case: None,
-            dp: run.info.as_ref().and_then(|i| i.dp),
-            particles: run.info.as_ref().and_then(|i| i.fluid),
-            time: None,
-            settings: run
-                .info
-                .as_ref()
-                .map(CaseInfo::settings)
-                .filter(|s| !s.is_empty()),
-            crests: vec![],
-            troughs: vec![],
-            mean_spacing: None,
-            generation: None,
-            heights: vec![None; gauge_x.len()],
-            checks_passed: None,
-            checks_applicable: None,
-            bed_line: None,
-            bed_u_fraction: None,
-            bed_v_rms: None,
-            bed_from: None,
-            pa_bed_u_fraction: None,
-            pa_bed_v_rms: None,
-            pa_x: None,
-        };
+        let mut row = empty_row(run, gauge_x.len());
         let d = match &run.data {
             Ok(d) => d,
             Err(m) => {
@@ -273,25 +235,7 @@ pub fn compare(runs: &[Run], reference: &Reference) -> Comparison {
                 continue;
             }
         };
-        row.found = true;
-        row.case = (!d.case.is_empty()).then(|| d.case.clone());
-        row.dp = row.dp.or(finite(d.dp));
-        row.time = finite(d.time);
-        row.crests = d.extrema.iter().filter(|e| e.crest).map(|e| e.x).collect();
-        row.troughs = d.extrema.iter().filter(|e| !e.crest).map(|e| e.x).collect();
-        row.mean_spacing = finite(d.mean_spacing);
-        row.generation = finite(d.generation);
-        for g in &d.gauges {
-            if let Some(k) = gauge_x.iter().position(|x| (x - g.x).abs() < 1e-9) {
-                row.heights[k] = finite(g.height);
-            }
-        }
-        if !d.checks.is_empty() {
-            let applicable: Vec<&RunCheck> =
-                d.checks.iter().filter(|c| !c.items.is_empty()).collect();
-            row.checks_applicable = Some(applicable.len());
-            row.checks_passed = Some(applicable.iter().filter(|c| c.pass).count());
-        }
+        fill_numbers(&mut row, d, &gauge_x);
         if let (Some(w), Some(m)) = (d.wave, main_wave) {
             if w != m {
                 notes.push(format!(
@@ -300,69 +244,14 @@ pub fn compare(runs: &[Run], reference: &Reference) -> Comparison {
                 ));
             }
         }
-        let vel_scale = d.vel_scale();
-        let min_spacing = d.settings.map_or(0.0, |s| s.min_spacing);
-        let mut c = Curves {
-            label: run.label.clone(),
-            time: d.time,
-            surface: d.surface.clone().unwrap_or_default(),
-            heights: d
-                .gauges
-                .iter()
-                .map(|g| (g.x, g.height))
-                .filter(|p| p.0.is_finite() && p.1.is_finite())
-                .collect(),
-            ..Default::default()
-        };
-        let mut lacks = Vec::new();
-        if d.surface.is_none() {
-            lacks.push("the sampled surface");
-        }
-        if d.sph_lines.is_none() {
-            lacks.push("the bed line's and the profiles' samples");
-        }
+        let mut c = base_curves(&run.label, d);
+        let lacks = lacking(d);
         if let Some(pa) = &d.phase_average {
             row.pa_bed_u_fraction = pa.value("bed_u_monotonic");
             row.pa_bed_v_rms = pa.value("v_zero_bed");
             row.pa_x = finite(pa.x);
         }
-        let bed = d.sph_lines.as_ref().and_then(|f| f.beds.first());
-        match bed {
-            Some(b) => {
-                let (frac, vr) = bed_stats(b, min_spacing, vel_scale);
-                row.bed_line = Some(b.label.clone());
-                row.bed_u_fraction = finite(frac);
-                row.bed_v_rms = finite(vr);
-                row.bed_from = Some("samples".into());
-                let s = normalised(&b.x);
-                c.bed_u = s.iter().copied().zip(b.u.iter().copied()).collect();
-                c.bed_v = s.iter().copied().zip(b.v.iter().copied()).collect();
-            }
-            None => {
-                if d.sph_lines.is_some() {
-                    notes.push(format!(
-                        "`{}`: no bed line (no crest followed by a trough in its x_range)",
-                        run.label
-                    ));
-                }
-                // an older report: the first bed line's values from its checks
-                let item = |id: &str| {
-                    d.checks
-                        .iter()
-                        .find(|c| c.id == id)
-                        .and_then(|c| c.items.first())
-                };
-                if let Some(i) = item("bed_u_monotonic") {
-                    row.bed_line = Some(i.label.clone());
-                    row.bed_u_fraction = finite(i.value);
-                    row.bed_from = Some("checks".into());
-                }
-                if let Some(i) = item("v_zero_bed") {
-                    row.bed_v_rms = finite(i.value);
-                    row.bed_from = Some("checks".into());
-                }
-            }
-        }
+        bed_numbers(&mut row, &mut c, d, &run.label, &mut notes);
         if let Some(f) = &d.sph_lines {
             match f.crests.first() {
                 Some(p) => c.crest_u = p.u.iter().copied().zip(p.z.iter().copied()).collect(),
@@ -391,6 +280,146 @@ pub fn compare(runs: &[Run], reference: &Reference) -> Comparison {
         notes,
         curves,
         reference: reference.clone(),
+    }
+}
+
+/// The gauge positions of the H rows: every gauge of every run read, once, in order (gauges
+/// without a steady window in any run left out).
+fn gauge_positions(runs: &[Run]) -> Vec<f64> {
+    let mut gauge_x: Vec<f64> = runs
+        .iter()
+        .filter_map(|r| r.data.as_ref().ok())
+        .flat_map(|d| d.gauges.iter())
+        // gauges without a steady window in any run are left out
+        .filter(|g| g.x.is_finite() && g.height.is_finite())
+        .map(|g| g.x)
+        .collect();
+    gauge_x.sort_by(f64::total_cmp);
+    gauge_x.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    gauge_x
+}
+
+/// A run's row before its report is read: its label, paths and case settings.
+fn empty_row(run: &Run, gauges: usize) -> Row {
+    Row {
+        label: run.label.clone(),
+        dir: run.dir.clone(),
+        report: run.report.clone(),
+        found: false,
+        missing: None,
+        case: None,
+        dp: run.info.as_ref().and_then(|i| i.dp),
+        particles: run.info.as_ref().and_then(|i| i.fluid),
+        time: None,
+        settings: run
+            .info
+            .as_ref()
+            .map(CaseInfo::settings)
+            .filter(|s| !s.is_empty()),
+        crests: vec![],
+        troughs: vec![],
+        mean_spacing: None,
+        generation: None,
+        heights: vec![None; gauges],
+        checks_passed: None,
+        checks_applicable: None,
+        bed_line: None,
+        bed_u_fraction: None,
+        bed_v_rms: None,
+        bed_from: None,
+        pa_bed_u_fraction: None,
+        pa_bed_v_rms: None,
+        pa_x: None,
+    }
+}
+
+/// Fills the row of a run whose report `d` was read: its case, times, crests and troughs,
+/// spacing, generation, H at each of `gauge_x` and its checks' count.
+fn fill_numbers(row: &mut Row, d: &RunReport, gauge_x: &[f64]) {
+    row.found = true;
+    row.case = (!d.case.is_empty()).then(|| d.case.clone());
+    row.dp = row.dp.or(finite(d.dp));
+    row.time = finite(d.time);
+    row.crests = d.extrema.iter().filter(|e| e.crest).map(|e| e.x).collect();
+    row.troughs = d.extrema.iter().filter(|e| !e.crest).map(|e| e.x).collect();
+    row.mean_spacing = finite(d.mean_spacing);
+    row.generation = finite(d.generation);
+    for g in &d.gauges {
+        if let Some(k) = gauge_x.iter().position(|x| (x - g.x).abs() < 1e-9) {
+            row.heights[k] = finite(g.height);
+        }
+    }
+    if !d.checks.is_empty() {
+        let applicable: Vec<&RunCheck> = d.checks.iter().filter(|c| !c.items.is_empty()).collect();
+        row.checks_applicable = Some(applicable.len());
+        row.checks_passed = Some(applicable.iter().filter(|c| c.pass).count());
+    }
+}
+
+/// The run's surface and H curves (the bed and crest curves are added later).
+fn base_curves(label: &str, d: &RunReport) -> Curves {
+    Curves {
+        label: label.to_string(),
+        time: d.time,
+        surface: d.surface.clone().unwrap_or_default(),
+        heights: d
+            .gauges
+            .iter()
+            .map(|g| (g.x, g.height))
+            .filter(|p| p.0.is_finite() && p.1.is_finite())
+            .collect(),
+        ..Default::default()
+    }
+}
+
+/// What an older report lacks of the samples the plots need.
+fn lacking(d: &RunReport) -> Vec<&'static str> {
+    let mut lacks = Vec::new();
+    if d.surface.is_none() {
+        lacks.push("the sampled surface");
+    }
+    if d.sph_lines.is_none() {
+        lacks.push("the bed line's and the profiles' samples");
+    }
+    lacks
+}
+
+/// The bed line's numbers and curves from the report's first bed line; without one, the
+/// numbers of an older report's checks (and a note where the report has lines but no bed).
+fn bed_numbers(row: &mut Row, c: &mut Curves, d: &RunReport, label: &str, notes: &mut Vec<String>) {
+    if let Some(b) = d.sph_lines.as_ref().and_then(|f| f.beds.first()) {
+        let vel_scale = d.vel_scale();
+        let min_spacing = d.settings.map_or(0.0, |s| s.min_spacing);
+        let (frac, vr) = bed_stats(b, min_spacing, vel_scale);
+        row.bed_line = Some(b.label.clone());
+        row.bed_u_fraction = finite(frac);
+        row.bed_v_rms = finite(vr);
+        row.bed_from = Some("samples".into());
+        let s = normalised(&b.x);
+        c.bed_u = s.iter().copied().zip(b.u.iter().copied()).collect();
+        c.bed_v = s.iter().copied().zip(b.v.iter().copied()).collect();
+        return;
+    }
+    if d.sph_lines.is_some() {
+        notes.push(format!(
+            "`{label}`: no bed line (no crest followed by a trough in its x_range)"
+        ));
+    }
+    // an older report: the first bed line's values from its checks
+    let item = |id: &str| {
+        d.checks
+            .iter()
+            .find(|c| c.id == id)
+            .and_then(|c| c.items.first())
+    };
+    if let Some(i) = item("bed_u_monotonic") {
+        row.bed_line = Some(i.label.clone());
+        row.bed_u_fraction = finite(i.value);
+        row.bed_from = Some("checks".into());
+    }
+    if let Some(i) = item("v_zero_bed") {
+        row.bed_v_rms = finite(i.value);
+        row.bed_from = Some("checks".into());
     }
 }
 
