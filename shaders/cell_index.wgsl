@@ -1,7 +1,7 @@
 // Cell index pass: the bucket key of each particle (2 cell + fluid, cells row-major with x
 // fastest, particles outside the grid clamped into the edge cells, removed ones in the last
 // bucket) and its rank within the bucket from an atomic counter (the counting sort's
-// histogram). Mirrors solver::cpu::neighbours::CellList::sort's keys.
+// histogram). Mirrors solver::equations::neighbours::CellList::sort's keys.
 
 @group(0) @binding(1) var<uniform> S: Step;
 @group(0) @binding(2) var<uniform> G: Stage;

@@ -20,23 +20,23 @@ const DIFF_MOLTENI: u32 = 1u;
 const DIFF_FOURTAKAS: u32 = 2u;
 const DIFF_FOURTAKAS_FULL: u32 = 3u;
 
-// Boundary conditions (Consts.boundary; Rust: gpu::types::BC_*).
+// Boundary conditions (Consts.boundary; Rust: device::layout::BC_*).
 const BC_DBC: u32 = 0u;
 const BC_MDBC: u32 = 1u;
 
-// mDBC slip modes (Consts.slip; Rust: gpu::types::SLIP_*, mirrors flume_core::case::Slip).
+// mDBC slip modes (Consts.slip; Rust: device::layout::SLIP_*, mirrors flume_core::case::Slip).
 const SLIP_WALL: u32 = 0u;
 const SLIP_NO_SLIP: u32 = 1u;
 const SLIP_FREE_SLIP: u32 = 2u;
 
 // mDBC: |det| of the corrected system below which the Shepard value is used (mirrors
-// solver::mdbc::DET_MIN; checked by a test).
+// solver::equations::mdbc::DET_MIN; checked by a test).
 const MDBC_DET_MIN: f32 = 1e-3;
 // mirror solver::equations::mdbc::CLONE_SUM_MIN and CLONE_COND_MAX (the `clone` form)
 const MDBC_CLONE_SUM_MIN: f32 = 0.1;
 const MDBC_CLONE_COND_MAX: f32 = 50.0;
 
-// The run's constants (f32 conversions of SimParams; Rust: gpu::types::Consts).
+// The run's constants (f32 conversions of SimParams; Rust: device::layout::ConstsUniform).
 struct Consts {
     alpha_d: f32,      // Wendland 7 / (4 pi h^2)
     grad_coef: f32,    // -5 alpha_d / h^2
@@ -66,13 +66,13 @@ struct Consts {
     removed_key: u32,  // 2 ncell: the bucket of removed particles
     boundary: u32,     // BC_DBC or BC_MDBC
     slip: u32,         // mDBC: SLIP_WALL, SLIP_NO_SLIP or SLIP_FREE_SLIP
-    mdbc_clone: u32,   // mDBC: 1: the `clone` form (solver::mdbc::clone_pressure)
+    mdbc_clone: u32,   // mDBC: 1: the `clone` form (solver::equations::mdbc::clone_pressure)
     dp: f32,           // particle spacing (scales the clone form's condition number)
     _c0: u32,
     _c1: u32,
 }
 
-// What changes per step (Rust: gpu::types::StepUniform).
+// What changes per step (Rust: device::layout::StepUniform).
 struct Step {
     dt: f32,
     half_dt: f32,
@@ -100,7 +100,7 @@ struct Stage {
     _p2: u32,
 }
 
-// One particle (80 bytes; Rust: gpu::types::Particle). Position = origin + cell * side + off,
+// One particle (80 bytes; Rust: device::layout::Particle). Position = origin + cell * side + off,
 // off in [0, side): f32 offsets keep ~1e-8 m resolution anywhere in the flume.
 struct Particle {
     cell: vec2<i32>,

@@ -1,4 +1,4 @@
-// Corrector pass (docs/physics.md §5.1; mirrors solver::cpu::integrate::corrector) with the rates
+// Corrector pass (docs/physics.md §5.1; mirrors solver::equations::integration::corrector) with the rates
 // at t^(n+1/2): v = v_pre + dt (a - g e_z), r = r_pre + dt (v_pre + v)/2 (fluid) and
 // rho = rho_pre (2 - eps)/(2 + eps), eps = -(drho/dt) dt / rho_half, written for the deviation
 // d = rho - rho0 as d_pre - rho_pre 2 eps / (2 + eps) (no cancellation in f32); boundaries

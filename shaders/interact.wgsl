@@ -1,5 +1,5 @@
 // Interaction pass (docs/physics.md §4), the fused per-particle walk over the 3 x 3 cells
-// around each particle, mirroring solver::cpu::interact line for line:
+// around each particle, mirroring solver::equations::interaction line for line:
 // - fluid particle a: acceleration (gravity excluded) from pressure (p_a + p_b)/(rho_a rho_b)
 //   and Monaghan viscosity, over fluid and boundary neighbours; density rate
 //   sum_b m_b (rho_a / rho_b) v_ab . grad_a W_ab, plus the selected density diffusion over fluid

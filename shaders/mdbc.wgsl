@@ -1,4 +1,4 @@
-// mDBC pass (modified dynamic boundary conditions; mirrors solver::mdbc::cpu_pass), run before
+// mDBC pass (modified dynamic boundary conditions; mirrors solver::equations::mdbc::cpu_pass), run before
 // each interaction pass on the freshly sorted particles: one invocation per boundary particle.
 // Its ghost node g = r_a + 2 n (n: the interface vector, gencase's Normal, indexed by id; a
 // piston paddle translates its particles, so their normals stay as they are) gets the density
@@ -7,11 +7,11 @@
 // beyond the particle's stencil). In 2-D the 3 x 3 system, with d = r_b - r_g,
 // dW = grad_g W_gb = -F(r) d, V = m / rho_b and row = (W, dWx, dWz), is
 //   sum V row (1, dx, dz)^T . (rho_g, drho/dx, drho/dz) = sum m row,
-// and rho_a = rho_g + grad rho_g . (r_a - r_g) (solver::mdbc::extrapolate). Fallbacks as on
+// and rho_a = rho_g + grad rho_g . (r_a - r_g) (solver::equations::mdbc::extrapolate). Fallbacks as on
 // the CPU: |det| < MDBC_DET_MIN or a non-finite result: the Shepard value sum m W / sum V W; no
 // fluid neighbour: rho0 (also, without a search, for particles at least 2h behind their
-// interface: solver::mdbc::beyond_support). Then rho_a is clamped to rho0 from below, and the
-// velocity set by the slip mode (solver::mdbc::slip_velocity; the wall's velocity is 0 for
+// interface: solver::equations::mdbc::beyond_support). Then rho_a is clamped to rho0 from below, and the
+// velocity set by the slip mode (solver::equations::mdbc::slip_velocity; the wall's velocity is 0 for
 // fixed particles, the paddle's at t before the predictor and at t + dt/2 before the corrector
 // for moving ones).
 //
@@ -35,14 +35,14 @@
 @group(0) @binding(8) var<storage, read_write> hot1: array<vec2<f32>>;
 
 // The ghost node of a particle at `pos` with interface vector `n` (mirrors
-// solver::mdbc::ghost_node).
+// solver::equations::mdbc::ghost_node).
 fn ghost_node(pos: vec2<f32>, n: vec2<f32>) -> vec2<f32> {
     return pos + 2.0 * n;
 }
 
 // The boundary particle's velocity for the run's slip mode from the wall's velocity, the
 // ghost's Shepard fluid velocity (has_ghost false: no fluid, the wall's velocity) and the
-// interface vector n (mirrors solver::mdbc::slip_velocity).
+// interface vector n (mirrors solver::equations::mdbc::slip_velocity).
 fn slip_velocity(wall: vec2<f32>, has_ghost: bool, vg: vec2<f32>, n: vec2<f32>) -> vec2<f32> {
     if (!has_ghost || K.slip == SLIP_WALL) {
         return wall;

@@ -1,4 +1,4 @@
-// Predictor pass (docs/physics.md §5.1; mirrors solver::cpu::integrate::predictor): saves the
+// Predictor pass (docs/physics.md §5.1; mirrors solver::equations::integration::predictor): saves the
 // state at t^n into the pre_ fields and steps to t^(n+1/2): v = v + dt/2 (a - g e_z),
 // r = r + dt/2 v (fluid), rho = rho + dt/2 drho/dt (all; boundaries clamped to rho >= rho0).
 // Moving particles are placed by the paddle pass that follows.

@@ -5,7 +5,7 @@
 
 struct Record {
     id: u32,
-    reason: u32,       // 1 out of domain, 2 density (as solver::cpu::integrate)
+    reason: u32,       // 1 out of domain, 2 density (as solver::equations::integration)
     cell: vec2<i32>,
     off: vec2<f32>,
     rho: f32,          // rho - rho0
