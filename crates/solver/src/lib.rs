@@ -54,6 +54,7 @@ pub mod timestep;
 
 pub use step::{backend, params};
 
+use crate::step::input::InputError;
 use flume_core::layout::CaseDir;
 use flume_core::ResolvedCase;
 use std::io::IsTerminal;
@@ -605,9 +606,9 @@ fn make_backend(
     let mut g =
         gpu::GpuBackend::with_normals(&frame.particles, frame.normals.as_deref(), params, paddle)
             .map_err(|e| match e {
-            gpu::GpuError::NoNormals | gpu::GpuError::NormalsLength { .. } => {
-                SolverError::Device(format!("{}: {e}", ppath.display()))
-            }
+            gpu::GpuError::Input(
+                e @ (InputError::NoNormals | InputError::NormalsLength { .. }),
+            ) => SolverError::Device(format!("{}: {e}", ppath.display())),
             e => SolverError::Device(e.to_string()),
         })?;
     log.info(&format!("GPU backend on {}", g.adapter()));

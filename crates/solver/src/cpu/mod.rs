@@ -13,6 +13,7 @@ use crate::motion::{PaddleKinematics, PaddleState};
 use crate::step::backend::{
     Backend, HostParticles, PhaseTimes, RemovalReason, Removed, Selection, StageStats, StepStats,
 };
+use crate::step::input::{check_normals, check_particles};
 use crate::step::params::SimParams;
 use crate::step::Grid;
 use flume_core::case::BoundaryCondition;
@@ -21,33 +22,8 @@ use flume_core::particles::{Kind, ParticleSet};
 use rayon::prelude::*;
 use std::time::Instant;
 
-/// Errors building the CPU backend.
-#[derive(Debug, thiserror::Error)]
-pub enum CpuError {
-    /// The particle arrays differ in length.
-    #[error("the particle arrays have different lengths")]
-    Inconsistent,
-    /// No particles.
-    #[error("there are no particles")]
-    Empty,
-    /// A position or density is not finite.
-    #[error("particle {id} has a non-finite position or density")]
-    NotFinite {
-        /// Its id.
-        id: u32,
-    },
-    /// `boundary: mdbc` without boundary normals.
-    #[error("initial.vtk has no Normal array: run gencase again")]
-    NoNormals,
-    /// The normals do not match the particles.
-    #[error("the Normal array has {got} entries for {want} particles: run gencase again")]
-    NormalsLength {
-        /// Entries in the Normal array.
-        got: usize,
-        /// Particles.
-        want: usize,
-    },
-}
+/// Errors building the CPU backend: its input cannot be stepped.
+pub type CpuError = crate::step::input::InputError;
 
 /// The CPU backend.
 pub struct CpuBackend {
@@ -98,16 +74,10 @@ impl CpuBackend {
         params: SimParams,
         paddle: PaddleKinematics,
     ) -> Result<Self, CpuError> {
+        check_normals(set, normals, params.boundary)?;
+        check_particles(set)?;
         let mdbc = match (params.boundary, normals) {
-            (BoundaryCondition::Dbc, _) => None,
-            (BoundaryCondition::Mdbc, None) => return Err(CpuError::NoNormals),
             (BoundaryCondition::Mdbc, Some(nv)) => {
-                if nv.len() != set.len() {
-                    return Err(CpuError::NormalsLength {
-                        got: nv.len(),
-                        want: set.len(),
-                    });
-                }
                 let top = set.id.iter().copied().max().unwrap_or(0) as usize;
                 let mut by_id = vec![[0.0f32; 2]; top + 1];
                 for (i, &id) in set.id.iter().enumerate() {
@@ -120,20 +90,12 @@ impl CpuBackend {
                     paddle,
                 })
             }
+            _ => None,
         };
-        if !set.is_consistent() {
-            return Err(CpuError::Inconsistent);
-        }
-        if set.is_empty() {
-            return Err(CpuError::Empty);
-        }
         let n = set.len();
         let mut parts = Vec::with_capacity(n);
         for i in 0..n {
             let (pos, rho) = (set.pos[i], set.rho[i] as f64);
-            if !(pos[0].is_finite() && pos[1].is_finite() && rho.is_finite()) {
-                return Err(CpuError::NotFinite { id: set.id[i] });
-            }
             let kind = set.kind[i];
             let (p, v) = match kind {
                 Kind::Fluid => (pos, set.vel[i]),

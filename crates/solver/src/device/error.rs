@@ -20,18 +20,9 @@ pub enum GpuError {
         /// wgpu's reason.
         detail: String,
     },
-    /// The particle arrays differ in length.
-    #[error("the particle arrays have different lengths")]
-    Inconsistent,
-    /// No particles.
-    #[error("there are no particles")]
-    Empty,
-    /// A position or density is not finite.
-    #[error("particle {id} has a non-finite position or density")]
-    NotFinite {
-        /// Its id.
-        id: u32,
-    },
+    /// The particles cannot be stepped (as on the CPU).
+    #[error(transparent)]
+    Input(#[from] crate::step::input::InputError),
     /// A particle id needs more than the 30 bits the GPU tags hold.
     #[error("particle id {id} is too large for the GPU backend (at most 2^30 - 1)")]
     IdTooLarge {
@@ -47,17 +38,6 @@ pub enum GpuError {
         bytes: u64,
         /// The adapter's limit.
         limit: u64,
-    },
-    /// `boundary: mdbc` without boundary normals.
-    #[error("initial.vtk has no Normal array: run gencase again")]
-    NoNormals,
-    /// The normals do not match the particles.
-    #[error("the Normal array has {got} entries for {want} particles: run gencase again")]
-    NormalsLength {
-        /// Entries in the Normal array.
-        got: usize,
-        /// Particles.
-        want: usize,
     },
     /// Creating the device's resources failed (out of memory, or a validation error).
     #[error("creating GPU resources failed: {0}")]

@@ -32,6 +32,7 @@ use crate::motion::{PaddleKinematics, PaddleState};
 use crate::step::backend::{
     Backend, HostParticles, PhaseTimes, RemovalReason, Removed, Selection, StageStats, StepStats,
 };
+use crate::step::input::check_normals;
 use crate::step::{Grid, SimParams};
 use flume_core::case::BoundaryCondition;
 use flume_core::eos::tait_pressure;
@@ -137,7 +138,7 @@ impl GpuBackend {
         paddle: PaddleKinematics,
     ) -> Result<Self, GpuError> {
         setup::validate(set)?;
-        setup::check_normals(set, normals, &params)?;
+        check_normals(set, normals, params.boundary)?;
         Self::with_gpu_normals(Gpu::new()?, set, normals, params, paddle)
     }
 
@@ -160,7 +161,7 @@ impl GpuBackend {
         paddle: PaddleKinematics,
     ) -> Result<Self, GpuError> {
         setup::validate(set)?;
-        setup::check_normals(set, normals, &params)?;
+        check_normals(set, normals, params.boundary)?;
         let grid = Grid::new(&params);
         let n = set.len();
         let up = setup::upload(set, &params, &grid, &paddle);

@@ -7,47 +7,18 @@ use crate::device::{Gpu, GpuError, Uniforms};
 use crate::equations::{integration, interaction, mdbc, neighbours};
 use crate::motion::PaddleKinematics;
 use crate::step::backend::{RemovalReason, Removed};
+use crate::step::input::check_particles;
 use crate::step::{Grid, SimParams};
-use flume_core::case::BoundaryCondition;
 use flume_core::particles::{Kind, ParticleSet};
 
-/// Checks the input as the CPU backend does.
+/// Checks the input as the CPU backend does ([`crate::step::input`]), and that every id fits
+/// the GPU's 30-bit tags.
 pub(super) fn validate(set: &ParticleSet) -> Result<(), GpuError> {
-    if !set.is_consistent() {
-        return Err(GpuError::Inconsistent);
-    }
-    if set.is_empty() {
-        return Err(GpuError::Empty);
-    }
-    for i in 0..set.len() {
-        let (p, r) = (set.pos[i], set.rho[i]);
-        if !(p[0].is_finite() && p[1].is_finite() && r.is_finite()) {
-            return Err(GpuError::NotFinite { id: set.id[i] });
-        }
-        if set.id[i] > types::ID_MASK {
-            return Err(GpuError::IdTooLarge { id: set.id[i] });
-        }
+    check_particles(set)?;
+    if let Some(&id) = set.id.iter().find(|&&id| id > types::ID_MASK) {
+        return Err(GpuError::IdTooLarge { id });
     }
     Ok(())
-}
-
-/// mDBC needs one normal per particle (as [`crate::cpu::CpuBackend::with_normals`] checks).
-pub(super) fn check_normals(
-    set: &ParticleSet,
-    normals: Option<&[[f32; 2]]>,
-    params: &SimParams,
-) -> Result<(), GpuError> {
-    match (params.boundary, normals) {
-        (BoundaryCondition::Dbc, _) => Ok(()),
-        (BoundaryCondition::Mdbc, None) => Err(GpuError::NoNormals),
-        (BoundaryCondition::Mdbc, Some(nv)) if nv.len() != set.len() => {
-            Err(GpuError::NormalsLength {
-                got: nv.len(),
-                want: set.len(),
-            })
-        }
-        (BoundaryCondition::Mdbc, Some(_)) => Ok(()),
-    }
 }
 
 /// The particles as uploaded (see [`GpuBackend::new`]): buffer A's records and the

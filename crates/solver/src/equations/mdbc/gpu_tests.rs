@@ -10,6 +10,7 @@ use crate::equations::mdbc::{
 use crate::gpu::tests::{dam_break, gpu_or_skip, lcg, side_by_side, SideBySide};
 use crate::gpu::GpuBackend;
 use crate::motion::PaddleKinematics;
+use crate::step::input::InputError;
 use crate::step::params::SimParams;
 use flume_core::case::MdbcForm;
 use flume_core::case::{BoundaryCondition, BoxSpec};
@@ -180,11 +181,11 @@ fn mdbc_pass_matches_cpu() {
         // without normals, or with too few, mDBC is refused (as on the CPU)
         assert!(matches!(
             GpuBackend::with_gpu(gpu.clone(), &set, p, paddle),
-            Err(crate::device::GpuError::NoNormals)
+            Err(crate::device::GpuError::Input(InputError::NoNormals))
         ));
         assert!(matches!(
             GpuBackend::with_gpu_normals(gpu.clone(), &set, Some(&normals[1..]), p, paddle),
-            Err(crate::device::GpuError::NormalsLength { got, want }) if got + 1 == want
+            Err(crate::device::GpuError::Input(InputError::NormalsLength { got, want })) if got + 1 == want
         ));
         let mut cpu = CpuBackend::with_normals(&set, Some(&normals), p, paddle).unwrap();
         cpu.compute_rates();
