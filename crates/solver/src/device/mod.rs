@@ -416,6 +416,34 @@ impl Pass {
     }
 }
 
+/// A pass with one bind group per half step ([0] the first, [1] the second), built once.
+#[derive(Debug)]
+pub struct StagedPass {
+    pass: Pass,
+    binds: [wgpu::BindGroup; 2],
+}
+
+impl StagedPass {
+    /// Builds entry point `main` of `source` with bindings of kinds `slots`, and the bind group
+    /// of `buffers(s)` for each half step `s`.
+    pub fn new<'b>(
+        gpu: &Gpu,
+        label: &str,
+        source: &str,
+        slots: &[Slot],
+        buffers: impl Fn(usize) -> Vec<&'b wgpu::Buffer>,
+    ) -> Self {
+        let pass = Pass::new(gpu, label, source, "main", slots);
+        let binds = [0, 1].map(|s| pass.bind(gpu, label, &buffers(s)));
+        Self { pass, binds }
+    }
+
+    /// Dispatches half step `s` over `n` items.
+    pub fn dispatch(&self, gpu: &Gpu, p: &mut wgpu::ComputePass<'_>, s: usize, n: u32) {
+        self.pass.dispatch(gpu, p, &self.binds[s], n);
+    }
+}
+
 /// The uniforms every pass binds first: the run's constants (WGSL `Consts`), the step's values
 /// (`Step`) and, per half step, the stage number (`Stage`; [0] predictor, [1] corrector).
 #[derive(Debug, Clone, Copy)]

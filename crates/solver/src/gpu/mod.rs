@@ -25,9 +25,9 @@ mod restart_tests;
 
 pub use crate::device::{auto_choice, bench_guard, probe_adapter, AdapterSummary, Gpu, GpuError};
 
-use crate::device::compute_pass;
 use crate::device::layout::{self as types, Particle, Record, StepUniform};
-use crate::equations::{integration, interaction, mdbc, neighbours};
+use crate::device::{compute_pass, StagedPass};
+use crate::equations::{integration, mdbc, neighbours};
 use crate::motion::{PaddleKinematics, PaddleState};
 use crate::step::backend::{
     Backend, HostParticles, PhaseTimes, RemovalReason, Removed, Selection, StageStats, StepStats,
@@ -44,8 +44,8 @@ use std::time::{Duration, Instant};
 struct Passes {
     sort: neighbours::gpu::Sort,
     /// With `boundary: mdbc` only.
-    mdbc: Option<mdbc::gpu::Mdbc>,
-    interaction: interaction::gpu::Interaction,
+    mdbc: Option<StagedPass>,
+    interaction: StagedPass,
     integration: integration::gpu::Integration,
 }
 

@@ -196,7 +196,7 @@ pub(super) fn build(
             nb as u32,
         ),
         mdbc: normals.as_ref().map(|nv| {
-            mdbc::gpu::Mdbc::new(
+            mdbc::gpu::build(
                 gpu,
                 &u,
                 &mdbc::gpu::Buffers {
@@ -209,7 +209,7 @@ pub(super) fn build(
                 },
             )
         }),
-        interaction: interaction::gpu::Interaction::new(
+        interaction: interaction::gpu::build(
             gpu,
             &u,
             &interaction::gpu::Buffers {

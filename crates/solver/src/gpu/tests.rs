@@ -36,7 +36,7 @@ mod validate {
     }
     #[test]
     fn interact_shader_validates() {
-        check("interact", super::interaction::gpu::SOURCE);
+        check("interact", crate::equations::interaction::gpu::SOURCE);
     }
     #[test]
     fn predictor_shader_validates() {

@@ -2,7 +2,7 @@
 //! time-step maxima (workgroup reduction, then `atomicMax` on the u32 bits), mirroring the CPU
 //! form in this folder ([`super::interact`]).
 
-use crate::device::{Gpu, Pass, Slot, Uniforms};
+use crate::device::{Gpu, Slot, StagedPass, Uniforms};
 
 /// The pass's WGSL.
 pub const SOURCE: &str = shader!("interact.wgsl");
@@ -19,11 +19,6 @@ pub const SLOTS: [Slot; 9] = [
     Slot::ReadWrite,
     Slot::ReadWrite,
 ];
-
-/// Builds the pass.
-pub fn pass(gpu: &Gpu) -> Pass {
-    Pass::new(gpu, "interact", SOURCE, "main", &SLOTS)
-}
 
 /// The buffers the pass reads and writes (beside the uniforms).
 #[derive(Debug, Clone, Copy)]
@@ -42,33 +37,11 @@ pub struct Buffers<'a> {
     pub stats: &'a wgpu::Buffer,
 }
 
-/// The pass with its bind groups, built once ([0] first half step, [1] second).
-#[derive(Debug)]
-pub struct Interaction {
-    pass: Pass,
-    binds: [wgpu::BindGroup; 2],
-}
-
-impl Interaction {
-    /// Builds the pipeline and both bind groups.
-    pub fn new(gpu: &Gpu, u: &Uniforms<'_>, b: &Buffers<'_>) -> Self {
-        let pass = pass(gpu);
-        let bind = |s: usize| {
-            pass.bind(
-                gpu,
-                "interact",
-                &[
-                    u.consts, u.step, u.stage[s], b.hot0, b.hot1, b.skey, b.starts, b.rates,
-                    b.stats,
-                ],
-            )
-        };
-        let binds = [bind(0), bind(1)];
-        Self { pass, binds }
-    }
-
-    /// Dispatches half step `s` over `n` particles.
-    pub fn dispatch(&self, gpu: &Gpu, p: &mut wgpu::ComputePass<'_>, s: usize, n: u32) {
-        self.pass.dispatch(gpu, p, &self.binds[s], n);
-    }
+/// Builds the pipeline and its bind groups for both half steps.
+pub fn build(gpu: &Gpu, u: &Uniforms<'_>, b: &Buffers<'_>) -> StagedPass {
+    StagedPass::new(gpu, "interact", SOURCE, &SLOTS, |s| {
+        vec![
+            u.consts, u.step, u.stage[s], b.hot0, b.hot1, b.skey, b.starts, b.rates, b.stats,
+        ]
+    })
 }

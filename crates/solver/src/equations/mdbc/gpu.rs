@@ -2,7 +2,7 @@
 //! ghost nodes, mirroring [`super::cpu_pass`] (see [`super`] for the method). Run after each
 //! sort, before the interaction pass, on the sorted buffer; only with `boundary: mdbc`.
 
-use crate::device::{Gpu, Pass, Slot, Uniforms};
+use crate::device::{Gpu, Slot, StagedPass, Uniforms};
 
 /// The pass's WGSL.
 pub const SOURCE: &str = shader!("mdbc.wgsl");
@@ -21,11 +21,6 @@ pub const SLOTS: [Slot; 9] = [
     Slot::ReadWrite,
     Slot::ReadWrite,
 ];
-
-/// Builds the pass.
-pub fn pass(gpu: &Gpu) -> Pass {
-    Pass::new(gpu, "mdbc", SOURCE, "main", &SLOTS)
-}
 
 /// The interface vectors of `normals` (in the order of `ids`) rearranged by particle id, zero
 /// for ids without one (the layout of the shader's `normals` binding and of the CPU backend's
@@ -56,33 +51,11 @@ pub struct Buffers<'a> {
     pub hot1: &'a wgpu::Buffer,
 }
 
-/// The pass with its bind groups, built once ([0] first half step, [1] second).
-#[derive(Debug)]
-pub struct Mdbc {
-    pass: Pass,
-    binds: [wgpu::BindGroup; 2],
-}
-
-impl Mdbc {
-    /// Builds the pipeline and both bind groups.
-    pub fn new(gpu: &Gpu, u: &Uniforms<'_>, b: &Buffers<'_>) -> Self {
-        let pass = pass(gpu);
-        let bind = |s: usize| {
-            pass.bind(
-                gpu,
-                "mdbc",
-                &[
-                    u.consts, u.step, u.stage[s], b.skey, b.starts, b.normals, b.parts[s], b.hot0,
-                    b.hot1,
-                ],
-            )
-        };
-        let binds = [bind(0), bind(1)];
-        Self { pass, binds }
-    }
-
-    /// Dispatches half step `s` over `n` particles.
-    pub fn dispatch(&self, gpu: &Gpu, p: &mut wgpu::ComputePass<'_>, s: usize, n: u32) {
-        self.pass.dispatch(gpu, p, &self.binds[s], n);
-    }
+/// Builds the pipeline and its bind groups for both half steps.
+pub fn build(gpu: &Gpu, u: &Uniforms<'_>, b: &Buffers<'_>) -> StagedPass {
+    StagedPass::new(gpu, "mdbc", SOURCE, &SLOTS, |s| {
+        vec![
+            u.consts, u.step, u.stage[s], b.skey, b.starts, b.normals, b.parts[s], b.hot0, b.hot1,
+        ]
+    })
 }
