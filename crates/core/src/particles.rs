@@ -58,6 +58,35 @@ impl ParticleSet {
         self.pos.is_empty()
     }
 
+    /// Empties the set, keeping its allocations.
+    pub fn clear(&mut self) {
+        self.pos.clear();
+        self.vel.clear();
+        self.rho.clear();
+        self.kind.clear();
+        self.id.clear();
+    }
+
+    /// Appends one particle with its velocity and id.
+    pub fn push_with(&mut self, pos: [f64; 2], vel: [f32; 2], rho: f32, kind: Kind, id: u32) {
+        self.pos.push(pos);
+        self.vel.push(vel);
+        self.rho.push(rho);
+        self.kind.push(kind);
+        self.id.push(id);
+    }
+
+    /// Appends particle `i` of `other`.
+    pub fn push_from(&mut self, other: &Self, i: usize) {
+        self.push_with(
+            other.pos[i],
+            other.vel[i],
+            other.rho[i],
+            other.kind[i],
+            other.id[i],
+        );
+    }
+
     /// Appends one particle at rest with id = its index.
     pub fn push(&mut self, pos: [f64; 2], rho: f32, kind: Kind) {
         self.id.push(self.pos.len() as u32);

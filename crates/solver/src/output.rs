@@ -163,34 +163,31 @@ impl Outputs {
         self.series.len()
     }
 
-    /// Writes the next frame from `host` (all particles) at time `t` and rewrites the index.
-    pub fn frame(&mut self, host: &HostParticles, t: f64) -> Result<(), SolverError> {
+    /// Copies the particles of `host` whose kind `keep` accepts into the frame buffers, in id
+    /// order (frames list particles by id, whatever order the backend keeps them in).
+    fn gather(&mut self, host: &HostParticles, keep: impl Fn(Kind) -> bool) {
         let s = &host.set;
-        let keep = |k: Kind| match self.types {
-            OutputTypes::All => true,
-            OutputTypes::Fluid => k == Kind::Fluid,
-            OutputTypes::FluidMoving => k != Kind::Fixed,
-        };
         self.order.clear();
         self.order
             .extend((0..s.len() as u32).filter(|&i| keep(s.kind[i as usize])));
         self.order.sort_unstable_by_key(|&i| s.id[i as usize]);
-        let b = &mut self.buf;
-        b.pos.clear();
-        b.vel.clear();
-        b.rho.clear();
-        b.kind.clear();
-        b.id.clear();
+        self.buf.clear();
         self.press.clear();
         for &i in &self.order {
-            let i = i as usize;
-            b.pos.push(s.pos[i]);
-            b.vel.push(s.vel[i]);
-            b.rho.push(s.rho[i]);
-            b.kind.push(s.kind[i]);
-            b.id.push(s.id[i]);
-            self.press.push(host.press[i]);
+            self.buf.push_from(s, i as usize);
+            self.press.push(host.press[i as usize]);
         }
+    }
+
+    /// Writes the next frame from `host` (all particles) at time `t` and rewrites the index.
+    pub fn frame(&mut self, host: &HostParticles, t: f64) -> Result<(), SolverError> {
+        let types = self.types;
+        self.gather(host, |k| match types {
+            OutputTypes::All => true,
+            OutputTypes::Fluid => k == Kind::Fluid,
+            OutputTypes::FluidMoving => k != Kind::Fixed,
+        });
+        let b = &self.buf;
         let idx = self.series.len();
         let path = self.dir.frame(idx);
         write_frame(&path, b, &self.press, t, &self.opts)?;
@@ -212,22 +209,8 @@ impl Outputs {
     ) -> Result<(), SolverError> {
         flume_core::manifest::Manifest::record_if_inside(&self.dir.root, path, false)
             .map_err(|e| SolverError::io(path, e))?;
-        let s = &host.set;
-        self.order.clear();
-        self.order.extend(0..s.len() as u32);
-        self.order.sort_unstable_by_key(|&i| s.id[i as usize]);
-        let b = &mut self.buf;
-        *b = ParticleSet::default();
-        self.press.clear();
-        for &i in &self.order {
-            let i = i as usize;
-            b.pos.push(s.pos[i]);
-            b.vel.push(s.vel[i]);
-            b.rho.push(s.rho[i]);
-            b.kind.push(s.kind[i]);
-            b.id.push(s.id[i]);
-            self.press.push(host.press[i]);
-        }
+        self.gather(host, |_| true);
+        let b = &self.buf;
         let opts = FrameOptions {
             arrays: flume_core::case::FRAME_ARRAYS
                 .iter()

@@ -406,26 +406,15 @@ impl Backend for CpuBackend {
     }
 
     fn download(&mut self, sel: Selection, out: &mut HostParticles) {
-        let s = &mut out.set;
-        s.pos.clear();
-        s.vel.clear();
-        s.rho.clear();
-        s.kind.clear();
-        s.id.clear();
-        out.press.clear();
+        out.clear();
         let p = &self.params;
         for q in self
             .parts
             .iter()
             .filter(|q| q.removed == ALIVE && (sel == Selection::All || q.kind == Kind::Fluid))
         {
-            s.pos.push(q.pos);
-            s.vel.push(q.vel);
-            s.rho.push(q.rho as f32);
-            s.kind.push(q.kind);
-            s.id.push(q.id);
-            out.press
-                .push(tait_pressure(q.rho, p.rho0, p.b, p.gamma) as f32);
+            let press = tait_pressure(q.rho, p.rho0, p.b, p.gamma) as f32;
+            out.push(q.pos, q.vel, q.rho as f32, q.kind, q.id, press);
         }
     }
 
@@ -524,22 +513,11 @@ impl CpuBackend {
 
     /// The state at the start of the last step (the `_pre` fields), every particle present then.
     fn download_pre(&mut self, out: &mut HostParticles) {
-        let s = &mut out.set;
-        s.pos.clear();
-        s.vel.clear();
-        s.rho.clear();
-        s.kind.clear();
-        s.id.clear();
-        out.press.clear();
+        out.clear();
         let p = &self.params;
         for q in &self.parts {
-            s.pos.push(q.pos_pre);
-            s.vel.push(q.vel_pre);
-            s.rho.push(q.rho_pre as f32);
-            s.kind.push(q.kind);
-            s.id.push(q.id);
-            out.press
-                .push(tait_pressure(q.rho_pre, p.rho0, p.b, p.gamma) as f32);
+            let press = tait_pressure(q.rho_pre, p.rho0, p.b, p.gamma) as f32;
+            out.push(q.pos_pre, q.vel_pre, q.rho_pre as f32, q.kind, q.id, press);
         }
     }
 

@@ -652,13 +652,7 @@ impl Backend for GpuBackend {
     }
 
     fn download(&mut self, sel: Selection, out: &mut HostParticles) {
-        let s = &mut out.set;
-        s.pos.clear();
-        s.vel.clear();
-        s.rho.clear();
-        s.kind.clear();
-        s.id.clear();
-        out.press.clear();
+        out.clear();
         let parts = match self.download_raw() {
             Ok(p) => p,
             Err(e) => {
@@ -678,13 +672,9 @@ impl Backend for GpuBackend {
                 continue;
             }
             let rho = p.rho0 + q.rho as f64;
-            s.pos.push(self.grid.to_pos(q.cell, q.off));
-            s.vel.push(q.vel);
-            s.rho.push(rho as f32);
-            s.kind.push(kind);
-            s.id.push(q.tag & types::ID_MASK);
-            out.press
-                .push(tait_pressure(rho, p.rho0, p.b, p.gamma) as f32);
+            let press = tait_pressure(rho, p.rho0, p.b, p.gamma) as f32;
+            let pos = self.grid.to_pos(q.cell, q.off);
+            out.push(pos, q.vel, rho as f32, kind, q.tag & types::ID_MASK, press);
         }
     }
 

@@ -82,6 +82,28 @@ pub struct HostParticles {
     pub press: Vec<f32>,
 }
 
+impl HostParticles {
+    /// Empties the copy, keeping its allocations.
+    pub fn clear(&mut self) {
+        self.set.clear();
+        self.press.clear();
+    }
+
+    /// Appends one particle with its pressure.
+    pub fn push(
+        &mut self,
+        pos: [f64; 2],
+        vel: [f32; 2],
+        rho: f32,
+        kind: Kind,
+        id: u32,
+        press: f32,
+    ) {
+        self.set.push_with(pos, vel, rho, kind, id);
+        self.press.push(press);
+    }
+}
+
 /// Which particles to copy back.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Selection {
