@@ -5,7 +5,7 @@
 use crate::motion::Paddle;
 use crate::step::backend::{Backend, HostParticles, Selection};
 use crate::step::params::SimParams;
-use crate::timestep::{DtParams, TimeStep};
+use crate::timestep::TimeStep;
 use crate::SolverError;
 use flume_core::ResolvedCase;
 use std::time::{Duration, Instant};
@@ -86,15 +86,7 @@ pub fn bench(
     steps: u64,
 ) -> Result<BenchReport, SolverError> {
     let paddle = Paddle::new(case.paddle.map(|p| p.law));
-    let mut ts = TimeStep::new(
-        DtParams {
-            h: params.h,
-            c0: params.c0,
-            cfl: params.cfl,
-            dt_min: params.dt_min,
-        },
-        params.dt_initial,
-    );
+    let mut ts = TimeStep::for_run(params);
     let particles = backend.total_count();
     let fluid = backend.fluid_count();
     let p0 = backend.phase_times();

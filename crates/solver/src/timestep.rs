@@ -5,6 +5,7 @@
 //! corrector's values, floored at dt_min (with a count of how often the floor bit).
 
 use crate::step::backend::{StageStats, StepStats};
+use crate::step::SimParams;
 
 /// What the dt formula needs.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -42,6 +43,19 @@ pub struct TimeStep {
 }
 
 impl TimeStep {
+    /// The time step of a run with `p`'s h, c0, CFL number and floor, from `p.dt_initial`.
+    pub fn for_run(p: &SimParams) -> Self {
+        Self::new(
+            DtParams {
+                h: p.h,
+                c0: p.c0,
+                cfl: p.cfl,
+                dt_min: p.dt_min,
+            },
+            p.dt_initial,
+        )
+    }
+
     /// Starts with `dt_initial` (CFL h / c0).
     pub fn new(params: DtParams, dt_initial: f64) -> Self {
         Self {

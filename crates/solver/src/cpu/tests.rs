@@ -3,7 +3,7 @@
 use super::*;
 use crate::motion::PaddleState;
 use crate::step::backend::{Backend, StepStats};
-use crate::timestep::{DtParams, TimeStep};
+use crate::timestep::TimeStep;
 use flume_core::case::BoxSpec;
 
 fn single(pos: [f64; 2], vel: [f32; 2]) -> ParticleSet {
@@ -11,15 +11,6 @@ fn single(pos: [f64; 2], vel: [f32; 2]) -> ParticleSet {
     s.push(pos, 1000.0, Kind::Fluid);
     s.vel[0] = vel;
     s
-}
-
-fn dt_params(p: &SimParams) -> DtParams {
-    DtParams {
-        h: p.h,
-        c0: p.c0,
-        cfl: p.cfl,
-        dt_min: p.dt_min,
-    }
 }
 
 /// A free-falling particle: the symplectic scheme is exact for constant acceleration, so z and
@@ -32,7 +23,7 @@ fn single_particle_free_fall_is_exact() {
     };
     let p = SimParams::for_test(0.02, 1.0, 10.0, domain);
     let mut b = CpuBackend::new(&single([0.5, 9.0], [0.0, 0.0]), p, Default::default()).unwrap();
-    let mut ts = TimeStep::new(dt_params(&p), p.dt_initial);
+    let mut ts = TimeStep::for_run(&p);
     let mut t = 0.0;
     let mut dts = Vec::new();
     for _ in 0..3000 {

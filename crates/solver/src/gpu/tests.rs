@@ -716,17 +716,8 @@ pub(crate) fn side_by_side(
     n_ids: usize,
     steps: usize,
 ) -> SideBySide {
-    use crate::timestep::{DtParams, TimeStep};
-    let dtp = DtParams {
-        h: p.h,
-        c0: p.c0,
-        cfl: p.cfl,
-        dt_min: p.dt_min,
-    };
-    let (mut tc, mut tg) = (
-        TimeStep::new(dtp, p.dt_initial),
-        TimeStep::new(dtp, p.dt_initial),
-    );
+    use crate::timestep::TimeStep;
+    let (mut tc, mut tg) = (TimeStep::for_run(p), TimeStep::for_run(p));
     let (mut worst_dt, mut time) = (0.0f64, 0.0f64);
     let t0 = Instant::now();
     for _ in 0..steps {
@@ -859,16 +850,8 @@ fn run_to<B: Backend + ?Sized>(
     tmax: f64,
     mut at: impl FnMut(f64, &mut B),
 ) -> u64 {
-    use crate::timestep::{DtParams, TimeStep};
-    let mut ts = TimeStep::new(
-        DtParams {
-            h: p.h,
-            c0: p.c0,
-            cfl: p.cfl,
-            dt_min: p.dt_min,
-        },
-        p.dt_initial,
-    );
+    use crate::timestep::TimeStep;
+    let mut ts = TimeStep::for_run(p);
     let (mut t, mut steps) = (0.0, 0);
     while t < tmax {
         let dt = ts.dt;

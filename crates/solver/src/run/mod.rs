@@ -20,7 +20,7 @@ use crate::motion::Paddle;
 use crate::output::{LogRow, Outputs};
 use crate::step::backend::{Backend, HostParticles, PhaseTimes, Removed, Selection};
 use crate::step::params::SimParams;
-use crate::timestep::{DtParams, TimeStep};
+use crate::timestep::TimeStep;
 use crate::SolverError;
 use blowup::{BlowUpFound, Scratch, StepReport};
 use checkpointing::{disk_error, write_checkpoint, Checkpointing};
@@ -376,15 +376,7 @@ impl<'a> Run<'a> {
         log: &'a RunLog,
         start: Instant,
     ) -> Result<Self, SolverError> {
-        let mut ts = TimeStep::new(
-            DtParams {
-                h: params.h,
-                c0: params.c0,
-                cfl: params.cfl,
-                dt_min: params.dt_min,
-            },
-            params.dt_initial,
-        );
+        let mut ts = TimeStep::for_run(params);
         let mut ck = Checkpointing {
             dir: dir.checkpoint_dir(),
             stamp: CaseStamp {
