@@ -14,17 +14,23 @@ pub struct CellGrid {
     order: Vec<u32>,
 }
 
+/// Bounding box of points, (min, max): (+inf, -inf) for no points.
+pub fn bounds(points: &[[f64; 2]]) -> ([f64; 2], [f64; 2]) {
+    let mut lo = [f64::INFINITY; 2];
+    let mut hi = [f64::NEG_INFINITY; 2];
+    for p in points {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    (lo, hi)
+}
+
 impl CellGrid {
     /// Buckets `points` into cells of side `cell`.
     pub fn new(points: &[[f64; 2]], cell: f64) -> Self {
-        let mut lo = [f64::INFINITY; 2];
-        let mut hi = [f64::NEG_INFINITY; 2];
-        for p in points {
-            for k in 0..2 {
-                lo[k] = lo[k].min(p[k]);
-                hi[k] = hi[k].max(p[k]);
-            }
-        }
+        let (mut lo, mut hi) = bounds(points);
         if points.is_empty() {
             lo = [0.0; 2];
             hi = [0.0; 2];

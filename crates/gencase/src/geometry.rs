@@ -93,18 +93,7 @@ impl WallLine {
     }
 }
 
-/// Bounding box of points, (min, max).
-pub fn bounds(points: &[[f64; 2]]) -> ([f64; 2], [f64; 2]) {
-    let mut lo = [f64::INFINITY; 2];
-    let mut hi = [f64::NEG_INFINITY; 2];
-    for p in points {
-        for k in 0..2 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
-    (lo, hi)
-}
+pub use flume_core::grid::bounds;
 
 /// Whether `p` is inside the closed polygon `poly` (even-odd rule).
 pub fn in_polygon(poly: &[[f64; 2]], p: [f64; 2]) -> bool {
