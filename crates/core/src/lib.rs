@@ -24,6 +24,7 @@ pub mod manifest;
 pub mod message;
 pub mod particles;
 pub mod resolve;
+pub mod sets;
 pub mod streamfn;
 pub mod vtk;
 pub mod wavegen;

@@ -57,34 +57,18 @@ impl Limits {
     }
 }
 
-/// Applies `--set key=value` overrides to a parsed case. The value is YAML (`0.2`, `fourtakas`,
-/// `[1.0, 2.0]`); keys are dotted paths into the case file, created where missing.
+/// Applies `--set key=value` overrides to a parsed case ([`flume_core::sets`], as post's): the
+/// value is YAML (`0.2`, `fourtakas`, `[1.0, 2.0]`); keys are dotted paths into the case file
+/// (a number indexes a list), created where missing.
 pub fn apply_sets(case: &CaseFile, sets: &[String]) -> anyhow::Result<CaseFile> {
-    use serde_norway::Value;
+    use flume_core::sets;
     if sets.is_empty() {
         return Ok(case.clone());
     }
     let mut root = serde_norway::to_value(case)?;
     for s in sets {
-        let Some((key, value)) = s.split_once('=') else {
-            anyhow::bail!("--set {s}: expected KEY=VALUE, e.g. --set constants.cfl=0.2");
-        };
-        let value: Value = serde_norway::from_str(value)
-            .map_err(|e| anyhow::anyhow!("--set {s}: the value is not YAML: {e}"))?;
-        let mut node = &mut root;
-        let parts: Vec<&str> = key.split('.').collect();
-        for (i, part) in parts.iter().enumerate() {
-            if node.is_null() {
-                *node = Value::Mapping(Default::default());
-            }
-            let Value::Mapping(map) = node else {
-                anyhow::bail!("--set {s}: `{}` is not a section", parts[..i].join("."));
-            };
-            node = map
-                .entry(Value::String(part.to_string()))
-                .or_insert(Value::Null);
-        }
-        *node = value;
+        let set = sets::parse(s).map_err(anyhow::Error::msg)?;
+        sets::apply(&mut root, &set).map_err(anyhow::Error::msg)?;
     }
     serde_norway::from_value(root).map_err(|e| {
         let mut msg = e.to_string();

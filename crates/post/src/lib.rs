@@ -28,7 +28,6 @@ pub mod probes;
 pub mod reflection;
 pub mod report;
 pub mod sample;
-pub mod sets;
 pub mod solver_gauges;
 pub mod spectrum;
 #[cfg(test)]

@@ -20,11 +20,12 @@ use crate::csv_out::{fmt_coord, fmt_num, fmt_value, write_table, CsvStyle};
 use crate::plot::{Chart, Curve};
 use crate::probes::{ProbeKind, ProbeSet, Source, Variable};
 use crate::{
-    analysis, compare, csv_out, paraview, plot, probe_vtk, probes, report, sample, sets,
-    solver_gauges, spectrum, PostError,
+    analysis, compare, csv_out, paraview, plot, probe_vtk, probes, report, sample, solver_gauges,
+    spectrum, PostError,
 };
 use flume_core::interp::Crossing;
 use flume_core::layout::CaseDir;
+use flume_core::sets;
 use flume_core::ResolvedCase;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -49,7 +50,7 @@ pub struct Options {
     pub dry: Option<String>,
     /// Draw plots (overrides `plots:`).
     pub plots: Option<bool>,
-    /// `--set KEY=VALUE` overrides of any key of the probes file ([`sets`]).
+    /// `--set KEY=VALUE` overrides of any key of the probes file ([`flume_core::sets`]).
     pub set: Vec<String>,
     /// The current directory (for relative paths and `.openflume-last-case`).
     pub cwd: PathBuf,

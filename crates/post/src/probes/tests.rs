@@ -514,3 +514,59 @@ fn spacing_includes_the_end_when_it_divides() {
     assert_eq!(spaced(0.0, 1.0, None, Some(0.3)).len(), 4);
     assert_eq!(spaced(0.0, 1.0, Some(3), None), vec![0.0, 0.5, 1.0]);
 }
+
+const SET_LINES: &str = "probes:\n  - {name: g, kind: elevation, x: [1]}\ncrests:\n  - {time: 16.78, x_range: [0.5, 10.5]}\nreport:\n  time: 16.78\n  x_range: [0.5, 10.5]\n";
+
+/// The probes file `text` with the overrides `sets`.
+fn lines_with(text: &str, sets: &[&str]) -> Result<LinesFile, CaseError> {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    flume_core::sets::parse_with(Path::new("lines.yaml"), text, &sets)
+}
+
+#[test]
+fn set_overrides_keys_of_the_probes_file() {
+    let lf = lines_with(
+        SET_LINES,
+        &[
+            "report.time=10",
+            "crests.0.time=10",
+            "plots=false",
+            "times.every=2",
+        ],
+    )
+    .unwrap();
+    assert_eq!(lf.report.as_ref().unwrap().time, 10.0);
+    assert_eq!(lf.crests[0].time, 10.0);
+    assert!(!lf.plots);
+    assert_eq!(lf.times.every, Some(2));
+    // without overrides, the file as it is
+    assert_eq!(lines_with(SET_LINES, &[]).unwrap().crests[0].time, 16.78);
+}
+
+#[test]
+fn set_errors_name_the_key_like_the_files_own() {
+    // an unknown key: the nearest valid one, the override named, no line of the file
+    let e = lines_with(SET_LINES, &["report.tme=2"]).unwrap_err();
+    assert_eq!(e.field, "report.tme", "{e}");
+    assert_eq!(e.line, None);
+    let m = e.to_string();
+    assert!(m.contains("unknown key `tme`; did you mean `time`?"), "{m}");
+    assert!(m.contains("(from --set report.tme=2)"), "{m}");
+    // a value of the wrong type
+    let m = lines_with(SET_LINES, &["crests.0.time=soon"])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        m.contains("crests[0].time") && m.contains("--set crests.0.time=soon"),
+        "{m}"
+    );
+    // the file's own typo keeps its line, whatever the overrides
+    let bad = SET_LINES.replace("  time: 16.78\n", "  tim: 16.78\n");
+    let e = lines_with(&bad, &["crests.0.time=10"]).unwrap_err();
+    assert_eq!((e.field.as_str(), e.line), ("report.tim", Some(6)), "{e}");
+    // a malformed override
+    let m = lines_with(SET_LINES, &["report.time"])
+        .unwrap_err()
+        .to_string();
+    assert!(m.contains("KEY=VALUE"), "{m}");
+}

@@ -14,7 +14,7 @@ pub fn load(path: &Path) -> Result<(LinesFile, String), CaseError> {
 pub fn load_with(path: &Path, sets: &[String]) -> Result<(LinesFile, String), CaseError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| CaseError::whole_file(path, format!("cannot read the file: {e}")))?;
-    let lf = crate::sets::parse_with(path, &text, sets)?;
+    let lf = flume_core::sets::parse_with(path, &text, sets)?;
     Ok((lf, text))
 }
 

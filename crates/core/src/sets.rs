@@ -1,10 +1,10 @@
-//! `--set KEY=VALUE` overrides of the probes file, as gencase's `--set` for the case file:
-//! a dotted key (`report.time`, `crests.0.time`, `report.compare.1.dir`; a number indexes a
-//! list, one past its end appends an item) and a YAML value (`10`, `[1, 2]`,
-//! `{dir: out/a, label: a}`). The overrides are applied to the file's YAML tree before it is
+//! `--set KEY=VALUE` overrides of a YAML input file, the same for gencase's case file and
+//! post's probes file: a dotted key (`run.tmax`, `crests.0.time`, `report.compare.1.dir`; a
+//! number indexes a list, one past its end appends an item) and a YAML value (`10`, `[1, 2]`,
+//! `{dir: out/a, label: a}`). [`parse_with`] applies them to the file's YAML tree before it is
 //! parsed, so an unknown key or a bad value is the same error as in the file, naming the key.
 
-use flume_core::case::CaseError;
+use crate::error::CaseError;
 use serde_norway::Value;
 use std::path::Path;
 
@@ -24,7 +24,7 @@ pub const MAX_SHOWN_CHARS: usize = 80;
 
 /// `s` as a message repeats it: cut to [`MAX_SHOWN_CHARS`] with `…` and its length.
 pub fn shown(s: &str) -> String {
-    flume_core::message::elide(s, MAX_SHOWN_CHARS)
+    crate::message::elide(s, MAX_SHOWN_CHARS)
 }
 
 /// Parses `KEY=VALUE` (the value as YAML).
@@ -34,7 +34,7 @@ pub fn parse(s: &str) -> Result<Set, String> {
     let s = shown_s.as_str();
     let Some((key, value)) = s_full.split_once('=') else {
         return Err(format!(
-            "--set {s}: expected KEY=VALUE, e.g. --set report.time=10"
+            "--set {s}: expected KEY=VALUE (a dotted key and a YAML value)"
         ));
     };
     let key: Vec<String> = key
@@ -53,7 +53,7 @@ pub fn parse(s: &str) -> Result<Set, String> {
         serde_norway::from_str(value).map_err(|e| {
             format!(
                 "--set {s}: the value is not YAML: {}",
-                flume_core::message::elide_quoted(&e.to_string())
+                crate::message::elide_quoted(&e.to_string())
             )
         })?
     };
@@ -160,7 +160,7 @@ pub fn parse_with<T: serde::de::DeserializeOwned>(
     sets: &[String],
 ) -> Result<T, CaseError> {
     if sets.is_empty() {
-        return flume_core::case::parse_yaml(path, text);
+        return crate::yaml_input::parse_yaml(path, text);
     }
     let parsed: Vec<Set> = sets
         .iter()
@@ -177,9 +177,9 @@ pub fn parse_with<T: serde::de::DeserializeOwned>(
     // parsed from text (not from the tree), so that errors carry the field's whole path
     let merged = serde_norway::to_string(&root)
         .map_err(|e| CaseError::whole_file(path, format!("--set: {e}")))?;
-    flume_core::case::parse_yaml::<T>(path, &merged).map_err(|mut err| {
+    crate::yaml_input::parse_yaml::<T>(path, &merged).map_err(|mut err| {
         // the file's own error (the same without the overrides): with its line
-        if let Err(own) = flume_core::case::parse_yaml::<T>(path, text) {
+        if let Err(own) = crate::yaml_input::parse_yaml::<T>(path, text) {
             if own.field == err.field && own.message == err.message {
                 return own;
             }
@@ -189,7 +189,7 @@ pub fn parse_with<T: serde::de::DeserializeOwned>(
         }
         let f = dotted(&err.field);
         let parts: Vec<&str> = f.split('.').collect();
-        err.line = flume_core::locate::key_line(text, &parts);
+        err.line = crate::locate::key_line(text, &parts);
         err.column = None;
         err
     })
@@ -255,58 +255,5 @@ mod tests {
         assert_eq!(setter(&sets[..1], "report").unwrap().text, "report.time=1");
         assert!(setter(&sets[..1], "crests[0].time").is_none());
         assert!(setter(&sets, "").is_none());
-    }
-
-    const LINES: &str = "probes:\n  - {name: g, kind: elevation, x: [1]}\ncrests:\n  - {time: 16.78, x_range: [0.5, 10.5]}\nreport:\n  time: 16.78\n  x_range: [0.5, 10.5]\n";
-
-    fn lines(text: &str, sets: &[&str]) -> Result<crate::probes::LinesFile, CaseError> {
-        let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-        parse_with(Path::new("lines.yaml"), text, &sets)
-    }
-
-    #[test]
-    fn set_overrides_keys_of_the_probes_file() {
-        let lf = lines(
-            LINES,
-            &[
-                "report.time=10",
-                "crests.0.time=10",
-                "plots=false",
-                "times.every=2",
-            ],
-        )
-        .unwrap();
-        assert_eq!(lf.report.as_ref().unwrap().time, 10.0);
-        assert_eq!(lf.crests[0].time, 10.0);
-        assert!(!lf.plots);
-        assert_eq!(lf.times.every, Some(2));
-        // without overrides, the file as it is
-        assert_eq!(lines(LINES, &[]).unwrap().crests[0].time, 16.78);
-    }
-
-    #[test]
-    fn set_errors_name_the_key_like_the_files_own() {
-        // an unknown key: the nearest valid one, the override named, no line of the file
-        let e = lines(LINES, &["report.tme=2"]).unwrap_err();
-        assert_eq!(e.field, "report.tme", "{e}");
-        assert_eq!(e.line, None);
-        let m = e.to_string();
-        assert!(m.contains("unknown key `tme`; did you mean `time`?"), "{m}");
-        assert!(m.contains("(from --set report.tme=2)"), "{m}");
-        // a value of the wrong type
-        let m = lines(LINES, &["crests.0.time=soon"])
-            .unwrap_err()
-            .to_string();
-        assert!(
-            m.contains("crests[0].time") && m.contains("--set crests.0.time=soon"),
-            "{m}"
-        );
-        // the file's own typo keeps its line, whatever the overrides
-        let bad = LINES.replace("  time: 16.78\n", "  tim: 16.78\n");
-        let e = lines(&bad, &["crests.0.time=10"]).unwrap_err();
-        assert_eq!((e.field.as_str(), e.line), ("report.tim", Some(6)), "{e}");
-        // a malformed override
-        let m = lines(LINES, &["report.time"]).unwrap_err().to_string();
-        assert!(m.contains("KEY=VALUE"), "{m}");
     }
 }
