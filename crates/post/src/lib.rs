@@ -18,7 +18,6 @@ pub mod checks;
 pub mod compare;
 pub mod csv_out;
 pub mod error;
-pub mod locate;
 pub mod nan_json;
 pub mod paraview;
 mod pipeline;

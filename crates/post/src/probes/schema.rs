@@ -1,9 +1,9 @@
 //! The probes file's schema: the keys of `lines.yaml` and the probe sets they expand to.
 
 use super::*;
-use crate::locate::item_key_line;
 use flume_core::case::CaseError;
 use flume_core::interp::InterpSettings;
+use flume_core::locate::item_key_line;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
