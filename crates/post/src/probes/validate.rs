@@ -10,7 +10,7 @@ pub fn load(path: &Path) -> Result<(LinesFile, String), CaseError> {
     flume_core::case::read_yaml(path)
 }
 
-/// Reads the probes file with `--set KEY=VALUE` overrides applied ([`crate::sets`]).
+/// Reads the probes file with `--set KEY=VALUE` overrides applied ([`flume_core::sets`]).
 pub fn load_with(path: &Path, sets: &[String]) -> Result<(LinesFile, String), CaseError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| CaseError::whole_file(path, format!("cannot read the file: {e}")))?;
