@@ -7,7 +7,7 @@
 //! [`probe_vtk`] and [`plot`] write the results; [`analysis`] finds wave heights, periods,
 //! crests and troughs; [`paraview`] writes `open_run.py`; [`report`] writes the
 //! paper-reproduction report (with [`checks`] for Constantin's results and [`reflection`]
-//! for the two-gauge method, and [`compare`] for other runs on the same plots). [`sets`]
+//! for the two-gauge method, and [`compare`] for other runs on the same plots). [`flume_core::sets`]
 //! applies `--set KEY=VALUE` overrides to the probes file. [`run`] does it all.
 //!
 //! Nothing is written until every frame has been read and sampled, so bad input leaves no
