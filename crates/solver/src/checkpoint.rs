@@ -162,6 +162,136 @@ pub fn encode(c: &Checkpoint) -> Vec<u8> {
     out
 }
 
+/// Why a checkpoint file cannot be decoded (the message names no path).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DecodeError {
+    /// Shorter than the header, but starting like one.
+    #[error("truncated ({0} bytes, no whole header)")]
+    ShortHeader(usize),
+    /// Not a checkpoint at all.
+    #[error("not a solver checkpoint ({0})")]
+    NotCheckpoint(&'static str),
+    /// Another format version.
+    #[error("checkpoint format version {0}; this solver reads version {VERSION} only: continue with the solver that wrote it, or run from the start")]
+    Version(u32),
+    /// Fewer bytes than the header says.
+    #[error("truncated: the header says {declared} bytes of data, the file has {have}")]
+    Truncated {
+        /// Bytes of data the header declares.
+        declared: u64,
+        /// Bytes of data the file has.
+        have: u64,
+    },
+    /// More bytes than the header says.
+    #[error("{0} bytes of junk after the data")]
+    Junk(u64),
+    /// The data do not match their checksum.
+    #[error("corrupt: the checksum does not match (the file was damaged)")]
+    Checksum,
+    /// The data end inside a field.
+    #[error("truncated inside the {0}")]
+    TruncatedIn(&'static str),
+    /// A number that must be finite is not.
+    #[error("the {what} is not a finite number ({value})")]
+    NotFinite {
+        /// The field.
+        what: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// A count larger than the bytes left can hold.
+    #[error("it claims {n} {what}, more than the {left} bytes left can hold")]
+    Count {
+        /// The count.
+        n: u64,
+        /// Of what.
+        what: &'static str,
+        /// Bytes left.
+        left: u64,
+    },
+    /// A text field that is not UTF-8.
+    #[error("the {0} is not UTF-8 text")]
+    NotUtf8(&'static str),
+    /// A number that must be positive is not.
+    #[error("the {what} is not positive ({value})")]
+    NotPositive {
+        /// The field.
+        what: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// The next checkpoint time is NaN.
+    #[error("the next checkpoint time is NaN")]
+    NanCheckpointTime,
+    /// An unknown removal reason code.
+    #[error("unknown removal reason {0}")]
+    RemovalReason(u8),
+    /// More particles than the case has.
+    #[error("it holds {n} particles, more than the {max} of its case")]
+    TooManyParticles {
+        /// Particles in the file.
+        n: usize,
+        /// Particles of the case.
+        max: u64,
+    },
+    /// An unknown particle type.
+    #[error("particle {0} has an unknown type")]
+    ParticleType(u32),
+    /// An unknown removal code.
+    #[error("particle {id} has an unknown removal code {code}")]
+    RemovalCode {
+        /// The particle.
+        id: u32,
+        /// Its code.
+        code: u8,
+    },
+    /// A particle still in the run with a non-finite state.
+    #[error("particle {0} has a non-finite position, velocity or density")]
+    ParticleNotFinite(u32),
+    /// Bytes after the last particle.
+    #[error("{0} bytes left over after the particles")]
+    LeftOver(usize),
+}
+
+/// Why no checkpoint can be used.
+#[derive(Debug, thiserror::Error)]
+pub enum CheckpointError {
+    /// Reading the file failed.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The failure.
+        source: std::io::Error,
+    },
+    /// The file is not a valid checkpoint.
+    #[error("{}: {problem}", path.display())]
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        problem: DecodeError,
+    },
+    /// The directory holds no checkpoint.
+    #[error("no checkpoint in {}: run without --restart (checkpoints are written every run.checkpoint_wall seconds of wall time, every run.checkpoint_every simulated seconds, and when the run is interrupted)", dir.display())]
+    NoCheckpoint {
+        /// The checkpoints directory.
+        dir: PathBuf,
+    },
+    /// Every checkpoint in the directory is unreadable.
+    #[error("no readable checkpoint: {}; run without --restart to start again", join(.0))]
+    NoneReadable(Vec<CheckpointError>),
+}
+
+/// The errors, joined with `; `.
+fn join(errors: &[CheckpointError]) -> String {
+    errors
+        .iter()
+        .map(|e| e.to_string())
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
 /// A bounds-checked reader over the payload.
 struct Cursor<'a> {
     b: &'a [u8],
@@ -169,43 +299,43 @@ struct Cursor<'a> {
 }
 
 impl<'a> Cursor<'a> {
-    fn take(&mut self, n: usize, what: &str) -> Result<&'a [u8], String> {
+    fn take(&mut self, n: usize, what: &'static str) -> Result<&'a [u8], DecodeError> {
         if self.b.len() - self.at < n {
-            return Err(format!("truncated inside the {what}"));
+            return Err(DecodeError::TruncatedIn(what));
         }
         let s = &self.b[self.at..self.at + n];
         self.at += n;
         Ok(s)
     }
-    fn u64(&mut self, what: &str) -> Result<u64, String> {
+    fn u64(&mut self, what: &'static str) -> Result<u64, DecodeError> {
         Ok(u64::from_le_bytes(
             self.take(8, what)?.try_into().unwrap_or([0; 8]),
         ))
     }
-    fn u32(&mut self, what: &str) -> Result<u32, String> {
+    fn u32(&mut self, what: &'static str) -> Result<u32, DecodeError> {
         Ok(u32::from_le_bytes(
             self.take(4, what)?.try_into().unwrap_or([0; 4]),
         ))
     }
-    fn f32(&mut self, what: &str) -> Result<f32, String> {
+    fn f32(&mut self, what: &'static str) -> Result<f32, DecodeError> {
         Ok(f32::from_bits(self.u32(what)?))
     }
-    fn f64(&mut self, what: &str) -> Result<f64, String> {
+    fn f64(&mut self, what: &'static str) -> Result<f64, DecodeError> {
         Ok(f64::from_bits(self.u64(what)?))
     }
-    fn u8(&mut self, what: &str) -> Result<u8, String> {
+    fn u8(&mut self, what: &'static str) -> Result<u8, DecodeError> {
         Ok(self.take(1, what)?[0])
     }
-    fn finite(&mut self, what: &str) -> Result<f64, String> {
+    fn finite(&mut self, what: &'static str) -> Result<f64, DecodeError> {
         let v = self.f64(what)?;
         if v.is_finite() {
             Ok(v)
         } else {
-            Err(format!("the {what} is not a finite number ({v})"))
+            Err(DecodeError::NotFinite { what, value: v })
         }
     }
     /// A count of records of `size` bytes each, checked against the bytes left.
-    fn count(&mut self, size: usize, what: &str) -> Result<usize, String> {
+    fn count(&mut self, size: usize, what: &'static str) -> Result<usize, DecodeError> {
         let n = self.u64(what)?;
         let left = (self.b.len() - self.at) as u64;
         let fits = match n.checked_mul(size.max(1) as u64) {
@@ -213,22 +343,20 @@ impl<'a> Cursor<'a> {
             None => false,
         };
         if !fits {
-            return Err(format!(
-                "it claims {n} {what}, more than the {left} bytes left can hold"
-            ));
+            return Err(DecodeError::Count { n, what, left });
         }
         Ok(n as usize)
     }
-    fn string(&mut self, what: &str) -> Result<String, String> {
+    fn string(&mut self, what: &'static str) -> Result<String, DecodeError> {
         let n = self.count(1, what)?;
         let b = self.take(n, what)?;
-        String::from_utf8(b.to_vec()).map_err(|_| format!("the {what} is not UTF-8 text"))
+        String::from_utf8(b.to_vec()).map_err(|_| DecodeError::NotUtf8(what))
     }
 }
 
 impl Cursor<'_> {
     /// One pending removal: time, id, position, density, reason.
-    fn removal(&mut self) -> Result<(f64, Removed), String> {
+    fn removal(&mut self) -> Result<(f64, Removed), DecodeError> {
         let c = self;
         let t = c.finite("removal time")?;
         let id = c.u32("removal id")?;
@@ -237,7 +365,7 @@ impl Cursor<'_> {
         let reason = match c.u8("removal reason")? {
             1 => RemovalReason::OutOfDomain,
             2 => RemovalReason::Density,
-            r => return Err(format!("unknown removal reason {r}")),
+            r => return Err(DecodeError::RemovalReason(r)),
         };
         Ok((
             t,
@@ -251,28 +379,23 @@ impl Cursor<'_> {
     }
 
     /// One particle's state, checked (a known type and removal code; finite unless removed).
-    fn particle(&mut self) -> Result<StateParticle, String> {
+    fn particle(&mut self) -> Result<StateParticle, DecodeError> {
         let c = self;
         let pos = [c.f64("particles")?, c.f64("particles")?];
         let rest = [c.f64("particles")?, c.f64("particles")?];
         let rho = c.f64("particles")?;
         let vel = [c.f32("particles")?, c.f32("particles")?];
         let id = c.u32("particles")?;
-        let kind = Kind::from_code(c.u8("particles")?)
-            .ok_or_else(|| format!("particle {id} has an unknown type"))?;
+        let kind = Kind::from_code(c.u8("particles")?).ok_or(DecodeError::ParticleType(id))?;
         let removed = c.u8("particles")?;
         if removed > 2 {
-            return Err(format!(
-                "particle {id} has an unknown removal code {removed}"
-            ));
+            return Err(DecodeError::RemovalCode { id, code: removed });
         }
         let finite = pos.iter().chain(&rest).all(|v| v.is_finite())
             && rho.is_finite()
             && vel.iter().all(|v| v.is_finite());
         if removed == 0 && !finite {
-            return Err(format!(
-                "particle {id} has a non-finite position, velocity or density"
-            ));
+            return Err(DecodeError::ParticleNotFinite(id));
         }
         Ok(StateParticle {
             pos,
@@ -287,44 +410,42 @@ impl Cursor<'_> {
 }
 
 /// Checks the header (magic, version, length, checksum) and returns the payload.
-fn payload(bytes: &[u8]) -> Result<&[u8], String> {
+fn payload(bytes: &[u8]) -> Result<&[u8], DecodeError> {
     if bytes.len() < HEADER {
         if bytes.starts_with(MAGIC) || MAGIC.starts_with(bytes) {
-            return Err(format!(
-                "truncated ({} bytes, no whole header)",
-                bytes.len()
-            ));
+            return Err(DecodeError::ShortHeader(bytes.len()));
         }
-        return Err("not a solver checkpoint (too short, wrong magic)".into());
+        return Err(DecodeError::NotCheckpoint("too short, wrong magic"));
     }
     if &bytes[..8] != MAGIC {
-        return Err("not a solver checkpoint (wrong magic bytes)".into());
+        return Err(DecodeError::NotCheckpoint("wrong magic bytes"));
     }
     let version = u32::from_le_bytes(bytes[8..12].try_into().unwrap_or([0; 4]));
     if version != VERSION {
-        return Err(format!(
-            "checkpoint format version {version}; this solver reads version {VERSION} only: continue with the solver that wrote it, or run from the start"
-        ));
+        return Err(DecodeError::Version(version));
     }
     let len = u64::from_le_bytes(bytes[12..20].try_into().unwrap_or([0; 8]));
     let crc = u32::from_le_bytes(bytes[20..24].try_into().unwrap_or([0; 4]));
     let have = (bytes.len() - HEADER) as u64;
     if len != have {
         return Err(if len > have {
-            format!("truncated: the header says {len} bytes of data, the file has {have}")
+            DecodeError::Truncated {
+                declared: len,
+                have,
+            }
         } else {
-            format!("{} bytes of junk after the data", have - len)
+            DecodeError::Junk(have - len)
         });
     }
     let payload = &bytes[HEADER..];
     if crc32fast::hash(payload) != crc {
-        return Err("corrupt: the checksum does not match (the file was damaged)".into());
+        return Err(DecodeError::Checksum);
     }
     Ok(payload)
 }
 
 /// Decodes a checkpoint file's bytes; the error says what is wrong (without the path).
-pub fn decode(bytes: &[u8]) -> Result<Checkpoint, String> {
+pub fn decode(bytes: &[u8]) -> Result<Checkpoint, DecodeError> {
     let payload = payload(bytes)?;
     let mut c = Cursor { b: payload, at: 0 };
     let stamp = CaseStamp {
@@ -336,7 +457,10 @@ pub fn decode(bytes: &[u8]) -> Result<Checkpoint, String> {
     let steps = c.u64("step count")?;
     let dt = c.finite("dt")?;
     if dt <= 0.0 {
-        return Err(format!("the dt is not positive ({dt})"));
+        return Err(DecodeError::NotPositive {
+            what: "dt",
+            value: dt,
+        });
     }
     let dt_floored = c.u64("dt_min count")?;
     let dt_floor_run = c.u64("dt_min run")?;
@@ -345,13 +469,16 @@ pub fn decode(bytes: &[u8]) -> Result<Checkpoint, String> {
     let fluid_initial = c.u64("initial fluid count")?;
     let tout = c.finite("tout")?;
     if tout <= 0.0 {
-        return Err(format!("the tout is not positive ({tout})"));
+        return Err(DecodeError::NotPositive {
+            what: "tout",
+            value: tout,
+        });
     }
     let next_out = c.finite("next frame time")?;
     let last_frame_t = c.finite("last frame time")?;
     let next_checkpoint_t = c.f64("next checkpoint time")?;
     if next_checkpoint_t.is_nan() {
-        return Err("the next checkpoint time is NaN".into());
+        return Err(DecodeError::NanCheckpointTime);
     }
     let gauge_next = c.finite("next gauge time")?;
     let gauge_len = [c.u64("gauge length")?, c.u64("gauge length")?];
@@ -372,20 +499,17 @@ pub fn decode(bytes: &[u8]) -> Result<Checkpoint, String> {
     }
     let n = c.count(PARTICLE, "particles")?;
     if n as u64 > stamp.particles {
-        return Err(format!(
-            "it holds {n} particles, more than the {} of its case",
-            stamp.particles
-        ));
+        return Err(DecodeError::TooManyParticles {
+            n,
+            max: stamp.particles,
+        });
     }
     let mut particles = Vec::with_capacity(n);
     for _ in 0..n {
         particles.push(c.particle()?);
     }
     if c.at != payload.len() {
-        return Err(format!(
-            "{} bytes left over after the particles",
-            payload.len() - c.at
-        ));
+        return Err(DecodeError::LeftOver(payload.len() - c.at));
     }
     Ok(Checkpoint {
         stamp,
@@ -412,10 +536,16 @@ pub fn decode(bytes: &[u8]) -> Result<Checkpoint, String> {
     })
 }
 
-/// Reads and checks the checkpoint `path`; the error is one line naming the file.
-pub fn read(path: &Path) -> Result<Checkpoint, String> {
-    let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    decode(&bytes).map_err(|e| format!("{}: {e}", path.display()))
+/// Reads and checks the checkpoint `path`; the error names the file.
+pub fn read(path: &Path) -> Result<Checkpoint, CheckpointError> {
+    let bytes = std::fs::read(path).map_err(|source| CheckpointError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    decode(&bytes).map_err(|problem| CheckpointError::Invalid {
+        path: path.to_path_buf(),
+        problem,
+    })
 }
 
 /// The file name of the checkpoint after `steps` steps.
@@ -468,15 +598,14 @@ pub fn clear(dir: &Path) -> std::io::Result<()> {
 
 /// The newest readable checkpoint in `dir`, with warnings about newer ones that are not; newer
 /// unreadable ones are renamed to `*.bad` so that later checkpoints do not sort behind them.
-pub fn latest(dir: &Path) -> Result<(PathBuf, Checkpoint, Vec<String>), String> {
+pub fn latest(dir: &Path) -> Result<(PathBuf, Checkpoint, Vec<String>), CheckpointError> {
     let all = list(dir);
     if all.is_empty() {
-        return Err(format!(
-            "no checkpoint in {}: run without --restart (checkpoints are written every run.checkpoint_wall seconds of wall time, every run.checkpoint_every simulated seconds, and when the run is interrupted)",
-            dir.display()
-        ));
+        return Err(CheckpointError::NoCheckpoint {
+            dir: dir.to_path_buf(),
+        });
     }
-    let mut bad: Vec<(PathBuf, String)> = Vec::new();
+    let mut bad: Vec<(PathBuf, CheckpointError)> = Vec::new();
     for (_, p) in &all {
         match read(p) {
             Ok(c) => {
@@ -495,10 +624,8 @@ pub fn latest(dir: &Path) -> Result<(PathBuf, Checkpoint, Vec<String>), String> 
             Err(e) => bad.push((p.clone(), e)),
         }
     }
-    let why: Vec<&str> = bad.iter().map(|(_, e)| e.as_str()).collect();
-    Err(format!(
-        "no readable checkpoint: {}; run without --restart to start again",
-        why.join("; ")
+    Err(CheckpointError::NoneReadable(
+        bad.into_iter().map(|(_, e)| e).collect(),
     ))
 }
 
@@ -586,23 +713,24 @@ mod tests {
     fn damaged_files_get_one_clear_message() {
         let good = encode(&sample());
         let e = decode(&good[..good.len() - 1]).unwrap_err();
-        assert!(e.contains("truncated"), "{e}");
+        assert!(matches!(e, DecodeError::Truncated { .. }), "{e}");
+        assert!(e.to_string().contains("truncated"), "{e}");
         let e = decode(&good[..10]).unwrap_err();
-        assert!(e.contains("truncated"), "{e}");
+        assert_eq!(e, DecodeError::ShortHeader(10));
+        assert!(e.to_string().contains("truncated"), "{e}");
         let e = decode(b"# vtk DataFile Version 3.0\n").unwrap_err();
-        assert!(e.contains("not a solver checkpoint"), "{e}");
+        assert!(e.to_string().contains("not a solver checkpoint"), "{e}");
         let mut b = good.clone();
         b[8] = 7;
-        let e = decode(&b).unwrap_err();
+        let e = decode(&b).unwrap_err().to_string();
         assert!(e.contains("version 7") && e.contains("version 1"), "{e}");
         let mut b = good.clone();
         let last = b.len() - 3;
         b[last] ^= 0x10;
-        let e = decode(&b).unwrap_err();
-        assert!(e.contains("checksum"), "{e}");
+        assert_eq!(decode(&b).unwrap_err(), DecodeError::Checksum);
         let mut b = good.clone();
         b.push(0);
-        assert!(decode(&b).unwrap_err().contains("junk"));
+        assert_eq!(decode(&b).unwrap_err(), DecodeError::Junk(1));
     }
 
     /// A hostile file with a valid checksum that claims 2^60 particles is refused before any
@@ -618,7 +746,8 @@ mod tests {
         let crc = crc32fast::hash(&b[HEADER..]);
         b[20..24].copy_from_slice(&crc.to_le_bytes());
         let e = decode(&b).unwrap_err();
-        assert!(e.contains("more than the"), "{e}");
+        assert!(matches!(e, DecodeError::Count { .. }), "{e}");
+        assert!(e.to_string().contains("more than the"), "{e}");
     }
 
     #[test]
@@ -638,7 +767,9 @@ mod tests {
         assert!(warn[0].contains("not a solver checkpoint"), "{warn:?}");
         assert_eq!(list(dir.path()).len(), 1, "the bad one is renamed away");
         clear(dir.path()).unwrap();
-        assert!(latest(dir.path()).unwrap_err().contains("no checkpoint"));
+        let e = latest(dir.path()).unwrap_err();
+        assert!(matches!(e, CheckpointError::NoCheckpoint { .. }), "{e}");
+        assert!(e.to_string().contains("no checkpoint"), "{e}");
     }
 
     proptest! {

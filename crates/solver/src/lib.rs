@@ -133,6 +133,9 @@ pub enum SolverError {
     /// A checkpoint cannot be used.
     #[error("cannot restart: {0}")]
     Restart(String),
+    /// No checkpoint can be read.
+    #[error("cannot restart: {0}")]
+    Checkpoint(#[from] checkpoint::CheckpointError),
     /// The run does not fit the machine.
     #[error("{0}")]
     Resources(String),
@@ -446,8 +449,7 @@ fn load_resume(
     case: &ResolvedCase,
     log: &console::RunLog,
 ) -> Result<checkpoint::Checkpoint, SolverError> {
-    let (path, ck, warnings) =
-        checkpoint::latest(&dir.checkpoint_dir()).map_err(SolverError::Restart)?;
+    let (path, ck, warnings) = checkpoint::latest(&dir.checkpoint_dir())?;
     for w in warnings {
         log.warn(&w);
     }
