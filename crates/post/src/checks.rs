@@ -474,50 +474,75 @@ pub fn constantin(f: &Field, s: &Settings) -> Vec<Check> {
         .collect()
 }
 
-/// 1. Under the crest, u decreases with depth: u increases with z.
-fn crest_u_depth(f: &Field, s: &Settings) -> Measured {
-    let sp = s.min_spacing;
+/// A trend check under each profile of `profs`: `y` of the profile in order along z (rising
+/// with `increasing`, else falling), the item's detail from the trend; curves (value, z).
+fn profile_trends<'a>(
+    profs: impl IntoIterator<Item = &'a Profile>,
+    y: fn(&Profile) -> &[f64],
+    increasing: bool,
+    s: &Settings,
+    detail: impl Fn(&Trend) -> String,
+) -> Measured {
     let mut items = vec![];
     let mut curves = vec![];
-    for p in &f.crests {
-        let t = trend(&p.z, &p.u, sp, true);
-        items.push(trend_item(
-            &p.label,
-            &t,
-            true,
-            s,
-            format!("du/dz = {:.4} +- {:.4} 1/s", t.fit.slope, t.fit.slope_se),
-        ));
+    for p in profs {
+        let t = trend(&p.z, y(p), s.min_spacing, increasing);
+        items.push(trend_item(&p.label, &t, increasing, s, detail(&t)));
         curves.push((p.label.clone(), flip(&t)));
     }
     (items, curves)
 }
 
-/// 2. Along the bed, u decreases from under the crest to under the trough, changing sign once.
-fn bed_u_monotonic(f: &Field, s: &Settings) -> Measured {
-    let sp = s.min_spacing;
+/// A falling-trend check along each bed line: `y` of the line against the distance from the
+/// crest; `judge` gives the item's detail and whether the line passes beyond the trend
+/// (from the line, its distances and the trend). Curves (distance, value).
+fn bed_trends(
+    beds: &[BedLine],
+    y: fn(&BedLine) -> &[f64],
+    s: &Settings,
+    judge: impl Fn(&BedLine, &[f64], &Trend) -> (String, bool),
+) -> Measured {
     let mut items = vec![];
     let mut curves = vec![];
-    for b in &f.beds {
+    for b in beds {
         let d = b.distance();
-        let t = trend(&d, &b.u, sp, false);
-        let (_, ty) = thin(&d, &b.u, sp);
-        let sc = sign_changes(&ty);
-        let mut it = trend_item(
-            &b.label,
-            &t,
-            false,
-            s,
-            format!(
-                "du/dx = {:.4} +- {:.4} 1/s from the crest; {} sign change(s)",
-                t.fit.slope, t.fit.slope_se, sc
-            ),
-        );
-        it.pass &= sc == 1;
+        let t = trend(&d, y(b), s.min_spacing, false);
+        let (detail, pass) = judge(b, &d, &t);
+        let mut it = trend_item(&b.label, &t, false, s, detail);
+        it.pass &= pass;
         items.push(it);
         curves.push((b.label.clone(), t.samples.clone()));
     }
     (items, curves)
+}
+
+/// 1. Under the crest, u decreases with depth: u increases with z.
+fn crest_u_depth(f: &Field, s: &Settings) -> Measured {
+    profile_trends(
+        &f.crests,
+        |p| p.u.as_slice(),
+        true,
+        s,
+        |t| format!("du/dz = {:.4} +- {:.4} 1/s", t.fit.slope, t.fit.slope_se),
+    )
+}
+
+/// 2. Along the bed, u decreases from under the crest to under the trough, changing sign once.
+fn bed_u_monotonic(f: &Field, s: &Settings) -> Measured {
+    bed_trends(
+        &f.beds,
+        |b| b.u.as_slice(),
+        s,
+        |b, d, t| {
+            let (_, ty) = thin(d, &b.u, s.min_spacing);
+            let sc = sign_changes(&ty);
+            let detail = format!(
+                "du/dx = {:.4} +- {:.4} 1/s from the crest; {} sign change(s)",
+                t.fit.slope, t.fit.slope_se, sc
+            );
+            (detail, sc == 1)
+        },
+    )
 }
 
 /// 3. Under the trough, u < 0 and |u| decreases with depth.
@@ -606,43 +631,30 @@ fn v_zero_bed(f: &Field, s: &Settings) -> Measured {
 
 /// 5. Pressure strictly increases with depth (decreases with z).
 fn p_depth(f: &Field, s: &Settings) -> Measured {
-    let sp = s.min_spacing;
-    let mut items = vec![];
-    let mut curves = vec![];
-    for p in f.crests.iter().chain(&f.troughs) {
-        let t = trend(&p.z, &p.p, sp, false);
-        items.push(trend_item(
-            &p.label,
-            &t,
-            false,
-            s,
-            format!("dp/dz = {:.1} +- {:.1} Pa/m", t.fit.slope, t.fit.slope_se),
-        ));
-        curves.push((p.label.clone(), flip(&t)));
-    }
-    (items, curves)
+    let profs = f.crests.iter().chain(&f.troughs);
+    profile_trends(
+        profs,
+        |p| p.p.as_slice(),
+        false,
+        s,
+        |t| format!("dp/dz = {:.1} +- {:.1} Pa/m", t.fit.slope, t.fit.slope_se),
+    )
 }
 
 /// 6. Pressure strictly decreases horizontally away from the crest line (on the bed).
 fn p_horizontal(f: &Field, s: &Settings) -> Measured {
-    let sp = s.min_spacing;
-    let mut items = vec![];
-    let mut curves = vec![];
-    for b in &f.beds {
-        let t = trend(&b.distance(), &b.p, sp, false);
-        items.push(trend_item(
-            &b.label,
-            &t,
-            false,
-            s,
-            format!(
+    bed_trends(
+        &f.beds,
+        |b| b.p.as_slice(),
+        s,
+        |_, _, t| {
+            let detail = format!(
                 "dp/dx = {:.1} +- {:.1} Pa/m from the crest",
                 t.fit.slope, t.fit.slope_se
-            ),
-        ));
-        curves.push((b.label.clone(), t.samples.clone()));
-    }
-    (items, curves)
+            );
+            (detail, true)
+        },
+    )
 }
 
 /// 7. The pressure's maximum is on the bed under the crest.
