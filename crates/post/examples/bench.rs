@@ -3,13 +3,13 @@
 //! flat part (250 k fluid particles) and a grid of PROBES points (default 10 000) plus ten
 //! elevation gauges, and the time that makes for 400 frames.
 
-use flume_core::case::{BoxSpec, CaseFile, Constants, GaugeSpec, RunSettings};
+#[path = "../src/testutil/synthetic_case.rs"]
+mod synthetic_case;
+
+use flume_core::case::BoxSpec;
 use flume_core::layout::CaseDir;
-use flume_core::resolve::{
-    Counts, Derived, Estimates, CONVENTIONS, RESOLVED_FORMAT, RESOLVED_VERSION,
-};
 use flume_core::vtk::{write_frame, write_series, FrameOptions, SeriesEntry};
-use flume_core::{Kind, ParticleSet, ResolvedCase};
+use flume_core::{Kind, ParticleSet};
 use std::time::Instant;
 
 fn main() {
@@ -24,40 +24,9 @@ fn main() {
         min: [-0.1, -0.1],
         max: [cols as f64 * dp + 0.1, 2.0],
     };
-    let constants = Constants {
-        coefh: Some(1.2),
-        hswl: Some(depth),
-        ..Default::default()
-    };
-    let cf = CaseFile {
-        name: "bench".into(),
-        output: None,
-        dp,
-        constants: constants.clone(),
-        run: RunSettings::default(),
-        gauges: GaugeSpec::default(),
-        flume: None,
-        geometry: None,
-        domain: Some(domain),
-    };
-    let case = ResolvedCase {
-        format: RESOLVED_FORMAT.into(),
-        version: RESOLVED_VERSION,
-        name: "bench".into(),
-        source: "bench.yaml".into(),
-        dp,
-        constants,
-        derived: Derived::compute(&cf, 1.2, depth),
-        run: RunSettings::default(),
-        gauges: GaugeSpec::default(),
-        domain,
-        paddle: None,
-        still_water_level: Some(depth),
-        counts: Counts::default(),
-        estimates: Estimates::compute(0, &RunSettings::default()),
-        particles: "initial.vtk".into(),
-        conventions: CONVENTIONS.into(),
-    };
+    let mut case = synthetic_case::case(dp, depth, domain);
+    case.name = "bench".into();
+    case.source = "bench.yaml".into();
     case.save(&dir.case_file()).unwrap();
     let mut entries = Vec::new();
     let mut n = 0;

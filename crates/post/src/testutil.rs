@@ -1,53 +1,13 @@
 //! Synthetic cases and frames for the tests: a resolved case built in code, lattices of fluid
 //! over a bed of boundary particles with analytic fields, written as a case directory.
 
-use flume_core::case::{BoxSpec, CaseFile, Constants, GaugeSpec, RunSettings};
 use flume_core::layout::CaseDir;
-use flume_core::resolve::{
-    Counts, Derived, Estimates, CONVENTIONS, RESOLVED_FORMAT, RESOLVED_VERSION,
-};
 use flume_core::vtk::{write_frame, write_series, FrameOptions, SeriesEntry};
 use flume_core::{Kind, ParticleSet, ResolvedCase};
 use std::path::Path;
 
-/// A resolved case with spacing `dp`, still water `depth`, coefh 1.2 and `domain`.
-pub fn case(dp: f64, depth: f64, domain: BoxSpec) -> ResolvedCase {
-    let constants = Constants {
-        coefh: Some(1.2),
-        hswl: Some(depth),
-        ..Default::default()
-    };
-    let cf = CaseFile {
-        name: "synthetic".into(),
-        output: None,
-        dp,
-        constants: constants.clone(),
-        run: RunSettings::default(),
-        gauges: GaugeSpec::default(),
-        flume: None,
-        geometry: None,
-        domain: Some(domain),
-    };
-    let derived = Derived::compute(&cf, 1.2, depth);
-    ResolvedCase {
-        format: RESOLVED_FORMAT.into(),
-        version: RESOLVED_VERSION,
-        name: "synthetic".into(),
-        source: "synthetic.yaml".into(),
-        dp,
-        constants,
-        derived,
-        run: RunSettings::default(),
-        gauges: GaugeSpec::default(),
-        domain,
-        paddle: None,
-        still_water_level: Some(depth),
-        counts: Counts::default(),
-        estimates: Estimates::compute(0, &RunSettings::default()),
-        particles: "initial.vtk".into(),
-        conventions: CONVENTIONS.into(),
-    }
-}
+mod synthetic_case;
+pub use synthetic_case::case;
 
 /// Fluid on a lattice, columns from `x0` (first column at x0 + dp/2) to `x1`, rows from
 /// z = dp/2 up; a column's surface (its top row + dp/2) is the largest multiple of dp not

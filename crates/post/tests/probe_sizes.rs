@@ -6,10 +6,10 @@
 //! margin. A counting global allocator records the largest single allocation; this file holds
 //! one test, so no other test's allocations are counted.
 
-use flume_core::case::{BoxSpec, CaseFile, Constants, GaugeSpec, RunSettings};
-use flume_core::resolve::{
-    Counts, Derived, Estimates, CONVENTIONS, RESOLVED_FORMAT, RESOLVED_VERSION,
-};
+#[path = "../src/testutil/synthetic_case.rs"]
+mod synthetic_case;
+
+use flume_core::case::BoxSpec;
 use flume_core::ResolvedCase;
 use post::probes::{self, LinesFile, Probe, Source, MAX_POINTS};
 use post::sample::{select_times, FrameRef};
@@ -55,45 +55,11 @@ const BOUND: usize = MAX_POINTS * std::mem::size_of::<Probe>() + (1 << 20);
 
 /// A case 12.5 m by 2.5 m, dp 0.02, still water 1.4 m (as the crate's unit tests build it).
 fn case() -> ResolvedCase {
-    let (dp, depth) = (0.02, 1.4);
     let domain = BoxSpec {
         min: [-0.5, -0.5],
         max: [12.0, 2.0],
     };
-    let constants = Constants {
-        coefh: Some(1.2),
-        hswl: Some(depth),
-        ..Default::default()
-    };
-    let cf = CaseFile {
-        name: "synthetic".into(),
-        output: None,
-        dp,
-        constants: constants.clone(),
-        run: RunSettings::default(),
-        gauges: GaugeSpec::default(),
-        flume: None,
-        geometry: None,
-        domain: Some(domain),
-    };
-    ResolvedCase {
-        format: RESOLVED_FORMAT.into(),
-        version: RESOLVED_VERSION,
-        name: "synthetic".into(),
-        source: "synthetic.yaml".into(),
-        dp,
-        constants,
-        derived: Derived::compute(&cf, 1.2, depth),
-        run: RunSettings::default(),
-        gauges: GaugeSpec::default(),
-        domain,
-        paddle: None,
-        still_water_level: Some(depth),
-        counts: Counts::default(),
-        estimates: Estimates::compute(0, &RunSettings::default()),
-        particles: "initial.vtk".into(),
-        conventions: CONVENTIONS.into(),
-    }
+    synthetic_case::case(0.02, 1.4, domain)
 }
 
 /// Numbers at the edges, as a user might write them in YAML.
