@@ -366,50 +366,29 @@ fn gauges(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError> 
                 f4(g.period / r.wave.period)
             );
         }
-        let hp: Vec<(f64, f64)> = r.gauges.iter().map(|g| (g.x, g.height)).collect();
-        let x_ends = (r.gauges[0].x, r.gauges[r.gauges.len() - 1].x);
-        let curves = vec![
-            Curve {
-                label: "H (zero down-crossing, steady window)".into(),
-                points: hp,
-            },
-            Curve {
-                label: "H target".into(),
-                points: vec![(x_ends.0, r.wave.height), (x_ends.1, r.wave.height)],
-            },
-        ];
-        let f = figs.fig(
-            "gauges_height",
-            Chart {
-                title: "wave height along the flume",
-                x_label: "x [m]",
-                y_label: "H [m]",
-                curves: &curves,
-                markers: true,
-            },
-        )?;
-        img(m, "wave height", f);
-        let curves = vec![
-            Curve {
-                label: "T (zero down-crossing)".into(),
-                points: r.gauges.iter().map(|g| (g.x, g.period)).collect(),
-            },
-            Curve {
-                label: "T target".into(),
-                points: vec![(x_ends.0, r.wave.period), (x_ends.1, r.wave.period)],
-            },
-        ];
-        let f = figs.fig(
-            "gauges_period",
-            Chart {
-                title: "wave period along the flume",
-                x_label: "x [m]",
-                y_label: "T [s]",
-                curves: &curves,
-                markers: true,
-            },
-        )?;
-        img(m, "wave period", f);
+        let height = AlongFlume {
+            value: |g| g.height,
+            label: "H (zero down-crossing, steady window)",
+            target: r.wave.height,
+            target_label: "H target",
+            stem: "gauges_height",
+            title: "wave height along the flume",
+            y_label: "H [m]",
+            alt: "wave height",
+        };
+        let period = AlongFlume {
+            value: |g| g.period,
+            label: "T (zero down-crossing)",
+            target: r.wave.period,
+            target_label: "T target",
+            stem: "gauges_period",
+            title: "wave period along the flume",
+            y_label: "T [s]",
+            alt: "wave period",
+        };
+        for q in [height, period] {
+            along_flume(m, figs, r, &q)?;
+        }
     }
     match r.generation {
         Some(g) => {
@@ -441,6 +420,54 @@ fn gauges(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError> 
             let _ = writeln!(m, "\nMean reflection coefficient Kr = {kr:.3}.\n");
         }
     }
+    Ok(())
+}
+
+/// A wave quantity at the gauges, drawn along the flume against its target.
+struct AlongFlume {
+    /// The quantity at a gauge.
+    value: fn(&GaugeRow) -> f64,
+    /// Its curve's label.
+    label: &'static str,
+    /// The target, and its line's label.
+    target: f64,
+    target_label: &'static str,
+    /// The figure's file stem, title, y axis and image text.
+    stem: &'static str,
+    title: &'static str,
+    y_label: &'static str,
+    alt: &'static str,
+}
+
+/// The figure of `q` at `r`'s gauges (at least one) against its target, linked into `m`.
+fn along_flume(
+    m: &mut String,
+    figs: &mut Figs,
+    r: &Report,
+    q: &AlongFlume,
+) -> Result<(), PostError> {
+    let x_ends = (r.gauges[0].x, r.gauges[r.gauges.len() - 1].x);
+    let curves = vec![
+        Curve {
+            label: q.label.into(),
+            points: r.gauges.iter().map(|g| (g.x, (q.value)(g))).collect(),
+        },
+        Curve {
+            label: q.target_label.into(),
+            points: vec![(x_ends.0, q.target), (x_ends.1, q.target)],
+        },
+    ];
+    let f = figs.fig(
+        q.stem,
+        Chart {
+            title: q.title,
+            x_label: "x [m]",
+            y_label: q.y_label,
+            curves: &curves,
+            markers: true,
+        },
+    )?;
+    img(m, q.alt, f);
     Ok(())
 }
 
