@@ -136,6 +136,9 @@ pub enum SolverError {
     /// No checkpoint can be read.
     #[error("cannot restart: {0}")]
     Checkpoint(#[from] checkpoint::CheckpointError),
+    /// The backend cannot take the checkpoint's state.
+    #[error("cannot restart: {0}")]
+    State(#[from] step::backend::StateError),
     /// The run does not fit the machine.
     #[error("{0}")]
     Resources(String),
@@ -573,7 +576,7 @@ fn prepare_and_run(
             if use_gpu { "GPU".to_string() } else { format!("{n} thread{}", if n == 1 { "" } else { "s" }) }
         ));
         if let Some(ck) = &resume {
-            backend.import_state(&ck.state).map_err(SolverError::Restart)?;
+            backend.import_state(&ck.state)?;
         }
         let cfg = run::RunConfig::from_case(&case, progress);
         let s = run::run_case(backend, &case, &params, dir, &cfg, resume.as_ref(), log)?;

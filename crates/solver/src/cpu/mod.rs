@@ -11,7 +11,8 @@ use crate::equations::interaction::{Consts, Hot, PassStats};
 use crate::equations::neighbours::CellList;
 use crate::motion::{PaddleKinematics, PaddleState};
 use crate::step::backend::{
-    Backend, HostParticles, PhaseTimes, RemovalReason, Removed, Selection, StageStats, StepStats,
+    Backend, HostParticles, PhaseTimes, RemovalReason, Removed, Selection, StageStats, StateError,
+    StepStats,
 };
 use crate::step::input::{check_normals, check_particles};
 use crate::step::params::SimParams;
@@ -334,11 +335,11 @@ impl Backend for CpuBackend {
         "cpu"
     }
 
-    fn export_state(&mut self) -> Result<crate::step::backend::SimState, String> {
+    fn export_state(&mut self) -> Result<crate::step::backend::SimState, StateError> {
         Ok(self.state_out())
     }
 
-    fn import_state(&mut self, state: &crate::step::backend::SimState) -> Result<(), String> {
+    fn import_state(&mut self, state: &crate::step::backend::SimState) -> Result<(), StateError> {
         self.state_in(state)
     }
 
@@ -460,36 +461,33 @@ impl CpuBackend {
     /// particle with the same id (so per-id constants set at construction carry over) and takes
     /// the state's dynamic fields; the `_pre` fields equal the current ones (the predictor
     /// overwrites them before any use). Removal records gathered so far are dropped.
-    fn state_in(&mut self, state: &crate::step::backend::SimState) -> Result<(), String> {
+    fn state_in(&mut self, state: &crate::step::backend::SimState) -> Result<(), StateError> {
         let top = self.parts.iter().map(|p| p.id).max().unwrap_or(0) as usize;
         let mut by_id = vec![u32::MAX; top + 1];
         for (i, p) in self.parts.iter().enumerate() {
             by_id[p.id as usize] = i as u32;
         }
         if state.particles.len() > self.parts.len() {
-            return Err(format!(
-                "the checkpoint has {} particles, the case {}: it belongs to another case",
-                state.particles.len(),
-                self.parts.len()
-            ));
+            return Err(StateError::TooMany {
+                got: state.particles.len(),
+                case: self.parts.len(),
+            });
         }
         let mut seen = vec![false; top + 1];
         let mut parts = Vec::with_capacity(state.particles.len());
         for q in &state.particles {
             let k = by_id.get(q.id as usize).copied().unwrap_or(u32::MAX);
             if k == u32::MAX || seen[q.id as usize] {
-                return Err(format!(
-                    "particle id {} of the checkpoint is not in the case (or repeated): it belongs to another case",
-                    q.id
-                ));
+                return Err(StateError::UnknownId(q.id));
             }
             seen[q.id as usize] = true;
             let mut p = self.parts[k as usize];
             if p.kind != q.kind {
-                return Err(format!(
-                    "particle {} is {:?} in the checkpoint but {:?} in the case: it belongs to another case",
-                    q.id, q.kind, p.kind
-                ));
+                return Err(StateError::KindMismatch {
+                    id: q.id,
+                    state: q.kind,
+                    case: p.kind,
+                });
             }
             p.pos = q.pos;
             p.pos_pre = q.pos;

@@ -30,7 +30,8 @@ use crate::device::{compute_pass, StagedPass};
 use crate::equations::{integration, mdbc, neighbours};
 use crate::motion::{PaddleKinematics, PaddleState};
 use crate::step::backend::{
-    Backend, HostParticles, PhaseTimes, RemovalReason, Removed, Selection, StageStats, StepStats,
+    Backend, HostParticles, PhaseTimes, RemovalReason, Removed, Selection, StageStats, StateError,
+    StepStats,
 };
 use crate::step::input::check_normals;
 use crate::step::{Grid, SimParams};
@@ -535,8 +536,10 @@ impl GpuBackend {
 /// rounding boundary of a tiny offset, so a GPU restart is equal to an uninterrupted run within
 /// rounding (and the GPU's own sums are not order-stable anyway).
 impl GpuBackend {
-    fn state_out(&mut self) -> Result<crate::step::backend::SimState, String> {
-        let parts = self.download_raw().map_err(|e| e.to_string())?;
+    fn state_out(&mut self) -> Result<crate::step::backend::SimState, StateError> {
+        let parts = self
+            .download_raw()
+            .map_err(|e| StateError::Device(Box::new(e)))?;
         let p = self.params;
         Ok(crate::step::backend::SimState {
             particles: parts
@@ -562,23 +565,20 @@ impl GpuBackend {
         })
     }
 
-    fn state_in(&mut self, state: &crate::step::backend::SimState) -> Result<(), String> {
+    fn state_in(&mut self, state: &crate::step::backend::SimState) -> Result<(), StateError> {
         let cap = (self.bufs.parts[0].size() / std::mem::size_of::<Particle>() as u64) as usize;
         if state.particles.len() > cap {
-            return Err(format!(
-                "the checkpoint has {} particles, more than the {cap} of this case: it belongs to another case",
-                state.particles.len()
-            ));
+            return Err(StateError::TooMany {
+                got: state.particles.len(),
+                case: cap,
+            });
         }
         let p = self.params;
         let mut host = Vec::with_capacity(state.particles.len());
         let (mut alive, mut fluid) = (0u32, 0usize);
         for q in &state.particles {
             if q.id > types::ID_MASK {
-                return Err(format!(
-                    "particle id {} is too large for the GPU backend",
-                    q.id
-                ));
+                return Err(StateError::IdTooLarge(q.id));
             }
             let (cell, off) = self.grid.to_cell(q.pos);
             let (rest_cell, rest_off) = self.grid.to_cell(q.rest);
@@ -621,11 +621,11 @@ impl Backend for GpuBackend {
         "gpu"
     }
 
-    fn export_state(&mut self) -> Result<crate::step::backend::SimState, String> {
+    fn export_state(&mut self) -> Result<crate::step::backend::SimState, StateError> {
         self.state_out()
     }
 
-    fn import_state(&mut self, state: &crate::step::backend::SimState) -> Result<(), String> {
+    fn import_state(&mut self, state: &crate::step::backend::SimState) -> Result<(), StateError> {
         self.state_in(state)
     }
 

@@ -142,23 +142,55 @@ pub struct SimState {
     pub particles: Vec<StateParticle>,
 }
 
+/// Why a backend cannot export or import a state.
+#[derive(Debug, thiserror::Error)]
+pub enum StateError {
+    /// The backend writes no checkpoints.
+    #[error("checkpoints and restart are not supported on the {0} backend yet (use --device cpu)")]
+    ExportUnsupported(&'static str),
+    /// The backend cannot restart.
+    #[error("restart is not supported on the {0} backend yet (use --device cpu)")]
+    ImportUnsupported(&'static str),
+    /// More particles than the case.
+    #[error("the checkpoint has {got} particles, the case {case}: it belongs to another case")]
+    TooMany {
+        /// Particles in the state.
+        got: usize,
+        /// Particles of the case.
+        case: usize,
+    },
+    /// A particle id the case does not have, or one given twice.
+    #[error("particle id {0} of the checkpoint is not in the case (or repeated): it belongs to another case")]
+    UnknownId(u32),
+    /// A particle of another kind than in the case.
+    #[error("particle {id} is {state:?} in the checkpoint but {case:?} in the case: it belongs to another case")]
+    KindMismatch {
+        /// The particle.
+        id: u32,
+        /// Its kind in the state.
+        state: Kind,
+        /// Its kind in the case.
+        case: Kind,
+    },
+    /// An id the backend cannot hold.
+    #[error("particle id {0} is too large for the GPU backend")]
+    IdTooLarge(u32),
+    /// The device failed.
+    #[error(transparent)]
+    Device(Box<dyn std::error::Error + Send + Sync>),
+}
+
 /// A place particles can be stepped.
 pub trait Backend {
     /// Copies the full state out, for a checkpoint (between steps).
-    fn export_state(&mut self) -> Result<SimState, String> {
-        Err(format!(
-            "checkpoints and restart are not supported on the {} backend yet (use --device cpu)",
-            self.name()
-        ))
+    fn export_state(&mut self) -> Result<SimState, StateError> {
+        Err(StateError::ExportUnsupported(self.name()))
     }
     /// Replaces the state by `state` (from [`Backend::export_state`] of a backend built from the
     /// same initial particles).
-    fn import_state(&mut self, state: &SimState) -> Result<(), String> {
+    fn import_state(&mut self, state: &SimState) -> Result<(), StateError> {
         let _ = state;
-        Err(format!(
-            "restart is not supported on the {} backend yet (use --device cpu)",
-            self.name()
-        ))
+        Err(StateError::ImportUnsupported(self.name()))
     }
     /// Copies the state at the start of the last step (the last good state when a step blew
     /// up) into `out`; false if the backend cannot.
