@@ -112,10 +112,11 @@ pub fn error_report(e: &(dyn std::error::Error + 'static)) -> String {
     elide_quoted(&error_line(e))
 }
 
-/// The end of every program on an error: `PROGRAM: error: LINE` on stderr, exit status 1.
-pub fn exit_on_error(program: &str, e: &(dyn std::error::Error + 'static)) -> ! {
+/// The end of every program on an error: `PROGRAM: error: LINE` on stderr and exit status 1,
+/// as `main` returns it (`Err(e) => failure("gencase", e.as_ref())`).
+pub fn failure(program: &str, e: &(dyn std::error::Error + 'static)) -> std::process::ExitCode {
     eprintln!("{program}: error: {}", error_report(e));
-    std::process::exit(1)
+    std::process::ExitCode::FAILURE
 }
 
 #[cfg(test)]

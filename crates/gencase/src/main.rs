@@ -2,6 +2,7 @@
 
 use clap::Parser;
 use std::path::PathBuf;
+use std::process::ExitCode;
 
 /// Fill a wave flume (or boxes and walls) with SPH particles and write the case directory.
 ///
@@ -46,7 +47,7 @@ struct Cli {
     quiet: bool,
 }
 
-fn main() {
+fn main() -> ExitCode {
     let cli = Cli::parse();
     let ov = gencase::Overrides {
         dp: cli.dp,
@@ -55,7 +56,8 @@ fn main() {
         set: cli.set,
         force: cli.force,
     };
-    if let Err(e) = gencase::run(&cli.case, &ov, cli.quiet) {
-        flume_core::message::exit_on_error("gencase", e.as_ref());
+    match gencase::run(&cli.case, &ov, cli.quiet) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => flume_core::message::failure("gencase", e.as_ref()),
     }
 }

@@ -158,6 +158,6 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         // one line: the error and those of its causes it does not already say, values
         // quoted from the input cut to a readable length
-        Err(e) => flume_core::message::exit_on_error("post", e.as_ref()),
+        Err(e) => flume_core::message::failure("post", e.as_ref()),
     }
 }

@@ -3,6 +3,7 @@
 
 use clap::Parser;
 use std::path::PathBuf;
+use std::process::ExitCode;
 
 /// Weakly compressible SPH solver for numerical wave flumes.
 #[derive(Debug, Parser)]
@@ -89,7 +90,7 @@ fn quiet_wayland_probe() {
     }
 }
 
-fn main() {
+fn main() -> ExitCode {
     quiet_wayland_probe();
     let cli = Cli::parse();
     let opts = solver::Options {
@@ -111,14 +112,16 @@ fn main() {
         Ok(d) => d,
         Err(e) => {
             eprintln!("solver: error: cannot read the current directory: {e}");
-            std::process::exit(1);
+            return ExitCode::FAILURE;
         }
     };
-    if let Err(e) = solver::run(&opts, &cwd) {
-        if let solver::SolverError::Interrupted { .. } = e {
+    match solver::run(&opts, &cwd) {
+        Ok(_) => ExitCode::SUCCESS,
+        // stopped by SIGINT or SIGTERM after a checkpoint: the shell's 128 + SIGINT
+        Err(e @ solver::SolverError::Interrupted { .. }) => {
             eprintln!("solver: {}", flume_core::message::error_report(&e));
-            std::process::exit(130);
+            ExitCode::from(130)
         }
-        flume_core::message::exit_on_error("solver", &e);
+        Err(e) => flume_core::message::failure("solver", &e),
     }
 }
