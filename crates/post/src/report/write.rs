@@ -23,6 +23,16 @@ pub(super) fn bed_curves(
         .collect()
 }
 
+/// The quantities drawn along profiles and bed lines, by `k`: name and unit of u, v (as w)
+/// and pressure.
+const QUANTITIES: [(&str, &str); 3] = [("u", "m/s"), ("w", "m/s"), ("p", "Pa")];
+
+/// Quantity `k` (0: u, 1: v, 2: pressure) of profile `p` as points (value, z).
+fn profile_points(p: &Profile, k: usize) -> Vec<(f64, f64)> {
+    let v = [&p.u, &p.v, &p.p][k];
+    v.iter().zip(&p.z).map(|(a, z)| (*a, *z)).collect()
+}
+
 /// One decimal, `–` for NaN.
 pub(super) fn f1(v: f64) -> String {
     if v.is_finite() {
@@ -499,11 +509,8 @@ fn profiles(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError
         );
     }
     let all: Vec<&Profile> = r.sph.crests.iter().chain(&r.sph.troughs).collect();
-    for (k, (name, unit)) in [("u", "m/s"), ("w", "m/s"), ("p", "Pa")].iter().enumerate() {
-        let pick = |p: &Profile| -> Vec<(f64, f64)> {
-            let v = [&p.u, &p.v, &p.p][k];
-            v.iter().zip(&p.z).map(|(a, z)| (*a, *z)).collect()
-        };
+    for (k, (name, unit)) in QUANTITIES.iter().enumerate() {
+        let pick = |p: &Profile| profile_points(p, k);
         for sp in &all {
             let i = r
                 .exact_nominal
@@ -641,11 +648,8 @@ fn phase_average(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), Post
             );
         }
         let _ = writeln!(m);
-        for (k, (name, unit)) in [("u", "m/s"), ("w", "m/s"), ("p", "Pa")].iter().enumerate() {
-            let pick = |p: &Profile| -> Vec<(f64, f64)> {
-                let v = [&p.u, &p.v, &p.p][k];
-                v.iter().zip(&p.z).map(|(a, z)| (*a, *z)).collect()
-            };
+        for (k, (name, unit)) in QUANTITIES.iter().enumerate() {
+            let pick = |p: &Profile| profile_points(p, k);
             let mut curves = Vec::new();
             for i in 0..pa.sph.len() {
                 curves.push(Curve {
