@@ -6,8 +6,8 @@ use flume_core::resolve::ResolvedCase;
 use proptest::prelude::*;
 use std::path::Path;
 
-const TANK: &str = include_str!("data/resolved_still_tank.yaml");
-const FLUME: &str = include_str!("data/resolved_flume.yaml");
+const TANK: &str = include_str!("../../../tests/fixtures/resolved_still_tank.yaml");
+const FLUME: &str = include_str!("../../../tests/fixtures/resolved_flume.yaml");
 
 fn load(text: &str) -> Result<ResolvedCase, flume_core::CaseError> {
     let dir = tempfile::tempdir().unwrap();
