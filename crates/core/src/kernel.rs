@@ -67,6 +67,17 @@ pub fn smoothing_length(coefh: f64, dp: f64) -> f64 {
     coefh * std::f64::consts::SQRT_2 * dp
 }
 
+/// The kernel's support radius 2h [m] (also the cell side of the neighbour search).
+pub fn support(h: f64) -> f64 {
+    2.0 * h
+}
+
+/// eta^2 = 0.01 h^2 [m^2], the guard against r = 0 in the viscosity and diffusion terms
+/// (docs/physics.md §4).
+pub fn eta2(h: f64) -> f64 {
+    0.01 * h * h
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

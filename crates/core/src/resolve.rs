@@ -40,6 +40,11 @@ pub struct Derived {
 }
 
 impl Derived {
+    /// eta^2 = 0.01 h^2 [m^2] (see [`crate::kernel::eta2`]).
+    pub fn eta2(&self) -> f64 {
+        crate::kernel::eta2(self.h)
+    }
+
     /// Derives the constants for `case` with still-water depth `hswl` and resolved `coefh`.
     pub fn compute(case: &CaseFile, coefh: f64, hswl: f64) -> Self {
         let c = &case.constants;
@@ -50,7 +55,7 @@ impl Derived {
         Self {
             h,
             hdp: h / case.dp,
-            support: 2.0 * h,
+            support: crate::kernel::support(h),
             c0,
             b,
             mass: c.rho0 * case.dp * case.dp,

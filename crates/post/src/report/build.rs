@@ -490,7 +490,7 @@ fn profile_row(
     lh: f64,
     x_phase: f64,
 ) -> ProfileRow {
-    let support = 2.0 * th.case.derived.h;
+    let support = th.case.derived.support;
     let top = (0..pr.z.len()).rev().find(|&i| pr.u[i].is_finite());
     ProfileRow {
         label: pr.label.clone(),
@@ -613,7 +613,7 @@ fn check_settings(th: &Theory) -> Settings {
         v_tolerance: spec.v_tolerance,
         p_scale: th.rho * th.g * th.hh,
         p_surface_tolerance: spec.p_surface_tolerance,
-        support: 2.0 * th.case.derived.h,
+        support: th.case.derived.support,
     }
 }
 

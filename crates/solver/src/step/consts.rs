@@ -41,7 +41,7 @@ impl Consts {
     pub fn new(p: &SimParams, grid: &Grid) -> Self {
         Self {
             kernel: Wendland::new(p.h as f32),
-            support2: (4.0 * p.h * p.h) as f32,
+            support2: (p.support * p.support) as f32,
             eta2: p.eta2 as f32,
             mass: p.mass as f32,
             visc: (2.0 * p.alpha * p.c0 * p.h) as f32,

@@ -20,7 +20,7 @@ pub struct Grid {
 impl Grid {
     /// The grid of `p`: cells of side 2h over the domain.
     pub fn new(p: &SimParams) -> Self {
-        Self::with_cell(&p.domain, 2.0 * p.h)
+        Self::with_cell(&p.domain, p.support)
     }
 
     /// A grid of cells of side `cell` covering `domain` (at least one cell each way).

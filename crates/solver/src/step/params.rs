@@ -12,6 +12,8 @@ pub struct SimParams {
     pub dp: f64,
     /// Smoothing length h [m].
     pub h: f64,
+    /// Kernel support 2h [m]: the interaction radius and the cell side.
+    pub support: f64,
     /// Speed of sound c0 [m/s].
     pub c0: f64,
     /// Tait stiffness B [Pa].
@@ -60,6 +62,7 @@ impl SimParams {
         Self {
             dp: case.dp,
             h: d.h,
+            support: d.support,
             c0: d.c0,
             b: d.b,
             rho0: c.rho0,
@@ -69,7 +72,7 @@ impl SimParams {
             alpha: c.alpha,
             delta: c.delta,
             diffusion: c.density_diffusion,
-            eta2: 0.01 * d.h * d.h,
+            eta2: d.eta2(),
             cfl: c.cfl,
             dt_initial: d.dt_initial,
             dt_min: d.dt_min,
@@ -94,6 +97,7 @@ impl SimParams {
         Self {
             dp,
             h,
+            support: flume_core::kernel::support(h),
             c0,
             b: flume_core::eos::tait_b(c0, rho0, gamma),
             rho0,
@@ -103,7 +107,7 @@ impl SimParams {
             alpha: 0.01,
             delta: 0.1,
             diffusion: DensityDiffusion::None,
-            eta2: 0.01 * h * h,
+            eta2: flume_core::kernel::eta2(h),
             cfl,
             dt_initial: cfl * h / c0,
             dt_min: 0.05 * h / c0,

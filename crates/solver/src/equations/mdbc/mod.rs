@@ -340,7 +340,7 @@ pub(crate) fn cpu_pass(
                 let cell = cells.cell;
                 let rel = [q.pos[0] - o[0], q.pos[1] - o[1]];
                 let gr = [rel[0] + 2.0 * nv[0], rel[1] + 2.0 * nv[1]];
-                let support2 = 4.0 * p.h * p.h;
+                let support2 = p.support * p.support;
                 let nbrs = (z0..=z1)
                     .flat_map(move |z| (x0..=x1).map(move |x| (x, z)))
                     .flat_map(move |(x, z)| {
