@@ -495,17 +495,11 @@ fn profiles(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError
     for p in &r.profiles {
         let _ = writeln!(
             m,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} |",
             p.label,
             f4(p.x),
             f4(p.local_height),
-            f4(p.u_rms_nominal),
-            f4(p.u_rms_local),
-            f1(p.p_rms_nominal),
-            f1(p.p_rms_local),
-            f4(p.u_top),
-            f4(p.u_top_exact),
-            f4(p.z_top)
+            profile_cells(p, f1)
         );
     }
     let all: Vec<&Profile> = r.sph.crests.iter().chain(&r.sph.troughs).collect();
@@ -588,6 +582,22 @@ fn profiles(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError
     Ok(())
 }
 
+/// The cells of a profile row after its label (and position): RMS du and dp with H nominal
+/// and local (dp written by `p_fmt`), u at the highest sample with fluid, the exact u there
+/// and its z.
+fn profile_cells(p: &ProfileRow, p_fmt: fn(f64) -> String) -> String {
+    format!(
+        "{} | {} | {} | {} | {} | {} | {}",
+        f4(p.u_rms_nominal),
+        f4(p.u_rms_local),
+        p_fmt(p.p_rms_nominal),
+        p_fmt(p.p_rms_local),
+        f4(p.u_top),
+        f4(p.u_top_exact),
+        f4(p.z_top)
+    )
+}
+
 /// Section 3b: the phase-averaged profiles.
 fn phase_average(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError> {
     // 3b. phase-averaged profiles
@@ -610,18 +620,8 @@ fn phase_average(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), Post
         let _ = writeln!(m, "| | RMS du, H nominal [m/s] | RMS du, H local [m/s] | RMS dp, H nominal [Pa] | RMS dp, H local [Pa] | u at z [m/s] | u exact there [m/s] | z [m] |");
         let _ = writeln!(m, "|---|---|---|---|---|---|---|---|");
         for p in &pa.rows {
-            let _ = writeln!(
-                m,
-                "| {} | {} | {} | {:.1} | {:.1} | {} | {} | {} |",
-                p.label,
-                f4(p.u_rms_nominal),
-                f4(p.u_rms_local),
-                p.p_rms_nominal,
-                p.p_rms_local,
-                f4(p.u_top),
-                f4(p.u_top_exact),
-                f4(p.z_top)
-            );
+            let p_fmt = |v: f64| format!("{v:.1}");
+            let _ = writeln!(m, "| {} | {} |", p.label, profile_cells(p, p_fmt));
         }
         let _ = writeln!(
             m,
