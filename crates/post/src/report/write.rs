@@ -223,6 +223,45 @@ impl Figs {
         self.files.extend(plot::write(&self.pd.join(stem), &chart)?);
         Ok(Some(format!("plots/{stem}.png")))
     }
+
+    /// A profile figure: quantity `(name, unit)` across, z up, without markers.
+    fn profile(
+        &mut self,
+        stem: &str,
+        title: &str,
+        (name, unit): (&str, &str),
+        curves: &[Curve],
+    ) -> Result<Option<String>, PostError> {
+        let x_label = format!("{name} [{unit}]");
+        let chart = Chart {
+            title,
+            x_label: &x_label,
+            y_label: "z [m]",
+            curves,
+            markers: false,
+        };
+        self.fig(stem, chart)
+    }
+
+    /// A bed-line figure: `x_label` across, quantity `(name, unit)` up, without markers.
+    fn bed(
+        &mut self,
+        stem: &str,
+        title: &str,
+        x_label: &str,
+        (name, unit): (&str, &str),
+        curves: &[Curve],
+    ) -> Result<Option<String>, PostError> {
+        let y_label = format!("{name} [{unit}]");
+        let chart = Chart {
+            title,
+            x_label,
+            y_label: &y_label,
+            curves,
+            markers: false,
+        };
+        self.fig(stem, chart)
+    }
 }
 
 /// A figure's image line in report.md, where it was drawn.
@@ -503,7 +542,7 @@ fn profiles(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError
         );
     }
     let all: Vec<&Profile> = r.sph.crests.iter().chain(&r.sph.troughs).collect();
-    for (k, (name, unit)) in QUANTITIES.iter().enumerate() {
+    for (k, (name, _)) in QUANTITIES.iter().enumerate() {
         let pick = |p: &Profile| profile_points(p, k);
         for sp in &all {
             let i = r
@@ -537,17 +576,8 @@ fn profiles(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError
                 sp.x,
                 crate::plot::fmt_time(r.time, r.time_digits)
             );
-            let xl = format!("{name} [{unit}]");
-            let f = figs.fig(
-                &format!("profile_{}_{name}", sp.label),
-                Chart {
-                    title: &title,
-                    x_label: &xl,
-                    y_label: "z [m]",
-                    curves: &curves,
-                    markers: false,
-                },
-            )?;
+            let stem = format!("profile_{}_{name}", sp.label);
+            let f = figs.profile(&stem, &title, QUANTITIES[k], &curves)?;
             if k == 0 || k == 2 {
                 img(m, &title, f);
             }
@@ -563,17 +593,8 @@ fn profiles(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError
                 |x| x,
             );
             let title = format!("{name} along the bed (z = {:.4} m), {}", b.z, b.label);
-            let yl = format!("{name} [{unit}]");
-            let f = figs.fig(
-                &format!("bed_{}_{name}", b.label),
-                Chart {
-                    title: &title,
-                    x_label: "x [m]",
-                    y_label: &yl,
-                    curves: &curves,
-                    markers: false,
-                },
-            )?;
+            let stem = format!("bed_{}_{name}", b.label);
+            let f = figs.bed(&stem, &title, "x [m]", QUANTITIES[k], &curves)?;
             if k != 1 {
                 img(m, &title, f);
             }
@@ -648,7 +669,7 @@ fn phase_average(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), Post
             );
         }
         let _ = writeln!(m);
-        for (k, (name, unit)) in QUANTITIES.iter().enumerate() {
+        for (k, (name, _)) in QUANTITIES.iter().enumerate() {
             let pick = |p: &Profile| profile_points(p, k);
             let mut curves = Vec::new();
             for i in 0..pa.sph.len() {
@@ -674,17 +695,8 @@ fn phase_average(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), Post
                 });
             }
             let title = format!("phase-averaged {name} at x = {} m", fmt_coord(pa.x));
-            let xl = format!("{name} [{unit}]");
-            let f = figs.fig(
-                &format!("phase_average_{name}"),
-                Chart {
-                    title: &title,
-                    x_label: &xl,
-                    y_label: "z [m]",
-                    curves: &curves,
-                    markers: false,
-                },
-            )?;
+            let stem = format!("phase_average_{name}");
+            let f = figs.profile(&stem, &title, QUANTITIES[k], &curves)?;
             img(m, &title, f);
             if let (Some(b), [en, el]) = (&pa.bed, &pa.bed_exact[..]) {
                 let curves = bed_curves(
@@ -700,17 +712,9 @@ fn phase_average(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), Post
                     "phase-averaged {name} along the bed (z = {:.4} m), crest to trough",
                     b.z
                 );
-                let yl = format!("{name} [{unit}]");
-                let f = figs.fig(
-                    &format!("phase_average_bed_{name}"),
-                    Chart {
-                        title: &title,
-                        x_label: "distance from the crest [m]",
-                        y_label: &yl,
-                        curves: &curves,
-                        markers: false,
-                    },
-                )?;
+                let stem = format!("phase_average_bed_{name}");
+                let along = "distance from the crest [m]";
+                let f = figs.bed(&stem, &title, along, QUANTITIES[k], &curves)?;
                 img(m, &title, f);
             }
         }
