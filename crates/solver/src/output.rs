@@ -81,21 +81,17 @@ impl Outputs {
                 std::fs::remove_file(ent.path()).map_err(|e| SolverError::io(&ent.path(), e))?;
             }
         }
-        Ok(Self {
-            dir: dir.clone(),
-            opts: FrameOptions {
-                arrays: arrays.to_vec(),
-                f64_points: false,
-            },
+        let run_log = format!("{}\n", csv.header(RUN_LOG_HEADER));
+        let removed_log = format!("{}\n", csv.header(REMOVED_HEADER));
+        Ok(Self::with(
+            dir,
             types,
-            series: Vec::new(),
-            run_log: format!("{}\n", csv.header(RUN_LOG_HEADER)),
-            removed_log: format!("{}\n", csv.header(REMOVED_HEADER)),
-            buf: ParticleSet::default(),
-            press: Vec::new(),
-            order: Vec::new(),
-            csv: csv.clone(),
-        })
+            arrays,
+            Vec::new(),
+            run_log,
+            removed_log,
+            csv,
+        ))
     }
 
     /// The outputs of an interrupted run: the frames in `series` are kept, later ones (written
@@ -132,7 +128,28 @@ impl Outputs {
         write_series(&dir.series(), &series)?;
         write_text(&dir.run_log(), &run_log)?;
         write_text(&dir.removed_log(), &removed_log)?;
-        Ok(Self {
+        Ok(Self::with(
+            dir,
+            types,
+            arrays,
+            series,
+            run_log,
+            removed_log,
+            csv,
+        ))
+    }
+
+    /// The outputs with these frames and log texts so far.
+    fn with(
+        dir: &CaseDir,
+        types: OutputTypes,
+        arrays: &[String],
+        series: Vec<SeriesEntry>,
+        run_log: String,
+        removed_log: String,
+        csv: &CsvSettings,
+    ) -> Self {
+        Self {
             dir: dir.clone(),
             opts: FrameOptions {
                 arrays: arrays.to_vec(),
@@ -146,7 +163,7 @@ impl Outputs {
             press: Vec::new(),
             order: Vec::new(),
             csv: csv.clone(),
-        })
+        }
     }
 
     /// The frames written, the run log and the removal log (for a checkpoint).

@@ -354,23 +354,19 @@ impl Backend for CpuBackend {
 
     fn step(&mut self, dt: f64, paddle: &PaddleState) -> StepStats {
         let p = self.params;
+        let update = |paddle| Update {
+            dt,
+            g: p.g,
+            rho0: p.rho0,
+            paddle,
+        };
         self.sort_and_prepare();
         if let Some(k) = self.mdbc.as_ref().map(|m| m.paddle) {
             self.apply_mdbc(k);
         }
         let pre = self.interact();
         let t0 = Instant::now();
-        integrate::predictor(
-            &mut self.parts,
-            &self.ace,
-            &self.drho,
-            &Update {
-                dt,
-                g: p.g,
-                rho0: p.rho0,
-                paddle: paddle.half,
-            },
-        );
+        integrate::predictor(&mut self.parts, &self.ace, &self.drho, &update(paddle.half));
         self.times.integration += t0.elapsed();
         self.refresh_hot();
         self.apply_mdbc(paddle.half);
@@ -380,12 +376,7 @@ impl Backend for CpuBackend {
             &mut self.parts,
             &self.ace,
             &self.drho,
-            &Update {
-                dt,
-                g: p.g,
-                rho0: p.rho0,
-                paddle: paddle.full,
-            },
+            &update(paddle.full),
             &p.domain,
             (p.rho_min, p.rho_max),
         );
