@@ -28,6 +28,7 @@
 
 mod build;
 mod exact;
+mod figs;
 mod phase;
 mod theory;
 mod write;

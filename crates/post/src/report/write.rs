@@ -1,5 +1,6 @@
 //! report.md, report.json, the report's CSV files and its plots ([`write`]).
 
+use super::figs::{img, Figs};
 use super::*;
 
 /// Curves of quantity `k` (0: u, 1: v, 2: pressure) along labelled bed lines, x mapped by
@@ -204,71 +205,6 @@ pub fn write(
     write_table(&p, style, &header, &rows)?;
     files.push(p);
     Ok(files)
-}
-
-/// The report's figures: drawn under `pd` with `plots`, each file written listed in `files`.
-struct Figs {
-    pd: PathBuf,
-    plots: bool,
-    files: Vec<PathBuf>,
-}
-
-impl Figs {
-    /// Draws `chart` as `plots/STEM.png` (and .svg); returns the link for report.md, none
-    /// without plots.
-    fn fig(&mut self, stem: &str, chart: Chart) -> Result<Option<String>, PostError> {
-        if !self.plots {
-            return Ok(None);
-        }
-        self.files.extend(plot::write(&self.pd.join(stem), &chart)?);
-        Ok(Some(format!("plots/{stem}.png")))
-    }
-
-    /// A profile figure: quantity `(name, unit)` across, z up, without markers.
-    fn profile(
-        &mut self,
-        stem: &str,
-        title: &str,
-        (name, unit): (&str, &str),
-        curves: &[Curve],
-    ) -> Result<Option<String>, PostError> {
-        let x_label = format!("{name} [{unit}]");
-        let chart = Chart {
-            title,
-            x_label: &x_label,
-            y_label: "z [m]",
-            curves,
-            markers: false,
-        };
-        self.fig(stem, chart)
-    }
-
-    /// A bed-line figure: `x_label` across, quantity `(name, unit)` up, without markers.
-    fn bed(
-        &mut self,
-        stem: &str,
-        title: &str,
-        x_label: &str,
-        (name, unit): (&str, &str),
-        curves: &[Curve],
-    ) -> Result<Option<String>, PostError> {
-        let y_label = format!("{name} [{unit}]");
-        let chart = Chart {
-            title,
-            x_label,
-            y_label: &y_label,
-            curves,
-            markers: false,
-        };
-        self.fig(stem, chart)
-    }
-}
-
-/// A figure's image line in report.md, where it was drawn.
-fn img(m: &mut String, alt: &str, f: Option<String>) {
-    if let Some(f) = f {
-        let _ = writeln!(m, "\n![{alt}]({f})\n");
-    }
 }
 
 /// Why a section was skipped, where it was.
