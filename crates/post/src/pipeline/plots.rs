@@ -12,6 +12,28 @@ pub(super) fn spread(len: usize, n: usize) -> Vec<usize> {
     v
 }
 
+/// One curve at each of up to four output times spread over `times` (labelled with the time
+/// to `digits`), through the set's probes: `point(t, i, probe)` for time index t, probe i.
+fn snapshot_curves(
+    set: &ProbeSet,
+    times: &[f64],
+    digits: usize,
+    point: impl Fn(usize, usize, &probes::Probe) -> (f64, f64),
+) -> Vec<Curve> {
+    spread(times.len(), 4)
+        .into_iter()
+        .map(|t| Curve {
+            label: format!("t = {} s", plot::fmt_time(times[t], digits)),
+            points: set
+                .points
+                .iter()
+                .enumerate()
+                .map(|(i, p)| point(t, i, p))
+                .collect(),
+        })
+        .collect()
+}
+
 pub(super) fn plot_set(
     dir: &Path,
     set: &ProbeSet,
@@ -49,18 +71,7 @@ pub(super) fn plot_set(
                     },
                 )?);
                 if set.kind == ProbeKind::Elevation && set.points.len() >= 4 {
-                    let curves: Vec<Curve> = spread(times.len(), 4)
-                        .into_iter()
-                        .map(|t| Curve {
-                            label: format!("t = {} s", plot::fmt_time(times[t], digits)),
-                            points: set
-                                .points
-                                .iter()
-                                .enumerate()
-                                .map(|(i, p)| (p.x, col(t, i, k)))
-                                .collect(),
-                        })
-                        .collect();
+                    let curves = snapshot_curves(set, times, digits, |t, i, p| (p.x, col(t, i, k)));
                     let title = format!("{}: eta along the flume", set.name);
                     files.extend(plot::write(
                         &dir.join(format!("{}_{}_along_x", set.name, var.name())),
@@ -87,24 +98,13 @@ pub(super) fn plot_set(
                         ((p.x - x0.0).powi(2) + (p.z - x0.1).powi(2)).sqrt()
                     }
                 };
-                let curves: Vec<Curve> = spread(times.len(), 4)
-                    .into_iter()
-                    .map(|t| Curve {
-                        label: format!("t = {} s", plot::fmt_time(times[t], digits)),
-                        points: set
-                            .points
-                            .iter()
-                            .enumerate()
-                            .map(|(i, p)| {
-                                if vertical {
-                                    (col(t, i, k), along(p))
-                                } else {
-                                    (along(p), col(t, i, k))
-                                }
-                            })
-                            .collect(),
-                    })
-                    .collect();
+                let curves = snapshot_curves(set, times, digits, |t, i, p| {
+                    if vertical {
+                        (col(t, i, k), along(p))
+                    } else {
+                        (along(p), col(t, i, k))
+                    }
+                });
                 let title = format!("{}: {} along the {}", set.name, var.name(), set.kind.name());
                 let a_label = if vertical {
                     "z [m]"
