@@ -449,7 +449,16 @@ pub fn crest_analysis(
 pub fn crest_label(ex: &[Extremum], g: usize) -> String {
     let e = ex[g];
     let n = ex[..=g].iter().filter(|o| o.crest == e.crest).count();
-    format!("{}{n}", if e.crest { "crest" } else { "trough" })
+    format!("{}{n}", kind_name(e.crest))
+}
+
+/// An extremum's kind in words: `crest` or `trough`.
+pub fn kind_name(crest: bool) -> &'static str {
+    if crest {
+        "crest"
+    } else {
+        "trough"
+    }
 }
 
 #[cfg(test)]

@@ -86,11 +86,7 @@ fn extrema_rows(c: &CrestResult, depth: f64) -> Vec<Vec<String>> {
         .map(|(g, e)| {
             vec![
                 analysis::crest_label(ex, g),
-                if e.crest {
-                    "crest".into()
-                } else {
-                    "trough".into()
-                },
+                analysis::kind_name(e.crest).into(),
                 fmt_coord(e.x),
                 fmt_value(e.eta),
                 fmt_value(depth + e.eta),
@@ -114,16 +110,9 @@ fn profile_rows(c: &CrestResult, depth: f64, rho_g: f64) -> Vec<Vec<String>> {
         .iter()
         .map(|q| {
             let zs = depth + ex[q.group].eta;
-            vec![
-                analysis::crest_label(ex, q.group),
-                fmt_coord(q.x),
-                fmt_coord(q.z),
-                fmt_value(q.s),
-                fmt_value(q.u),
-                fmt_value(q.v),
-                fmt_value(q.p),
-                fmt_value(rho_g * (zs - q.z)),
-            ]
+            let mut row = point_cells(analysis::crest_label(ex, q.group), q);
+            row.push(fmt_value(rho_g * (zs - q.z)));
+            row
         })
         .collect()
 }
@@ -132,18 +121,21 @@ fn profile_rows(c: &CrestResult, depth: f64, rho_g: f64) -> Vec<Vec<String>> {
 fn bed_rows(c: &CrestResult) -> Vec<Vec<String>> {
     c.bed
         .iter()
-        .map(|q| {
-            vec![
-                segment_label(&c.extrema, q.group),
-                fmt_coord(q.x),
-                fmt_coord(q.z),
-                fmt_value(q.s),
-                fmt_value(q.u),
-                fmt_value(q.v),
-                fmt_value(q.p),
-            ]
-        })
+        .map(|q| point_cells(segment_label(&c.extrema, q.group), q))
         .collect()
+}
+
+/// A profile or bed sample's cells: `label`, x, z, its normalised coordinate s, u, w, p.
+fn point_cells(label: String, q: &analysis::ProfilePoint) -> Vec<String> {
+    vec![
+        label,
+        fmt_coord(q.x),
+        fmt_coord(q.z),
+        fmt_value(q.s),
+        fmt_value(q.u),
+        fmt_value(q.v),
+        fmt_value(q.p),
+    ]
 }
 
 /// The name of the bed segment from extremum `g` to the next (`crest1-trough1`).

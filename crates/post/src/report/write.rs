@@ -159,11 +159,7 @@ pub fn write(
         .map(|e| {
             vec![
                 e.label.clone(),
-                if e.crest {
-                    "crest".into()
-                } else {
-                    "trough".into()
-                },
+                analysis::kind_name(e.crest).into(),
                 fmt_coord(e.x),
                 fmt_value(e.eta),
                 e.paper_x.map_or(String::new(), fmt_coord),
