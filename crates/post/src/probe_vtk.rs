@@ -232,7 +232,7 @@ fn write_one(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::probes::{Probe, Variable};
+    use crate::probes::Variable;
     use std::process::Command;
 
     fn set(kind: ProbeKind, vars: Vec<Variable>, pts: &[[f64; 2]]) -> ProbeSet {
@@ -240,15 +240,7 @@ mod tests {
             name: "g".into(),
             kind,
             vars,
-            points: pts
-                .iter()
-                .enumerate()
-                .map(|(i, p)| Probe {
-                    label: format!("p{i}"),
-                    x: p[0],
-                    z: p[1],
-                })
-                .collect(),
+            points: crate::probes::labelled_points(pts),
             z_top: 0.0,
             note: String::new(),
         }

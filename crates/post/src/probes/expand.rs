@@ -259,16 +259,19 @@ fn points_set(cx: &SetCx) -> Result<Expanded, CaseError> {
     if pts.is_empty() {
         return Err(cx.err("points", "no points".into()));
     }
-    let points = pts
-        .iter()
+    Ok(Expanded::plain(labelled_points(pts)))
+}
+
+/// Probes at the points `pts` (x, z), labelled p0, p1, ...
+pub fn labelled_points(pts: &[[f64; 2]]) -> Vec<Probe> {
+    pts.iter()
         .enumerate()
         .map(|(i, p)| Probe {
             label: format!("p{i}"),
             x: p[0],
             z: p[1],
         })
-        .collect();
-    Ok(Expanded::plain(points))
+        .collect()
 }
 
 /// A `line` set: points spaced from `start` to `end`, labelled by x or z where the line is
