@@ -87,25 +87,40 @@ impl CaseDir {
         crate::fsio::write_string_atomic(&cwd.join(LAST_CASE_FILE), &format!("{}\n", abs.display()))
     }
 
-    /// The last case gencase wrote from `cwd`, or an explanation of why there is none.
-    pub fn find_last(cwd: &Path) -> Result<Self, String> {
+    /// The last case gencase wrote from `cwd`, or why there is none.
+    pub fn find_last(cwd: &Path) -> Result<Self, LastCaseError> {
         let f = cwd.join(LAST_CASE_FILE);
-        let text = std::fs::read_to_string(&f).map_err(|_| {
-            format!(
-                "no case directory given and no {LAST_CASE_FILE} in {}: run `gencase CASE.yaml` first, or pass the case directory",
-                cwd.display()
-            )
+        let text = std::fs::read_to_string(&f).map_err(|_| LastCaseError::NoRecord {
+            cwd: cwd.to_path_buf(),
         })?;
         let dir = Self::new(text.trim());
         if !dir.case_file().is_file() {
-            return Err(format!(
-                "{} names {}, which holds no case.yaml: run gencase again, or pass the case directory",
-                f.display(),
-                dir.root.display()
-            ));
+            return Err(LastCaseError::NoCaseFile {
+                record: f,
+                dir: dir.root,
+            });
         }
         Ok(dir)
     }
+}
+
+/// Why no case directory was given or found ([`CaseDir::find_last`]).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum LastCaseError {
+    /// `cwd` holds no record of gencase's last case.
+    #[error("no case directory given and no {LAST_CASE_FILE} in {}: run `gencase CASE.yaml` first, or pass the case directory", cwd.display())]
+    NoRecord {
+        /// Where the record was looked for.
+        cwd: PathBuf,
+    },
+    /// The recorded directory holds no case.yaml.
+    #[error("{} names {}, which holds no case.yaml: run gencase again, or pass the case directory", record.display(), dir.display())]
+    NoCaseFile {
+        /// The record.
+        record: PathBuf,
+        /// The directory it names.
+        dir: PathBuf,
+    },
 }
 
 #[cfg(test)]
@@ -117,13 +132,14 @@ mod tests {
         let cwd = tempfile::tempdir().unwrap();
         assert!(CaseDir::find_last(cwd.path())
             .unwrap_err()
+            .to_string()
             .contains("gencase"));
         let dir = CaseDir::new(cwd.path().join("out/x"));
         std::fs::create_dir_all(&dir.root).unwrap();
         dir.record_last(cwd.path()).unwrap();
-        assert!(CaseDir::find_last(cwd.path())
-            .unwrap_err()
-            .contains("no case.yaml"));
+        let e = CaseDir::find_last(cwd.path()).unwrap_err();
+        assert!(matches!(e, LastCaseError::NoCaseFile { .. }), "{e}");
+        assert!(e.to_string().contains("no case.yaml"), "{e}");
         std::fs::write(dir.case_file(), "x").unwrap();
         assert_eq!(CaseDir::find_last(cwd.path()).unwrap(), dir);
     }

@@ -295,7 +295,7 @@ pub fn remove_stale_temporaries(dir: &CaseDir) -> Result<usize, SolverError> {
 pub fn case_dir(opts: &Options, cwd: &Path) -> Result<CaseDir, SolverError> {
     let dir = match &opts.case_dir {
         Some(d) => CaseDir::new(cwd.join(d)),
-        None => CaseDir::find_last(cwd).map_err(SolverError::NoCase)?,
+        None => CaseDir::find_last(cwd).map_err(|e| SolverError::NoCase(e.to_string()))?,
     };
     if !dir.root.is_dir() {
         return Err(SolverError::NoCase(format!(
@@ -619,7 +619,7 @@ fn make_backend(
     log.info(&format!("GPU backend on {}", g.adapter()));
     if opts.bench.is_some() {
         device::bench_guard(g.adapter(), opts.bench_allow_cpu_adapter)
-            .map_err(SolverError::Device)?;
+            .map_err(|e| SolverError::Device(e.to_string()))?;
         // one wait per step instead of six (the pure throughput), unless the phases are to
         // be timed apart
         g.set_phase_timing(opts.bench_phases);

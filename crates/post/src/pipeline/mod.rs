@@ -127,7 +127,9 @@ fn resolve_case_dir(
     let (dir, from_file) = match (&opts.case, &lf.case) {
         (Some(c), _) => (opts.cwd.join(c), false),
         (None, Some(c)) => (opts.cwd.join(&base).join(c), true),
-        (None, None) => return CaseDir::find_last(&opts.cwd).map_err(PostError::msg),
+        (None, None) => {
+            return CaseDir::find_last(&opts.cwd).map_err(|e| PostError::msg(e.to_string()))
+        }
     };
     let dir = CaseDir::new(dir);
     let problem = if !dir.root.is_dir() {

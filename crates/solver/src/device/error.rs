@@ -23,6 +23,12 @@ pub enum GpuError {
     /// The particles cannot be stepped (as on the CPU).
     #[error(transparent)]
     Input(#[from] crate::step::input::InputError),
+    /// `--device auto` found only a CPU implementation of the GPU API.
+    #[error("the only adapter, {0}, is a CPU implementation")]
+    OnlyCpuAdapter(String),
+    /// A GPU benchmark on a CPU implementation, not asked for.
+    #[error("refusing to report a GPU benchmark figure on {0}: it is a CPU implementation; ask explicitly to measure it anyway (the figure is then not a GPU figure)")]
+    CpuBenchmark(String),
     /// A particle id needs more than the 30 bits the GPU tags hold.
     #[error("particle id {id} is too large for the GPU backend (at most 2^30 - 1)")]
     IdTooLarge {

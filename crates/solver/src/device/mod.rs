@@ -116,21 +116,18 @@ pub fn probe_adapter() -> Result<AdapterSummary, GpuError> {
 /// What `--device auto` should do: `Ok(adapter)` when the adapter is a real GPU, else
 /// `Err(why)` (no adapter, or a CPU implementation such as lavapipe/llvmpipe), a message for
 /// "using the CPU backend (...)".
-pub fn auto_choice() -> Result<AdapterSummary, String> {
-    match probe_adapter() {
-        Ok(a) if !a.is_cpu => Ok(a),
-        Ok(a) => Err(format!("the only adapter, {a}, is a CPU implementation")),
-        Err(e) => Err(e.to_string()),
+pub fn auto_choice() -> Result<AdapterSummary, GpuError> {
+    match probe_adapter()? {
+        a if !a.is_cpu => Ok(a),
+        a => Err(GpuError::OnlyCpuAdapter(a.to_string())),
     }
 }
 
 /// Whether a benchmark may report a GPU figure on `adapter`: not on a CPU implementation
 /// unless `allow_cpu` (and then the figure must be labelled as not a GPU figure).
-pub fn bench_guard(adapter: &AdapterSummary, allow_cpu: bool) -> Result<(), String> {
+pub fn bench_guard(adapter: &AdapterSummary, allow_cpu: bool) -> Result<(), GpuError> {
     if adapter.is_cpu && !allow_cpu {
-        Err(format!(
-            "refusing to report a GPU benchmark figure on {adapter}: it is a CPU implementation; ask explicitly to measure it anyway (the figure is then not a GPU figure)"
-        ))
+        Err(GpuError::CpuBenchmark(adapter.to_string()))
     } else {
         Ok(())
     }
