@@ -27,15 +27,69 @@ pub fn shown(s: &str) -> String {
     crate::message::elide(s, MAX_SHOWN_CHARS)
 }
 
+/// A `--set` that cannot be applied; `set` is the override as given, cut to
+/// [`MAX_SHOWN_CHARS`].
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum SetError {
+    /// No `=`.
+    #[error("--set {set}: expected KEY=VALUE (a dotted key and a YAML value)")]
+    NotKeyValue {
+        /// The override.
+        set: String,
+    },
+    /// `a..b`, `.a` or `a.`.
+    #[error(
+        "--set {set}: the key has an empty part (expected a dotted key such as crests.0.time)"
+    )]
+    EmptyKeyPart {
+        /// The override.
+        set: String,
+    },
+    /// The value does not parse as YAML.
+    #[error("--set {set}: the value is not YAML: {why}")]
+    NotYaml {
+        /// The override.
+        set: String,
+        /// The YAML parser's message.
+        why: String,
+    },
+    /// A list entered by name.
+    #[error("--set {set}: `{at}` is a list: index it by number (e.g. `{at}.0`)")]
+    ListByName {
+        /// The override.
+        set: String,
+        /// The list's key.
+        at: String,
+    },
+    /// An index past the end of a list (one past appends).
+    #[error(
+        "--set {set}: `{at}` has {len} item(s): index {index} is beyond its end (at most {len})"
+    )]
+    BeyondEnd {
+        /// The override.
+        set: String,
+        /// The list's key.
+        at: String,
+        /// Its items.
+        len: usize,
+        /// The index asked for.
+        index: usize,
+    },
+    /// A key below a plain value.
+    #[error("--set {set}: `{at}` is a value, not a section or a list")]
+    NotASection {
+        /// The override.
+        set: String,
+        /// The value's key.
+        at: String,
+    },
+}
+
 /// Parses `KEY=VALUE` (the value as YAML).
-pub fn parse(s: &str) -> Result<Set, String> {
-    let shown_s = shown(s);
-    let s_full = s;
-    let s = shown_s.as_str();
-    let Some((key, value)) = s_full.split_once('=') else {
-        return Err(format!(
-            "--set {s}: expected KEY=VALUE (a dotted key and a YAML value)"
-        ));
+pub fn parse(s: &str) -> Result<Set, SetError> {
+    let set = shown(s);
+    let Some((key, value)) = s.split_once('=') else {
+        return Err(SetError::NotKeyValue { set });
     };
     let key: Vec<String> = key
         .trim()
@@ -43,22 +97,18 @@ pub fn parse(s: &str) -> Result<Set, String> {
         .map(|k| k.trim().to_string())
         .collect();
     if key.iter().any(String::is_empty) {
-        return Err(format!(
-            "--set {s}: the key has an empty part (expected a dotted key such as crests.0.time)"
-        ));
+        return Err(SetError::EmptyKeyPart { set });
     }
     let value: Value = if value.trim().is_empty() {
         Value::Null
     } else {
-        serde_norway::from_str(value).map_err(|e| {
-            format!(
-                "--set {s}: the value is not YAML: {}",
-                crate::message::elide_quoted(&e.to_string())
-            )
+        serde_norway::from_str(value).map_err(|e| SetError::NotYaml {
+            set: set.clone(),
+            why: crate::message::elide_quoted(&e.to_string()),
         })?
     };
     Ok(Set {
-        text: s_full.to_string(),
+        text: s.to_string(),
         key,
         value,
     })
@@ -66,8 +116,8 @@ pub fn parse(s: &str) -> Result<Set, String> {
 
 /// Applies `set` to the YAML tree `root`: mappings are entered by key (created where
 /// missing), lists by index (an index one past the end appends an item).
-pub fn apply(root: &mut Value, set: &Set) -> Result<(), String> {
-    let text = shown(&set.text);
+pub fn apply(root: &mut Value, set: &Set) -> Result<(), SetError> {
+    let text = || shown(&set.text);
     let mut node = root;
     for (i, part) in set.key.iter().enumerate() {
         let index = part.parse::<usize>().ok();
@@ -84,21 +134,18 @@ pub fn apply(root: &mut Value, set: &Set) -> Result<(), String> {
                 .or_insert(Value::Null),
             Value::Sequence(list) => {
                 let Some(k) = index else {
-                    return Err(format!(
-                        "--set {}: `{}` is a list: index it by number (e.g. `{}.0`)",
-                        text,
-                        here(),
-                        here()
-                    ));
+                    return Err(SetError::ListByName {
+                        set: text(),
+                        at: here(),
+                    });
                 };
                 if k > list.len() {
-                    return Err(format!(
-                        "--set {}: `{}` has {} item(s): index {k} is beyond its end (at most {})",
-                        text,
-                        here(),
-                        list.len(),
-                        list.len()
-                    ));
+                    return Err(SetError::BeyondEnd {
+                        set: text(),
+                        at: here(),
+                        len: list.len(),
+                        index: k,
+                    });
                 }
                 if k == list.len() {
                     list.push(Value::Null);
@@ -106,11 +153,10 @@ pub fn apply(root: &mut Value, set: &Set) -> Result<(), String> {
                 &mut list[k]
             }
             _ => {
-                return Err(format!(
-                    "--set {}: `{}` is a value, not a section or a list",
-                    text,
-                    here()
-                ))
+                return Err(SetError::NotASection {
+                    set: text(),
+                    at: here(),
+                })
             }
         };
     }
@@ -164,7 +210,7 @@ pub fn parse_with<T: serde::de::DeserializeOwned>(
     }
     let parsed: Vec<Set> = sets
         .iter()
-        .map(|s| parse(s).map_err(|m| CaseError::whole_file(path, m)))
+        .map(|s| parse(s).map_err(|e| CaseError::whole_file(path, e.to_string())))
         .collect::<Result<_, _>>()?;
     let mut root: Value = if text.trim().is_empty() {
         Value::Mapping(Default::default())
@@ -172,7 +218,7 @@ pub fn parse_with<T: serde::de::DeserializeOwned>(
         serde_norway::from_str(text).map_err(|e| CaseError::from_yaml(path, &e))?
     };
     for s in &parsed {
-        apply(&mut root, s).map_err(|m| CaseError::whole_file(path, m))?;
+        apply(&mut root, s).map_err(|e| CaseError::whole_file(path, e.to_string()))?;
     }
     // parsed from text (not from the tree), so that errors carry the field's whole path
     let merged = serde_norway::to_string(&root)
@@ -224,20 +270,37 @@ mod tests {
     #[test]
     fn bad_overrides_say_what_is_wrong() {
         let e = parse("report.time").unwrap_err();
-        assert!(e.contains("KEY=VALUE"), "{e}");
-        let e = parse("report..time=1").unwrap_err();
+        assert!(matches!(e, SetError::NotKeyValue { .. }), "{e}");
+        assert!(e.to_string().contains("KEY=VALUE"), "{e}");
+        let e = parse("report..time=1").unwrap_err().to_string();
         assert!(e.contains("empty part"), "{e}");
-        let e = parse("report.time=[1").unwrap_err();
+        let e = parse("report.time=[1").unwrap_err().to_string();
         assert!(e.contains("not YAML"), "{e}");
         let mut v = tree("report: {time: 1}\ncrests: [{time: 1}]\n");
         let e = apply(&mut v, &parse("crests.3.time=1").unwrap()).unwrap_err();
         assert!(
+            matches!(
+                &e,
+                SetError::BeyondEnd {
+                    len: 1,
+                    index: 3,
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        let e = e.to_string();
+        assert!(
             e.contains("`crests` has 1 item") && e.contains("index 3"),
             "{e}"
         );
-        let e = apply(&mut v, &parse("crests.time=1").unwrap()).unwrap_err();
+        let e = apply(&mut v, &parse("crests.time=1").unwrap())
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("`crests` is a list"), "{e}");
-        let e = apply(&mut v, &parse("report.time.x=1").unwrap()).unwrap_err();
+        let e = apply(&mut v, &parse("report.time.x=1").unwrap())
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("`report.time` is a value"), "{e}");
     }
 

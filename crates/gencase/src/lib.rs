@@ -67,8 +67,8 @@ pub fn apply_sets(case: &CaseFile, sets: &[String]) -> anyhow::Result<CaseFile> 
     }
     let mut root = serde_norway::to_value(case)?;
     for s in sets {
-        let set = sets::parse(s).map_err(anyhow::Error::msg)?;
-        sets::apply(&mut root, &set).map_err(anyhow::Error::msg)?;
+        let set = sets::parse(s)?;
+        sets::apply(&mut root, &set)?;
     }
     serde_norway::from_value(root).map_err(|e| {
         let mut msg = e.to_string();
