@@ -52,6 +52,9 @@ pub mod signals;
 pub mod step;
 pub mod timestep;
 
+#[cfg(test)]
+mod testutil;
+
 pub use step::{backend, params};
 
 use crate::step::input::InputError;

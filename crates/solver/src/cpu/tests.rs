@@ -3,6 +3,7 @@
 use super::*;
 use crate::motion::PaddleState;
 use crate::step::backend::{Backend, StepStats};
+use crate::testutil::lcg;
 use crate::timestep::TimeStep;
 use flume_core::case::BoxSpec;
 
@@ -75,14 +76,6 @@ fn backend_positions_are_f64() {
     let exact = 27.0 + 0.01_f32 as f64 * 9.16e-5 * 1e4;
     assert!((x - exact).abs() < 1e-6 * exact, "x {x} vs {exact}");
     assert!((x - 27.0) > 9e-3);
-}
-
-/// Pseudo-random numbers in [0, 1).
-fn lcg(seed: &mut u64) -> f64 {
-    *seed = seed
-        .wrapping_mul(6364136223846793005)
-        .wrapping_add(1442695040888963407);
-    (*seed >> 11) as f64 / (1u64 << 53) as f64
 }
 
 /// Pressure and viscous forces are antisymmetric in each pair: the total momentum rate of an

@@ -22,45 +22,23 @@ mod validate {
         .unwrap_or_else(|e| panic!("{name}: {}", e.emit_to_string(src)));
     }
 
+    /// Every pass's WGSL (and the test probe's) parses and validates.
     #[test]
-    fn cell_index_shader_validates() {
-        check("cell_index", super::neighbours::gpu::CELL_INDEX_SOURCE);
-    }
-    #[test]
-    fn scan_shader_validates() {
-        check("scan", super::neighbours::scan::SOURCE);
-    }
-    #[test]
-    fn sort_shader_validates() {
-        check("sort", super::neighbours::gpu::SORT_SOURCE);
-    }
-    #[test]
-    fn interact_shader_validates() {
-        check("interact", crate::equations::interaction::gpu::SOURCE);
-    }
-    #[test]
-    fn predictor_shader_validates() {
-        check("predictor", super::integration::gpu::PREDICTOR_SOURCE);
-    }
-    #[test]
-    fn corrector_shader_validates() {
-        check("corrector", super::integration::gpu::CORRECTOR_SOURCE);
-    }
-    #[test]
-    fn paddle_shader_validates() {
-        check("paddle", super::integration::gpu::PADDLE_SOURCE);
-    }
-    #[test]
-    fn remove_shader_validates() {
-        check("remove", super::integration::gpu::REMOVE_SOURCE);
-    }
-    #[test]
-    fn mdbc_shader_validates() {
-        check("mdbc", super::mdbc::gpu::SOURCE);
-    }
-    #[test]
-    fn eos_probe_shader_validates() {
-        check("eos probe", super::EOS_PROBE);
+    fn every_shader_validates() {
+        for (name, src) in [
+            ("cell_index", super::neighbours::gpu::CELL_INDEX_SOURCE),
+            ("scan", super::neighbours::scan::SOURCE),
+            ("sort", super::neighbours::gpu::SORT_SOURCE),
+            ("interact", crate::equations::interaction::gpu::SOURCE),
+            ("predictor", super::integration::gpu::PREDICTOR_SOURCE),
+            ("corrector", super::integration::gpu::CORRECTOR_SOURCE),
+            ("paddle", super::integration::gpu::PADDLE_SOURCE),
+            ("remove", super::integration::gpu::REMOVE_SOURCE),
+            ("mdbc", super::mdbc::gpu::SOURCE),
+            ("eos probe", super::EOS_PROBE),
+        ] {
+            check(name, src);
+        }
     }
 }
 
@@ -95,15 +73,8 @@ pub(crate) fn gpu_or_skip(test: &str) -> Option<Gpu> {
 }
 
 use crate::cpu::CpuBackend;
+pub(crate) use crate::testutil::lcg;
 use flume_core::case::{BoxSpec, DensityDiffusion};
-
-/// Pseudo-random numbers in [0, 1).
-pub(crate) fn lcg(seed: &mut u64) -> f64 {
-    *seed = seed
-        .wrapping_mul(6364136223846793005)
-        .wrapping_add(1442695040888963407);
-    (*seed >> 11) as f64 / (1u64 << 53) as f64
-}
 
 /// A jittered tank: fluid block (jitter 0.2 dp, velocities up to 0.5 m/s, densities
 /// 995..1010) over a 3-layer bed and two 3-layer walls, the left one moving; the bed and walls

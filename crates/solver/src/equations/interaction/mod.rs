@@ -505,15 +505,9 @@ fn boundary(i: usize, cx: usize, cz: usize, cells: &CellList, hot: &Lanes, k: &C
 mod tests {
     use super::*;
     use crate::step::SimParams;
+    use crate::testutil::lcg;
     use flume_core::case::BoxSpec;
     use flume_core::eos::tait_pressure;
-
-    fn lcg(seed: &mut u64) -> f64 {
-        *seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (*seed >> 11) as f64 / (1u64 << 53) as f64
-    }
 
     /// A jittered lattice with random densities and velocities, a bed of boundary particles
     /// (the bottom 3 rows, some moving), sorted; returns the cell list, the hot data (sorted)

@@ -199,14 +199,7 @@ impl CellList {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// Pseudo-random numbers in [0, 1) (a fixed LCG, so the test is reproducible).
-    fn lcg(seed: &mut u64) -> f64 {
-        *seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (*seed >> 11) as f64 / (1u64 << 53) as f64
-    }
+    use crate::testutil::lcg;
 
     #[test]
     fn cell_ranges_find_exactly_the_brute_force_neighbours() {
