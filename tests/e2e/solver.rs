@@ -198,28 +198,23 @@ fn still_tank_is_hydrostatic() {
     }
 }
 
-/// Martin & Moyce (1952), square column (n^2 = 1): surge front Z = x/a against
-/// T = t sqrt(g/a), as transcribed in tumaer/jax-sph, validation/ref/dambreak_data.py.
-pub(crate) const MARTIN_MOYCE: [(f64, f64); 18] = [
-    (0.43, 1.11),
-    (0.62, 1.22),
-    (0.80, 1.44),
-    (0.97, 1.67),
-    (1.14, 1.89),
-    (1.29, 2.11),
-    (1.45, 2.33),
-    (1.62, 2.56),
-    (1.76, 2.78),
-    (1.93, 3.00),
-    (2.07, 3.22),
-    (2.24, 3.44),
-    (2.40, 3.67),
-    (2.54, 3.89),
-    (2.71, 4.11),
-    (2.87, 4.33),
-    (3.04, 4.56),
-    (3.21, 4.78),
-];
+/// Martin & Moyce (1952), square column (n^2 = 1): the surge front Z = x/a against
+/// T = t sqrt(g/a), (T, Z) rows from `tests/fixtures/martin_moyce_1952.csv`.
+pub(crate) fn martin_moyce() -> Vec<(f64, f64)> {
+    parse_table(include_str!("../fixtures/martin_moyce_1952.csv"))
+}
+
+/// The rows of a two-column CSV table (comment lines `#` and the header skipped).
+pub(crate) fn parse_table(text: &str) -> Vec<(f64, f64)> {
+    text.lines()
+        .filter(|l| !l.starts_with('#'))
+        .skip(1)
+        .map(|l| {
+            let (a, b) = l.split_once(',').expect("two columns");
+            (a.trim().parse().unwrap(), b.trim().parse().unwrap())
+        })
+        .collect()
+}
 
 /// Linear interpolation in a sorted table.
 /// The dam break's front (the largest x of a fluid particle plus dp/2) against Martin & Moyce
@@ -233,6 +228,7 @@ pub(crate) fn assert_front_follows_martin_moyce(
 ) {
     let g = rc.constants.g;
     let (mut worst, mut n): (f64, usize) = (0.0, 0);
+    let mm = martin_moyce();
     for (t, f) in frames(dir) {
         let p = &f.particles;
         let front = (0..p.len())
@@ -242,7 +238,7 @@ pub(crate) fn assert_front_follows_martin_moyce(
             + rc.dp / 2.0;
         let tt = t * (g / a).sqrt();
         if (1.3..=3.0).contains(&tt) {
-            let (z, zx) = (front / a, interp(&MARTIN_MOYCE, tt));
+            let (z, zx) = (front / a, interp(&mm, tt));
             let err = z / zx - 1.0;
             eprintln!(
                 "{label}: T = {tt:.3}: Z = {z:.3}, Martin & Moyce {zx:.3} ({:+.1} %)",

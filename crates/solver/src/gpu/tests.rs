@@ -911,20 +911,17 @@ fn dam_break_front_on_gpu() {
     let Some(gpu) = gpu_or_skip("dam_break_front_on_gpu") else {
         return;
     };
-    const MM: [(f64, f64); 12] = [
-        (1.29, 2.11),
-        (1.45, 2.33),
-        (1.62, 2.56),
-        (1.76, 2.78),
-        (1.93, 3.00),
-        (2.07, 3.22),
-        (2.24, 3.44),
-        (2.40, 3.67),
-        (2.54, 3.89),
-        (2.71, 4.11),
-        (2.87, 4.33),
-        (3.04, 4.56),
-    ];
+    // Martin & Moyce's (T, Z) rows, the end-to-end tests' fixture
+    let mm: Vec<(f64, f64)> = include_str!(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tests/fixtures/martin_moyce_1952.csv"
+    ))
+    .lines()
+    .filter(|l| !l.starts_with('#'))
+    .skip(1)
+    .filter_map(|l| l.split_once(','))
+    .map(|(t, z)| (t.parse().unwrap(), z.parse().unwrap()))
+    .collect();
     let a = 0.1;
     let (set, p) = dam_break(a / 20.0, a, a, 0.8, 0.3);
     let mut g = GpuBackend::with_gpu(gpu, &set, p, Default::default()).unwrap();
@@ -940,11 +937,11 @@ fn dam_break_front_on_gpu() {
             if !(1.3..=3.0).contains(&tt) {
                 return;
             }
-            let k = MM
+            let k = mm
                 .windows(2)
                 .position(|w| tt >= w[0].0 && tt <= w[1].0)
-                .unwrap_or(MM.len() - 2);
-            let ((x0, y0), (x1, y1)) = (MM[k], MM[k + 1]);
+                .unwrap_or(mm.len() - 2);
+            let ((x0, y0), (x1, y1)) = (mm[k], mm[k + 1]);
             let zx = y0 + (y1 - y0) * (tt - x0) / (x1 - x0);
             let err = front / a / zx - 1.0;
             println!(
