@@ -27,9 +27,9 @@ fn main() {
     let mut case = synthetic_case::case(dp, depth, domain);
     case.name = "bench".into();
     case.source = "bench.yaml".into();
-    case.save(&dir.case_file()).unwrap();
     let mut entries = Vec::new();
     let mut n = 0;
+    let mut counts = case.counts;
     for f in 0..frames {
         let t = f as f64 * 0.05;
         let mut s = ParticleSet::default();
@@ -51,6 +51,9 @@ fn main() {
             }
         }
         n = s.len();
+        counts.fluid = s.count(Kind::Fluid);
+        counts.fixed = s.count(Kind::Fixed);
+        counts.total = n;
         write_frame(&dir.frame(f), &s, &press, t, &FrameOptions::default()).unwrap();
         entries.push(SeriesEntry {
             name: CaseDir::frame_name(f),
@@ -58,6 +61,8 @@ fn main() {
         });
     }
     write_series(&dir.series(), &entries).unwrap();
+    case.counts = counts;
+    case.save(&dir.case_file()).unwrap();
     let side = (probes as f64).sqrt().round() as usize;
     let lines = format!(
         "case: case\nplots: false\nparaview: false\nprobes:\n  - {{name: grid, kind: grid, min: [1, 0.05], max: [17, 1.35], counts: [{side}, {side}]}}\n  - {{name: gauges, kind: elevation, x_range: [1, 10], spacing: 1}}\n"

@@ -83,3 +83,22 @@ pub fn write_case_with(
     write_series(&dir.series(), &entries).unwrap();
     dir
 }
+
+#[cfg(test)]
+mod tests {
+    use flume_core::case::BoxSpec;
+
+    /// The synthetic case is one a program accepts: saved and loaded back, it validates.
+    #[test]
+    fn the_synthetic_case_validates() {
+        let domain = BoxSpec {
+            min: [-0.1, -0.1],
+            max: [2.0, 1.0],
+        };
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("case.yaml");
+        super::case(0.02, 0.5, domain).save(&path).unwrap();
+        let back = flume_core::ResolvedCase::load(&path).unwrap();
+        assert_eq!(back.dp, 0.02);
+    }
+}

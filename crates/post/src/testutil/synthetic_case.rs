@@ -8,9 +8,11 @@ use flume_core::resolve::{
 };
 use flume_core::ResolvedCase;
 
-/// A resolved case with spacing `dp`, still water `depth`, coefh 1.2 and `domain`.
+/// A resolved case with spacing `dp`, still water `depth`, coefh 1.2 and `domain`, that
+/// passes [`ResolvedCase::validate`]: its counts say one fluid particle (set the frames' own
+/// counts before saving it for a program to read).
 pub fn case(dp: f64, depth: f64, domain: BoxSpec) -> ResolvedCase {
-    let constants = Constants {
+    let mut constants = Constants {
         coefh: Some(1.2),
         hswl: Some(depth),
         ..Default::default()
@@ -27,6 +29,7 @@ pub fn case(dp: f64, depth: f64, domain: BoxSpec) -> ResolvedCase {
         domain: Some(domain),
     };
     let derived = Derived::compute(&cf, 1.2, depth);
+    constants.hdp = Some(derived.hdp);
     ResolvedCase {
         format: RESOLVED_FORMAT.into(),
         version: RESOLVED_VERSION,
@@ -40,7 +43,12 @@ pub fn case(dp: f64, depth: f64, domain: BoxSpec) -> ResolvedCase {
         domain,
         paddle: None,
         still_water_level: Some(depth),
-        counts: Counts::default(),
+        counts: Counts {
+            fluid: 1,
+            fixed: 0,
+            moving: 0,
+            total: 1,
+        },
         estimates: Estimates::compute(0, &RunSettings::default()),
         particles: "initial.vtk".into(),
         conventions: CONVENTIONS.into(),
