@@ -3,8 +3,9 @@
 //! NaN, inf, denormals, 1e300, huge counts) in counts, spacings, ranges, times and step_dp.
 //! Each case must return (an error or the sets) without a panic, within seconds, and without
 //! one allocation larger than the biggest set post allows: `MAX_POINTS` probe points plus a
-//! margin. A counting global allocator records the largest single allocation; this file holds
-//! one test, so no other test's allocations are counted.
+//! margin. A counting global allocator records the largest single allocation; the file's tests
+//! take `SERIAL` around what they measure, so no other test's allocations are counted and no
+//! test resets the counter under another.
 
 #[path = "../src/testutil/synthetic_case.rs"]
 mod synthetic_case;
@@ -17,12 +18,16 @@ use proptest::prelude::*;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 /// The system allocator, recording the largest single allocation.
 struct Counting;
 
 static LARGEST: AtomicUsize = AtomicUsize::new(0);
+
+/// Held by each test while it resets, fills and reads `LARGEST` (the tests run in parallel).
+static SERIAL: Mutex<()> = Mutex::new(());
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
@@ -173,11 +178,13 @@ proptest! {
                 text.replace_range(at..end, &insert);
             }
         }
+        let serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
         LARGEST.store(0, Ordering::Relaxed);
         let t0 = Instant::now();
         exercise(&text, &case, &frames);
         let took = t0.elapsed();
         let largest = LARGEST.load(Ordering::Relaxed);
+        drop(serial);
         prop_assert!(took < Duration::from_secs(30), "took {took:?} on\n{text}");
         prop_assert!(largest < BOUND, "an allocation of {largest} bytes (bound {BOUND}) on\n{text}");
     }
@@ -186,6 +193,7 @@ proptest! {
 /// The bound is not vacuous: the counter sees allocations, and a set at the cap stays under it.
 #[test]
 fn the_counter_sees_a_full_set_under_the_bound() {
+    let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     let big: Vec<u8> = Vec::with_capacity(3 << 20);
     assert!(LARGEST.load(Ordering::Relaxed) >= 3 << 20);
     drop(big);
