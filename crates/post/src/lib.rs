@@ -26,6 +26,7 @@ pub mod probe_vtk;
 pub mod probes;
 pub mod reflection;
 pub mod report;
+pub mod report_json;
 pub mod sample;
 pub mod solver_gauges;
 pub mod spectrum;

@@ -13,20 +13,20 @@
 //! crest 1 to the next trough against the normalised position `(x - x_crest) / (x_trough -
 //! x_crest)` (so runs whose crests lie apart overlay); u under crest 1 against z.
 
-mod report_json;
 mod write;
 
-pub use report_json::*;
+pub use crate::report_json::{
+    CaseInfo, RunCheck, RunItem, RunPhaseAverage, RunReport, RunSettings,
+};
 pub use write::write;
 
-use crate::checks::{self, BedLine, Field, Profile};
+use crate::checks::{self, BedLine, Profile};
 use crate::csv_out::{fmt_coord, fmt_value, write_table};
 use crate::plot::{self, Chart, Curve};
 pub use crate::probes::CompareSpec;
 
-use crate::probes::WaveSpec;
 use crate::PostError;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 

@@ -1,5 +1,7 @@
 use super::write::table;
 use super::*;
+use crate::checks::Field;
+use crate::probes::WaveSpec;
 
 fn bed(label: &str, x: &[f64], u: &[f64], v: &[f64]) -> BedLine {
     BedLine {

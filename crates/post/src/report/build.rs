@@ -47,11 +47,12 @@ pub fn build(inp: &Inputs) -> Result<Report, PostError> {
     let (curves_exact, curves_stokes) = fitted_curves(&th, &xs, phase);
     let (exact, lin, l) = (&th.exact, &th.lin, th.l);
     Ok(Report {
+        version: crate::report_json::VERSION,
         time_digits: crate::plot::series_digits(inp.times),
         case: case.name.clone(),
         label: spec.label.clone().unwrap_or_else(|| case.name.clone()),
         run_info: serde_json::to_value(case)
-            .map(|v| crate::compare::CaseInfo::from_case(&v))
+            .map(|v| crate::report_json::CaseInfo::from_case(&v))
             .unwrap_or_default(),
         time: c.time,
         dp: case.dp,

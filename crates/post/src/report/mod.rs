@@ -43,8 +43,10 @@ use phase::*;
 use write::f4;
 
 pub use crate::probes::{CurrentSpec, PaperSpec, PhaseAverageSpec, ReportSpec, WaveSpec};
+use crate::report_json::{CaseInfo, RunReport};
+pub use crate::report_json::{ExtremumRow, GaugeRow, PhaseFit, ProfileRow, Skipped};
 
-use crate::analysis::{self, CrestResult, WaveStats, ZeroCrossing};
+use crate::analysis::{self, CrestResult, ZeroCrossing};
 use crate::checks::{self, BedLine, Check, Field, Profile, Settings};
 use crate::csv_out::{fmt_coord, fmt_num, fmt_value, write_table};
 use crate::plot::{self, Chart, Curve};
@@ -58,94 +60,17 @@ use std::f64::consts::PI;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-/// One crest or trough of the report's table.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct ExtremumRow {
-    /// `crest1`, `trough1`, ...
-    pub label: String,
-    /// True for a crest.
-    pub crest: bool,
-    /// Position [m].
-    pub x: f64,
-    /// Elevation [m].
-    pub eta: f64,
-    /// The paper's nearest position of the same kind within half a wavelength [m].
-    pub paper_x: Option<f64>,
-    /// Where the fitted exact wave puts the nearest crest or trough [m].
-    pub fitted_x: f64,
-    /// Local wave height: a crest's eta less the mean of its neighbouring troughs' (or the
-    /// neighbouring crests' mean less a trough's) [m].
-    pub local_height: f64,
-}
-
-/// The phase fit of the surface.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct PhaseFit {
-    /// Shift x0 [m]: the exact wave's crests at x0 + n L.
-    pub x0: f64,
-    /// Phase k x0 [rad] (eta = eta_exact(theta), theta = k (x - x0)).
-    pub phase: f64,
-    /// RMS of eta - eta_exact(x - x0) [m].
-    pub rms: f64,
-    /// The same fit with second-order Stokes (linear L) [m].
-    pub stokes_x0: f64,
-    /// Its RMS residual [m].
-    pub stokes_rms: f64,
-}
-
-/// Wave statistics at one gauge over its steady window.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct GaugeRow {
-    /// Gauge position [m].
-    pub x: f64,
-    /// The window [s]; empty (to <= from + 2T) when the reflection comes first.
-    pub window: [f64; 2],
-    /// Zero down-crossing statistics over it.
-    #[serde(skip)]
-    pub stats: WaveStats,
-    /// Whole waves.
-    pub waves: usize,
-    /// Mean H [m].
-    pub height: f64,
-    /// Mean T [s].
-    pub period: f64,
-}
-
-/// Profiles under one crest or trough against the theories.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct ProfileRow {
-    /// Label.
-    pub label: String,
-    /// Position [m].
-    pub x: f64,
-    /// Local height used for the second exact wave [m].
-    pub local_height: f64,
-    /// RMS(u_SPH - u_exact) with H nominal, over the samples at least 2h below the surface
-    /// [m/s].
-    pub u_rms_nominal: f64,
-    /// With H local [m/s].
-    pub u_rms_local: f64,
-    /// RMS(p_SPH - p_exact), H nominal [Pa].
-    pub p_rms_nominal: f64,
-    /// With H local [Pa].
-    pub p_rms_local: f64,
-    /// SPH u at the highest sample with fluid [m/s].
-    pub u_top: f64,
-    /// The exact u there, H nominal [m/s].
-    pub u_top_exact: f64,
-    /// Height of that sample [m].
-    pub z_top: f64,
-}
-
 /// The whole report.
 #[derive(Debug, Clone, Serialize)]
 pub struct Report {
+    /// The layout's version, [`crate::report_json::VERSION`].
+    pub version: u32,
     /// Case name.
     pub case: String,
     /// The run's label in a comparison (`report.label`, default the case directory's name).
     pub label: String,
     /// The run's settings (dp, particles, boundary, diffusion), for comparisons.
-    pub run_info: crate::compare::CaseInfo,
+    pub run_info: CaseInfo,
     /// Frame time used [s].
     pub time: f64,
     /// dp [m].
@@ -264,27 +189,6 @@ pub struct Inputs<'a> {
     pub skipped: Vec<Skipped>,
 }
 
-/// A report section this run cannot support, and why (a short run: no steady window, fewer
-/// than two periods of frames, no crest found). Written to report.md and report.json and
-/// warned about once on stderr instead of a table of NaN.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Skipped {
-    /// The section (`gauges`, `reflection`, `phase_average`, `crests`, ...).
-    pub section: String,
-    /// Why, in words.
-    pub reason: String,
-}
-
-impl Skipped {
-    /// A skipped `section` with its `reason`.
-    pub fn new(section: &str, reason: impl Into<String>) -> Self {
-        Self {
-            section: section.into(),
-            reason: reason.into(),
-        }
-    }
-}
-
 /// A vertical line at a fixed x sampled on every frame of a window.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PhaseSamples {
@@ -342,7 +246,7 @@ pub struct PhaseAverage {
 
 impl Report {
     /// This report as a compared run reads it back from report.json.
-    pub fn as_run(&self) -> crate::compare::RunReport {
+    pub fn as_run(&self) -> RunReport {
         serde_json::to_value(self)
             .ok()
             .and_then(|v| serde_json::from_value(v).ok())
