@@ -87,6 +87,18 @@ impl CaseDir {
         crate::fsio::write_string_atomic(&cwd.join(LAST_CASE_FILE), &format!("{}\n", abs.display()))
     }
 
+    /// The case directory `root`, checked: a directory holding a `case.yaml`.
+    pub fn open(root: impl Into<PathBuf>) -> Result<Self, CaseDirError> {
+        let dir = Self::new(root);
+        if !dir.root.is_dir() {
+            return Err(CaseDirError::Missing(dir.root));
+        }
+        if !dir.case_file().is_file() {
+            return Err(CaseDirError::NoCaseFile(dir.root));
+        }
+        Ok(dir)
+    }
+
     /// The last case gencase wrote from `cwd`, or why there is none.
     pub fn find_last(cwd: &Path) -> Result<Self, LastCaseError> {
         let f = cwd.join(LAST_CASE_FILE);
@@ -102,6 +114,17 @@ impl CaseDir {
         }
         Ok(dir)
     }
+}
+
+/// Why a path is not a case directory ([`CaseDir::open`]).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum CaseDirError {
+    /// Nothing there, or a file.
+    #[error("the case directory {} does not exist or is not a directory: pass the case directory gencase wrote", .0.display())]
+    Missing(PathBuf),
+    /// A directory without case.yaml.
+    #[error("{} holds no case.yaml: not a case directory written by gencase (run `gencase CASE.yaml` first)", .0.display())]
+    NoCaseFile(PathBuf),
 }
 
 /// Why no case directory was given or found ([`CaseDir::find_last`]).

@@ -297,21 +297,9 @@ pub fn remove_stale_temporaries(dir: &CaseDir) -> Result<usize, SolverError> {
 /// Finds the case directory of `opts` (relative to `cwd`).
 pub fn case_dir(opts: &Options, cwd: &Path) -> Result<CaseDir, SolverError> {
     let dir = match &opts.case_dir {
-        Some(d) => CaseDir::new(cwd.join(d)),
+        Some(d) => CaseDir::open(cwd.join(d)).map_err(|e| SolverError::NoCase(e.to_string()))?,
         None => CaseDir::find_last(cwd).map_err(|e| SolverError::NoCase(e.to_string()))?,
     };
-    if !dir.root.is_dir() {
-        return Err(SolverError::NoCase(format!(
-            "{} is not a directory: pass the case directory gencase wrote",
-            dir.root.display()
-        )));
-    }
-    if !dir.case_file().is_file() {
-        return Err(SolverError::NoCase(format!(
-            "{} holds no case.yaml: is it a case directory? Run `gencase CASE.yaml` first",
-            dir.root.display()
-        )));
-    }
     Ok(dir)
 }
 

@@ -131,25 +131,10 @@ fn resolve_case_dir(
             return CaseDir::find_last(&opts.cwd).map_err(|e| PostError::msg(e.to_string()))
         }
     };
-    let dir = CaseDir::new(dir);
-    let problem = if !dir.root.is_dir() {
-        Some(format!(
-            "the case directory {} does not exist",
-            dir.root.display()
-        ))
-    } else if !dir.case_file().is_file() {
-        Some(format!(
-            "{} holds no case.yaml: not a case directory written by gencase",
-            dir.root.display()
-        ))
-    } else {
-        None
-    };
-    match problem {
-        Some(m) if from_file => Err(src.err("case", m).into()),
-        Some(m) => Err(PostError::msg(format!("--case: {m}"))),
-        None => Ok(dir),
-    }
+    CaseDir::open(dir).map_err(|e| match from_file {
+        true => src.err("case", e.to_string()).into(),
+        false => PostError::msg(format!("--case: {e}")),
+    })
 }
 
 /// Runs the whole post-processing described by `opts.lines`.
