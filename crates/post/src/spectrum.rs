@@ -44,30 +44,86 @@ pub struct Uniform {
     pub values: Vec<f64>,
 }
 
+/// Why a gauge's series gives no trustworthy spectrum.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SpectrumError {
+    /// Fewer than 2 samples in the window.
+    #[error("{0} samples in the window")]
+    TooFewSamples(usize),
+    /// Dry samples (no fluid at the gauge) in the window.
+    #[error("{dry} of {n} samples in the window are dry (no fluid at the gauge)")]
+    Dry {
+        /// Dry samples.
+        dry: usize,
+        /// Samples in the window.
+        n: usize,
+    },
+    /// Sample times that do not increase.
+    #[error("the sample times do not increase")]
+    TimesNotIncreasing,
+    /// Segments longer than the series.
+    #[error("segments of {seg_len} samples do not fit a series of {len}")]
+    SegmentsDoNotFit {
+        /// Samples per segment.
+        seg_len: usize,
+        /// Samples in the series.
+        len: usize,
+    },
+    /// The FFT refused its buffers (a bug if it happens: their sizes are the plan's).
+    #[error("FFT: {0}")]
+    Fft(String),
+    /// No whole wave by zero crossing.
+    #[error("no whole wave in the window")]
+    NoWholeWave,
+    /// Too few samples for the segments.
+    #[error(
+        "{n} samples in the window: {SEGMENTS} half-overlapping segments need at least {need}"
+    )]
+    TooFewForSegments {
+        /// Samples in the window.
+        n: usize,
+        /// Samples needed.
+        need: usize,
+    },
+    /// Segments shorter than [`MIN_PERIODS`] peak periods.
+    #[error("a window of {window:.4} s makes segments of {segment:.4} s, fewer than {MIN_PERIODS} peak periods of {period:.4} s (give a window of at least {need:.4} s)")]
+    WindowTooShort {
+        /// The window's length [s].
+        window: f64,
+        /// A segment's length [s].
+        segment: f64,
+        /// The peak (or zero-crossing) period [s].
+        period: f64,
+        /// The window needed [s].
+        need: f64,
+    },
+}
+
 /// Resamples `eta(times)` inside `window` (all when None) to a uniform step, the median step
 /// of the samples there, by linear interpolation, from the first sample in the window to the
 /// last. Refused (with the reason) with a dry (NaN) sample in the window, with times that do
 /// not increase, or with fewer than 2 samples.
-pub fn resample(times: &[f64], eta: &[f64], window: Option<[f64; 2]>) -> Result<Uniform, String> {
+pub fn resample(
+    times: &[f64],
+    eta: &[f64],
+    window: Option<[f64; 2]>,
+) -> Result<Uniform, SpectrumError> {
     let (a, b) = window.map_or((f64::NEG_INFINITY, f64::INFINITY), |w| (w[0], w[1]));
     let idx: Vec<usize> = (0..times.len().min(eta.len()))
         .filter(|&i| times[i] >= a && times[i] <= b)
         .collect();
     if idx.len() < 2 {
-        return Err(format!("{} samples in the window", idx.len()));
+        return Err(SpectrumError::TooFewSamples(idx.len()));
     }
     let dry = idx.iter().filter(|&&i| !eta[i].is_finite()).count();
     if dry > 0 {
-        return Err(format!(
-            "{dry} of {} samples in the window are dry (no fluid at the gauge)",
-            idx.len()
-        ));
+        return Err(SpectrumError::Dry { dry, n: idx.len() });
     }
     let t: Vec<f64> = idx.iter().map(|&i| times[i]).collect();
     let y: Vec<f64> = idx.iter().map(|&i| eta[i]).collect();
     let mut steps: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
     if steps.iter().any(|s| s.is_nan() || *s <= 0.0) {
-        return Err("the sample times do not increase".into());
+        return Err(SpectrumError::TimesNotIncreasing);
     }
     steps.sort_by(f64::total_cmp);
     let dt = steps[steps.len() / 2];
@@ -111,12 +167,12 @@ pub fn segment_len(n: usize, segments: usize) -> usize {
 /// 50 % overlap (the samples past the last whole segment unused), each less its mean and
 /// under a Hann window, their periodograms averaged. One-sided, normalised so that
 /// `sum(s) * df` is the mean over the segments of `sum(w^2 x^2) / sum(w^2)`, the variance.
-pub fn welch(x: &[f64], dt: f64, seg_len: usize) -> Result<Spectrum, String> {
+pub fn welch(x: &[f64], dt: f64, seg_len: usize) -> Result<Spectrum, SpectrumError> {
     if seg_len < 4 || seg_len > x.len() {
-        return Err(format!(
-            "segments of {seg_len} samples do not fit a series of {}",
-            x.len()
-        ));
+        return Err(SpectrumError::SegmentsDoNotFit {
+            seg_len,
+            len: x.len(),
+        });
     }
     let step = (seg_len / 2).max(1);
     let segments = (x.len() - seg_len) / step + 1;
@@ -141,7 +197,7 @@ pub fn welch(x: &[f64], dt: f64, seg_len: usize) -> Result<Spectrum, String> {
             input[i] = (seg[i] - mean) * w[i];
         }
         fft.process(&mut input, &mut out)
-            .map_err(|e| format!("FFT: {e}"))?;
+            .map_err(|e| SpectrumError::Fft(e.to_string()))?;
         for (a, c) in acc.iter_mut().zip(&out) {
             *a += c.norm_sqr();
         }
@@ -291,19 +347,19 @@ pub fn analyse(
     eta: &[f64],
     window: Option<[f64; 2]>,
     crossing: ZeroCrossing,
-) -> Result<GaugeAnalysis, String> {
+) -> Result<GaugeAnalysis, SpectrumError> {
     let u = resample(times, eta, window)?;
     let zc = zero_crossing_stats(&analysis::individual_waves(times, eta, window, crossing).waves);
     if zc.waves == 0 {
-        return Err("no whole wave in the window".into());
+        return Err(SpectrumError::NoWholeWave);
     }
     let n = u.values.len();
     let len = segment_len(n, SEGMENTS);
     if len < MIN_SEGMENT {
-        return Err(format!(
-            "{n} samples in the window: {SEGMENTS} half-overlapping segments need at least {}",
-            (MIN_SEGMENT / 2) * (SEGMENTS + 1)
-        ));
+        return Err(SpectrumError::TooFewForSegments {
+            n,
+            need: (MIN_SEGMENT / 2) * (SEGMENTS + 1),
+        });
     }
     let spectrum = welch(&u.values, u.dt, len)?;
     let params = params(&spectrum);
@@ -311,13 +367,12 @@ pub fn analyse(
     let period = params.tp.max(zc.tz);
     let need = MIN_PERIODS * period;
     if seg_t.is_nan() || need.is_nan() || seg_t < need {
-        return Err(format!(
-            "a window of {:.4} s makes segments of {:.4} s, fewer than {MIN_PERIODS} peak periods of {:.4} s (give a window of at least {:.4} s)",
-            (n - 1) as f64 * u.dt,
-            seg_t,
+        return Err(SpectrumError::WindowTooShort {
+            window: (n - 1) as f64 * u.dt,
+            segment: seg_t,
             period,
-            MIN_PERIODS * period * (SEGMENTS + 1) as f64 / 2.0
-        ));
+            need: MIN_PERIODS * period * (SEGMENTS + 1) as f64 / 2.0,
+        });
     }
     Ok(GaugeAnalysis {
         window: [u.t0, u.t0 + (n - 1) as f64 * u.dt],
@@ -644,6 +699,8 @@ mod tests {
         let u = resample(&t, &y, Some([0.15, 0.5])).unwrap();
         assert_eq!(u.t0, 0.19);
         let e = resample(&t, &[0.0, f64::NAN, 1.0, 1.0, 1.0], None).unwrap_err();
+        assert_eq!(e, SpectrumError::Dry { dry: 1, n: 5 });
+        let e = e.to_string();
         assert!(e.contains("1 of 5 samples") && e.contains("dry"), "{e}");
         // a dry sample outside the window does not matter
         assert!(resample(&t, &[f64::NAN, 1.0, 2.0, 3.0, 4.0], Some([0.05, 1.0])).is_ok());
@@ -656,6 +713,7 @@ mod tests {
         let t: Vec<f64> = (0..=60).map(|i| i as f64 * 0.05).collect();
         let y: Vec<f64> = t.iter().map(|t| 0.03 * (2.0 * PI * t).cos()).collect();
         let e = analyse(&t, &y, None, ZeroCrossing::Down).unwrap_err();
-        assert!(e.contains("fewer than 2 peak periods"), "{e}");
+        assert!(matches!(e, SpectrumError::WindowTooShort { .. }), "{e}");
+        assert!(e.to_string().contains("fewer than 2 peak periods"), "{e}");
     }
 }

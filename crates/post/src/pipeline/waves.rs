@@ -126,7 +126,11 @@ pub(super) fn waves_window(
 }
 
 /// Each gauge's spectrum and zero-crossing statistics, or why it has none: (set, x, analysis).
-type GaugeSpectra = Vec<(String, f64, Result<spectrum::GaugeAnalysis, String>)>;
+type GaugeSpectra = Vec<(
+    String,
+    f64,
+    Result<spectrum::GaugeAnalysis, spectrum::SpectrumError>,
+)>;
 
 /// The wave statistics and spectra at the elevation gauges `waves:` names, listing the
 /// resolved window and warning of gauges without whole waves or a spectrum.
@@ -255,7 +259,7 @@ fn check_whole_waves(
 
 /// The one warning for the gauges that get no spectrum, if any.
 fn no_spectrum_warning(spectra: &GaugeSpectra) -> Option<String> {
-    let skipped: Vec<(f64, &String)> = spectra
+    let skipped: Vec<(f64, &spectrum::SpectrumError)> = spectra
         .iter()
         .filter_map(|(_, x, r)| r.as_ref().err().map(|e| (*x, e)))
         .collect();
