@@ -151,6 +151,18 @@ pub struct Reflection {
     pub kr: f64,
 }
 
+/// Two gauges too near a multiple of half a wavelength apart for the two-gauge method.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[error("gauges at x = {x1} and {x2} m are {ratio:.3} wavelengths apart: the two-gauge method needs 0.05 to 0.45 (modulo half a wavelength)")]
+pub struct GaugeSpacing {
+    /// The first gauge [m].
+    pub x1: f64,
+    /// The second gauge [m].
+    pub x2: f64,
+    /// Their distance in wavelengths.
+    pub ratio: f64,
+}
+
 /// Goda & Suzuki's two-gauge split of first-harmonic amplitudes `z1` at `x1` and `z2` at `x2`
 /// (each (A, B) of `A cos(omega t) + B sin(omega t)`) for wavenumber `k`. Err when the gauges'
 /// distance is outside 0.05 to 0.45 wavelengths (modulo half a wavelength).
@@ -160,14 +172,12 @@ pub fn two_gauge(
     x2: f64,
     z2: [f64; 2],
     k: f64,
-) -> Result<Reflection, String> {
+) -> Result<Reflection, GaugeSpacing> {
     let l = 2.0 * std::f64::consts::PI / k;
     let ratio = (x2 - x1).abs() / l;
     let r = ratio % 0.5;
     if !(0.05..=0.45).contains(&r) {
-        return Err(format!(
-            "gauges at x = {x1} and {x2} m are {ratio:.3} wavelengths apart: the two-gauge method needs 0.05 to 0.45 (modulo half a wavelength)"
-        ));
+        return Err(GaugeSpacing { x1, x2, ratio });
     }
     let (z1, z2) = (C(z1[0], z1[1]), C(z2[0], z2[1]));
     let (e1, e2) = (C::expi(k * x1), C::expi(k * x2));
