@@ -71,7 +71,7 @@ pub(crate) struct Buffers {
 }
 
 /// Words of the stats buffer: 4 per stage (|a|^2, |v|^2, visc, non-finite) and the removals.
-const STATS_WORDS: usize = 12;
+pub(crate) const STATS_WORDS: usize = 12;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Phase {

@@ -15,6 +15,9 @@
 
 pub mod gpu;
 
+#[cfg(test)]
+mod gpu_tests;
+
 use super::Particle;
 use crate::motion::PaddleKinematics;
 use flume_core::case::BoxSpec;

@@ -18,6 +18,9 @@
 
 pub mod gpu;
 
+#[cfg(test)]
+mod gpu_tests;
+
 use super::neighbours::CellList;
 pub use crate::step::Consts;
 use flume_core::case::DensityDiffusion;

@@ -9,6 +9,9 @@
 //! domain is removed) are clamped into the edge cells.
 
 pub mod gpu;
+
+#[cfg(test)]
+mod gpu_tests;
 pub mod scan;
 
 use crate::step::Grid;
