@@ -4,7 +4,7 @@
 //! (`shaders/paddle.wgsl`) and the removal of fluid particles out of the domain or the density
 //! bounds, tagged, counted and recorded (`shaders/remove.wgsl`).
 
-use crate::device::{compute_pass, Gpu, Pass, Slot, Uniforms};
+use crate::device::{compute_pass, Gpu, Pass, Slot, StagedPass, Uniforms};
 
 /// The predictor's WGSL.
 pub const PREDICTOR_SOURCE: &str = shader!("predictor.wgsl");
@@ -48,12 +48,11 @@ pub struct Buffers<'a> {
 pub struct Integration {
     predictor: Pass,
     corrector: Pass,
-    paddle: Pass,
+    /// [0] on buffer B (after the predictor), [1] on buffer A (after the corrector).
+    paddle: StagedPass,
     remove: Pass,
     predictor_bind: wgpu::BindGroup,
     corrector_bind: wgpu::BindGroup,
-    /// [0] on buffer B (after the predictor), [1] on buffer A (after the corrector).
-    paddle_binds: [wgpu::BindGroup; 2],
     remove_bind: wgpu::BindGroup,
 }
 
@@ -62,16 +61,14 @@ impl Integration {
     pub fn new(gpu: &Gpu, u: &Uniforms<'_>, b: &Buffers<'_>) -> Self {
         let predictor = Pass::new(gpu, "predictor", PREDICTOR_SOURCE, "main", &STEP_SLOTS);
         let corrector = Pass::new(gpu, "corrector", CORRECTOR_SOURCE, "main", &STEP_SLOTS);
-        let paddle = Pass::new(gpu, "paddle", PADDLE_SOURCE, "main", &PADDLE_SLOTS);
         let remove = Pass::new(gpu, "remove", REMOVE_SOURCE, "main", &REMOVE_SLOTS);
         let [a, bb] = b.parts;
-        let pd = |s: usize, p: &wgpu::Buffer| {
-            paddle.bind(gpu, "paddle", &[u.consts, u.step, u.stage[s], p])
-        };
+        let paddle = StagedPass::new(gpu, "paddle", PADDLE_SOURCE, &PADDLE_SLOTS, |s| {
+            vec![u.consts, u.step, u.stage[s], [bb, a][s]]
+        });
         Self {
             predictor_bind: predictor.bind(gpu, "predictor", &[u.consts, u.step, bb, b.rates]),
             corrector_bind: corrector.bind(gpu, "corrector", &[u.consts, u.step, a, b.rates]),
-            paddle_binds: [pd(0, bb), pd(1, a)],
             remove_bind: remove.bind(gpu, "remove", &[u.consts, u.step, a, b.stats, b.records]),
             predictor,
             corrector,
@@ -85,7 +82,7 @@ impl Integration {
         let mut p = compute_pass(enc, "predictor");
         self.predictor
             .dispatch(gpu, &mut p, &self.predictor_bind, n);
-        self.paddle.dispatch(gpu, &mut p, &self.paddle_binds[0], n);
+        self.paddle.dispatch(gpu, &mut p, 0, n);
     }
 
     /// The corrector, the paddle and the removal on buffer A, over `n` particles.
@@ -93,7 +90,7 @@ impl Integration {
         let mut p = compute_pass(enc, "corrector");
         self.corrector
             .dispatch(gpu, &mut p, &self.corrector_bind, n);
-        self.paddle.dispatch(gpu, &mut p, &self.paddle_binds[1], n);
+        self.paddle.dispatch(gpu, &mut p, 1, n);
         self.remove.dispatch(gpu, &mut p, &self.remove_bind, n);
     }
 }

@@ -7,7 +7,7 @@
 //! order is whatever the atomics gave: tests compare by particle id.
 
 use super::scan::Scan;
-use crate::device::{compute_pass, Gpu, Pass, Slot, Uniforms};
+use crate::device::{compute_pass, Gpu, Slot, StagedPass, Uniforms};
 
 /// The cell index pass's WGSL.
 pub const CELL_INDEX_SOURCE: &str = shader!("cell_index.wgsl");
@@ -66,50 +66,38 @@ pub struct Buffers<'a> {
 /// second).
 #[derive(Debug)]
 pub struct Sort {
-    cell_index: Pass,
-    sort: Pass,
+    cell_index: StagedPass,
+    sort: StagedPass,
     scan: Scan,
-    cell_index_binds: [wgpu::BindGroup; 2],
-    sort_binds: [wgpu::BindGroup; 2],
     counts: wgpu::Buffer,
 }
 
 impl Sort {
     /// Builds the pipelines and bind groups for `buckets` buckets (2 per cell and 2 more).
     pub fn new(gpu: &Gpu, u: &Uniforms<'_>, b: &Buffers<'_>, buckets: u32) -> Self {
-        let cell_index = Pass::new(
+        // half step 0 sorts A into B, half step 1 B into A
+        let (src, dst) = ([b.parts[0], b.parts[1]], [b.parts[1], b.parts[0]]);
+        let cell_index = StagedPass::new(
             gpu,
             "cell_index",
             CELL_INDEX_SOURCE,
-            "main",
             &CELL_INDEX_SLOTS,
+            |s| {
+                vec![
+                    u.consts, u.step, u.stage[s], src[s], b.keys, b.ranks, b.counts,
+                ]
+            },
         );
-        let sort = Pass::new(gpu, "sort", SORT_SOURCE, "main", &SORT_SLOTS);
-        let scan = Scan::new(gpu, u.consts, b.counts, b.starts, buckets);
-        let [a, bb] = b.parts;
-        let ci = |s: usize, p: &wgpu::Buffer| {
-            cell_index.bind(
-                gpu,
-                "cell_index",
-                &[u.consts, u.step, u.stage[s], p, b.keys, b.ranks, b.counts],
-            )
-        };
-        let so = |s: usize, src: &wgpu::Buffer, dst: &wgpu::Buffer| {
-            sort.bind(
-                gpu,
-                "sort",
-                &[
-                    u.consts, u.step, u.stage[s], src, b.keys, b.ranks, b.starts, dst, b.hot0,
-                    b.hot1, b.skey,
-                ],
-            )
-        };
+        let sort = StagedPass::new(gpu, "sort", SORT_SOURCE, &SORT_SLOTS, |s| {
+            vec![
+                u.consts, u.step, u.stage[s], src[s], b.keys, b.ranks, b.starts, dst[s], b.hot0,
+                b.hot1, b.skey,
+            ]
+        });
         Self {
-            cell_index_binds: [ci(0, a), ci(1, bb)],
-            sort_binds: [so(0, a, bb), so(1, bb, a)],
             cell_index,
             sort,
-            scan,
+            scan: Scan::new(gpu, u.consts, b.counts, b.starts, buckets),
             counts: b.counts.clone(),
         }
     }
@@ -118,9 +106,8 @@ impl Sort {
     pub fn encode(&self, gpu: &Gpu, enc: &mut wgpu::CommandEncoder, s: usize, n: u32) {
         enc.clear_buffer(&self.counts, 0, None);
         let mut p = compute_pass(enc, "sort");
-        self.cell_index
-            .dispatch(gpu, &mut p, &self.cell_index_binds[s], n);
+        self.cell_index.dispatch(gpu, &mut p, s, n);
         self.scan.encode(gpu, &mut p);
-        self.sort.dispatch(gpu, &mut p, &self.sort_binds[s], n);
+        self.sort.dispatch(gpu, &mut p, s, n);
     }
 }
