@@ -11,7 +11,7 @@ use std::path::Path;
 /// (40 and 24 bytes, up to three times that while a vector grows), the particle set (33 bytes,
 /// growing), the normals (8), and the VTK writer's arrays (about 130 bytes), not all at once:
 /// measured peaks are about 145 bytes a particle for the shipped cases, and the allocation
-/// test (`tests/alloc_bound.rs`) holds every generated case to this bound.
+/// test (`crates/gencase/tests/alloc_bound.rs`) holds every generated case to this bound.
 pub const BYTES_PER_PARTICLE: f64 = 400.0;
 
 /// Fixed overhead of a run of gencase beyond the particles [bytes].
