@@ -20,6 +20,10 @@ const DIFF_MOLTENI: u32 = 1u;
 const DIFF_FOURTAKAS: u32 = 2u;
 const DIFF_FOURTAKAS_FULL: u32 = 3u;
 
+// Forms of the laminar viscosity (Consts.lam_form; Rust: step::LamForm).
+const LAM_MCG: u32 = 0u;
+const LAM_LO_SHAO: u32 = 1u;
+
 // Boundary conditions (Consts.boundary; Rust: device::layout::BC_*).
 const BC_DBC: u32 = 0u;
 const BC_MDBC: u32 = 1u;
@@ -68,8 +72,12 @@ struct Consts {
     slip: u32,         // mDBC: SLIP_WALL, SLIP_NO_SLIP or SLIP_FREE_SLIP
     mdbc_clone: u32,   // mDBC: 1: the `clone` form (solver::equations::mdbc::clone_pressure)
     dp: f32,           // particle spacing (scales the clone form's condition number)
-    _c0: u32,
-    _c1: u32,
+    lam: f32,          // the laminar viscosity term: 16 nu (LAM_MCG) or 4 nu (LAM_LO_SHAO); 0: none
+    shift_a: f32,      // shifting: A h (0: no shifting)
+    shift_surface: f32, // shifting: the free surface's threshold on div r
+    lam_form: u32,     // LAM_MCG or LAM_LO_SHAO
+    _c2: u32,
+    _c3: u32,
 }
 
 // What changes per step (Rust: device::layout::StepUniform).

@@ -1,7 +1,9 @@
 // Interaction pass (docs/physics.md §4), the fused per-particle walk over the 3 x 3 cells
 // around each particle, mirroring solver::equations::interaction line for line:
 // - fluid particle a: acceleration (gravity excluded) from pressure (p_a + p_b)/(rho_a rho_b)
-//   and Monaghan viscosity, over fluid and boundary neighbours; density rate
+//   and Monaghan viscosity (plus a laminar term where K.lam is not 0: Monaghan-Cleary-Gingold's
+//   or Lo & Shao's, K.lam_form), over
+//   fluid and boundary neighbours; density rate
 //   sum_b m_b (rho_a / rho_b) v_ab . grad_a W_ab, plus the selected density diffusion over fluid
 //   neighbours (none for molteni / fourtakas when a boundary particle is within 2h);
 // - boundary particle: continuity over fluid neighbours only, no acceleration.
@@ -17,6 +19,8 @@
 @group(0) @binding(6) var<storage, read> starts: array<u32>;
 @group(0) @binding(7) var<storage, read_write> rates: array<vec4<f32>>;
 @group(0) @binding(8) var<storage, read_write> stats: array<atomic<u32>>;
+// shifting sums (grad C, div r, 0) of the corrector's pass, where K.shift_a != 0
+@group(0) @binding(9) var<storage, read_write> shift: array<vec4<f32>>;
 
 struct Acc {
     ax: f32,
@@ -25,12 +29,15 @@ struct Acc {
     dd: f32,
     visc: f32,
     near_wall: bool,
+    gx: f32,           // shifting: sum F r_ab / rho_b (x, z), sum F r^2 / rho_b
+    gz: f32,
+    div: f32,
 }
 
 // Fluid particle a against the neighbours b in [b0, b1) (fluid ones if fb), (sx, sz) being a's
-// offset shifted into their cell's frame.
+// offset shifted into their cell's frame; with sums, the shifting sums too.
 fn pairs(acc: ptr<function, Acc>, b0: u32, b1: u32, fb: bool, sx: f32, sz: f32, va: vec2<f32>,
-         ra: f32, pa: f32, ira: f32) {
+         ra: f32, pa: f32, ira: f32, sums: bool) {
     for (var b = b0; b < b1; b++) {
         let h0 = hot0[b];
         let dx = sx - h0.x;
@@ -57,9 +64,25 @@ fn pairs(acc: ptr<function, Acc>, b0: u32, b1: u32, fb: bool, sx: f32, sz: f32, 
         if (dot_rr2 < 0.0) {
             term -= K.visc * dot_rr2 / (ra + rb);
         }
+        let laminar = K.lam != 0.0;
+        if (laminar && K.lam_form == LAM_MCG) {
+            // the artificial term's form on every pair, 16 nu for 2 alpha c0 h
+            term -= K.lam * dot_rr2 / (ra + rb);
+        }
         (*acc).ax -= term * frx;
         (*acc).az -= term * frz;
+        if (laminar && K.lam_form == LAM_LO_SHAO) {
+            // Lo & Shao's laminar term, per m_b
+            let lam = K.lam * (fac * r2) * inv_r2e / (ra + rb);
+            (*acc).ax += lam * dvx;
+            (*acc).az += lam * dvz;
+        }
         (*acc).ar += (dvx * frx + dvz * frz) * irb;
+        if (sums) {
+            (*acc).gx += frx * irb;
+            (*acc).gz += frz * irb;
+            (*acc).div += fac * r2 * irb;
+        }
         if (fb) {
             if (K.diffusion == DIFF_MOLTENI) {
                 (*acc).dd += (ra * irb - 1.0) * fac * r2 * inv_r2e;
@@ -91,17 +114,20 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec
         let z1 = min(cz + 1, K.nz - 1);
         let x0 = max(cx - 1, 0);
         let x1 = min(cx + 1, K.nx - 1);
+        let sums = K.shift_a != 0.0 && G.stage == 1u;
         if ((key & 1u) == 1u) {
             let pa = hot1[i].y;
             let ira = 1.0 / ra;
-            var acc = Acc(0.0, 0.0, 0.0, 0.0, 0.0, false);
+            var acc = Acc(0.0, 0.0, 0.0, 0.0, 0.0, false, 0.0, 0.0, 0.0);
             for (var z = z0; z <= z1; z++) {
                 for (var x = x0; x <= x1; x++) {
                     let cc = u32(z * K.nx + x);
                     let sx = oa.x - f32(x - cx) * K.cell;
                     let sz = oa.y - f32(z - cz) * K.cell;
-                    pairs(&acc, starts[2u * cc], starts[2u * cc + 1u], false, sx, sz, va, ra, pa, ira);
-                    pairs(&acc, starts[2u * cc + 1u], starts[2u * cc + 2u], true, sx, sz, va, ra, pa, ira);
+                    pairs(&acc, starts[2u * cc], starts[2u * cc + 1u], false, sx, sz, va, ra, pa, ira,
+                          sums);
+                    pairs(&acc, starts[2u * cc + 1u], starts[2u * cc + 2u], true, sx, sz, va, ra, pa,
+                          ira, sums);
                 }
             }
             var dr = K.mass * ra * acc.ar;
@@ -114,6 +140,9 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec
             }
             let a = vec2<f32>(K.mass * acc.ax, K.mass * acc.az);
             rates[i] = vec4<f32>(a, dr, 0.0);
+            if (sums) {
+                shift[i] = vec4<f32>(K.mass * acc.gx, K.mass * acc.gz, -K.mass * acc.div, 0.0);
+            }
             let ok = finite_bits(a.x) && finite_bits(a.y) && finite_bits(dr);
             mine = vec4<u32>(max_key(a.x * a.x + a.y * a.y), max_key(va.x * va.x + va.y * va.y),
                              max_key(acc.visc), select(1u, 0u, ok));
@@ -142,6 +171,9 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec
             }
             let dr = K.mass * ra * ar;
             rates[i] = vec4<f32>(0.0, 0.0, dr, 0.0);
+            if (sums) {
+                shift[i] = vec4<f32>(0.0);
+            }
             mine = vec4<u32>(0u, 0u, 0u, select(1u, 0u, finite_bits(dr)));
         }
     }

@@ -15,5 +15,6 @@ mod post;
 mod reliability;
 mod shipped;
 mod solver;
+mod viscosity;
 
 mod gpu;

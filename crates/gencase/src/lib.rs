@@ -537,7 +537,14 @@ pub fn run(case_path: &Path, ov: &Overrides, quiet: bool) -> anyhow::Result<()> 
     if let Some(t) = ov.tmax {
         case.run.tmax = t;
     }
-    let case = apply_sets(&case, &ov.set)?;
+    let mut case = apply_sets(&case, &ov.set)?;
+    let set_constants: Vec<String> = ov
+        .set
+        .iter()
+        .filter_map(|s| s.strip_prefix("constants.")?.split('=').next())
+        .map(String::from)
+        .collect();
+    case.constants.apply_preset(&text, &set_constants);
     let blame = |e: CaseError| blame_overrides(e, ov);
     case.validate(case_path, &text).map_err(blame)?;
     let g = generate_with(&case, case_path, &text, Limits::from_system(ov.force)).map_err(blame)?;

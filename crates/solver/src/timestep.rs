@@ -1,7 +1,8 @@
 //! The variable time step (docs/physics.md §5.2), as DualSPHysics chooses it:
 //! `dt = CFL min(dt_f, dt_cv)`, `dt_f = sqrt(h / max|a|)` over fluid (acceleration without
 //! gravity), `dt_cv = h / (max(c0, 10 v_max) + h max_ab (v_ab . r_ab)/(r^2 + eta^2))`, the last
-//! maximum over separating pairs only; the next step uses the smaller of the predictor's and the
+//! maximum over separating pairs only, and at most `0.125 h^2 / nu` with a laminar viscosity;
+//! the next step uses the smaller of the predictor's and the
 //! corrector's values, floored at dt_min (with a count of how often the floor bit).
 
 use crate::step::backend::{StageStats, StepStats};
@@ -18,6 +19,8 @@ pub struct DtParams {
     pub cfl: f64,
     /// The floor [s].
     pub dt_min: f64,
+    /// The laminar term's kinematic viscosity [m^2/s] (0: none), for the viscous limit.
+    pub nu: f64,
 }
 
 /// dt from one stage's maxima, before the floor.
@@ -29,8 +32,17 @@ pub fn stage_dt(s: &StageStats, p: &DtParams) -> f64 {
     let dt_f = (p.h / s.ace_max).sqrt();
     let visc = s.visc_max.max(0.0);
     let dt_cv = p.h / (p.c0.max(10.0 * s.vel_max) + p.h * visc);
-    p.cfl * dt_f.min(dt_cv)
+    let dt = p.cfl * dt_f.min(dt_cv);
+    if p.nu > 0.0 {
+        // the viscous diffusion limit of an explicit scheme (Morris et al. 1997)
+        dt.min(VISCOUS_DT * p.h * p.h / p.nu)
+    } else {
+        dt
+    }
 }
+
+/// The factor of the viscous limit dt <= 0.125 h^2 / nu.
+pub const VISCOUS_DT: f64 = 0.125;
 
 /// The time-step controller: the current dt and how often the floor bit.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -51,6 +63,7 @@ impl TimeStep {
                 c0: p.c0,
                 cfl: p.cfl,
                 dt_min: p.dt_min,
+                nu: p.laminar_nu(),
             },
             p.dt_initial,
         )
@@ -98,7 +111,20 @@ mod tests {
             c0: 37.06,
             cfl: 0.2,
             dt_min: 0.05 * 0.0339 / 37.06,
+            nu: 0.0,
         }
+    }
+
+    /// With a laminar viscosity, dt is at most 0.125 h^2 / nu, and unchanged where that is
+    /// larger than the acoustic limit.
+    #[test]
+    fn viscous_limit_bites_only_for_large_nu() {
+        let s = StageStats::default();
+        let acoustic = stage_dt(&s, &p());
+        let water = DtParams { nu: 1e-6, ..p() };
+        assert_eq!(stage_dt(&s, &water), acoustic);
+        let syrup = DtParams { nu: 1.0, ..p() };
+        assert!((stage_dt(&s, &syrup) - 0.125 * 0.0339 * 0.0339).abs() < 1e-15);
     }
 
     #[test]

@@ -21,10 +21,43 @@ pub enum DensityDiffusion {
     FourtakasFull,
 }
 
+/// The viscosity term of the momentum equation (docs/physics.md §4.2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Viscosity {
+    /// Monaghan's artificial viscosity alone (strength `alpha`).
+    #[default]
+    Artificial,
+    /// A laminar viscosity `nu` in the form of Monaghan, Cleary & Gingold (the artificial
+    /// viscosity's form on every pair, with alpha c0 h = 8 nu), which damps waves at the rate
+    /// of a viscous fluid with a free surface; plus the artificial term where `alpha` > 0.
+    Laminar,
+    /// A laminar viscosity `nu` in the form of Lo & Shao (2002), DualSPHysics' `laminar`; next
+    /// to a free surface it damps waves about half as much as a fluid of viscosity `nu`.
+    LaminarLoShao,
+}
+
+/// Particle shifting (docs/physics.md §5.3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Shifting {
+    /// No shifting.
+    #[default]
+    None,
+    /// Fickian shifting (Lind et al. 2012, with Skillen et al. 2013's coefficient): particles
+    /// move down the gradient of their concentration, along the surface only where they are at
+    /// the free surface.
+    Fickian,
+}
+
 /// Physical and numerical constants, defaults in docs/physics.md §1.3.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Constants {
+    /// A named set of scheme constants for the keys this section does not give
+    /// (docs/physics.md §1.4).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub preset: Option<super::preset::Preset>,
     /// Gravity magnitude [m/s^2], acting in -z.
     #[serde(default = "d_g")]
     pub g: f64,
@@ -46,9 +79,27 @@ pub struct Constants {
     /// Courant number.
     #[serde(default = "d_cfl")]
     pub cfl: f64,
-    /// Artificial viscosity alpha (fluid-fluid and fluid-boundary pairs).
+    /// Artificial viscosity alpha (fluid-fluid and fluid-boundary pairs); it applies with either
+    /// `viscosity` (set it to 0 for the laminar term alone).
     #[serde(default = "d_alpha")]
     pub alpha: f64,
+    /// The physical viscosity term: `artificial` (alpha alone, the paper's), `laminar` or
+    /// `laminar_lo_shao`.
+    #[serde(default)]
+    pub viscosity: Viscosity,
+    /// Kinematic viscosity nu [m^2/s] of the laminar term (water's 1e-6 by default).
+    #[serde(default = "d_nu")]
+    pub nu: f64,
+    /// Particle shifting: none (the paper's) or fickian.
+    #[serde(default)]
+    pub shifting: Shifting,
+    /// Fickian shifting's coefficient A in D = A h |v| dt.
+    #[serde(default = "d_shifting_coef")]
+    pub shifting_coef: f64,
+    /// Fickian shifting: the position divergence below which a particle is at the free surface
+    /// (and is shifted along the surface only).
+    #[serde(default = "d_shifting_surface")]
+    pub shifting_surface: f64,
     /// Density diffusion: none, molteni, fourtakas, fourtakas_full.
     #[serde(default)]
     pub density_diffusion: DensityDiffusion,
@@ -127,6 +178,15 @@ fn d_cfl() -> f64 {
 fn d_alpha() -> f64 {
     0.01
 }
+fn d_shifting_coef() -> f64 {
+    2.0
+}
+fn d_shifting_surface() -> f64 {
+    1.5
+}
+fn d_nu() -> f64 {
+    1.0e-6
+}
 fn d_delta() -> f64 {
     0.1
 }
@@ -134,6 +194,7 @@ fn d_delta() -> f64 {
 impl Default for Constants {
     fn default() -> Self {
         Self {
+            preset: None,
             g: d_g(),
             rho0: d_rho0(),
             gamma: d_gamma(),
@@ -142,6 +203,11 @@ impl Default for Constants {
             hdp: None,
             cfl: d_cfl(),
             alpha: d_alpha(),
+            viscosity: Viscosity::Artificial,
+            nu: d_nu(),
+            shifting: Shifting::None,
+            shifting_coef: d_shifting_coef(),
+            shifting_surface: d_shifting_surface(),
             density_diffusion: DensityDiffusion::None,
             delta: d_delta(),
             hswl: None,
@@ -182,6 +248,14 @@ impl Constants {
             positive("constants.hswl", v)?;
         }
         check_non_negative(file, text, "constants.alpha", self.alpha)?;
+        check_non_negative(file, text, "constants.nu", self.nu)?;
+        check_non_negative(file, text, "constants.shifting_coef", self.shifting_coef)?;
+        check_positive(
+            file,
+            text,
+            "constants.shifting_surface",
+            self.shifting_surface,
+        )?;
         check_non_negative(file, text, "constants.delta", self.delta)?;
         Ok(())
     }

@@ -7,6 +7,7 @@
 mod checks;
 mod constants;
 mod geometry;
+mod preset;
 mod run;
 #[cfg(test)]
 mod tests;
@@ -16,6 +17,7 @@ pub use crate::yaml_input::{parse_yaml, read_yaml};
 pub use checks::*;
 pub use constants::*;
 pub use geometry::*;
+pub use preset::Preset;
 pub use run::*;
 
 use serde::{Deserialize, Serialize};
@@ -57,7 +59,8 @@ pub struct CaseFile {
 impl CaseFile {
     /// Reads and validates a case file.
     pub fn load(path: &Path) -> Result<(Self, String), CaseError> {
-        let (case, text): (CaseFile, String) = read_yaml(path)?;
+        let (mut case, text): (CaseFile, String) = read_yaml(path)?;
+        case.constants.apply_preset(&text, &[]);
         case.validate(path, &text)?;
         Ok((case, text))
     }

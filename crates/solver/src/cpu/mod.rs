@@ -36,6 +36,8 @@ pub struct CpuBackend {
     hot: Hot,
     ace: Vec<[f32; 2]>,
     drho: Vec<f32>,
+    /// Shifting sums of the corrector's pass (sorted order; unused without shifting).
+    shift: Vec<interact::ShiftSums>,
     removed: Vec<Removed>,
     fluid: usize,
     times: PhaseTimes,
@@ -137,6 +139,7 @@ impl CpuBackend {
             },
             ace: vec![[0.0; 2]; n],
             drho: vec![0.0; n],
+            shift: vec![[0.0; 3]; n],
             removed: Vec::new(),
             fluid: 0,
             times: PhaseTimes::default(),
@@ -247,6 +250,7 @@ impl CpuBackend {
             .for_each(|(s, key)| *key = cells.key_of(perm[s] as usize));
         self.ace.truncate(kept);
         self.drho.truncate(kept);
+        self.shift.truncate(kept);
         self.times.neighbours += t0.elapsed();
         // the offsets, velocities, densities and pressures from the sorted records
         self.refresh_hot();
@@ -288,14 +292,19 @@ impl CpuBackend {
             });
     }
 
-    fn interact(&mut self) -> PassStats {
+    /// One interaction pass; with `sums` (the corrector's, when shifting) also the shifting sums.
+    fn interact(&mut self, sums: bool) -> PassStats {
         let t0 = Instant::now();
         let st = interact::interact(
             &self.cells,
             &mut self.hot,
             &self.consts,
-            &mut self.ace,
-            &mut self.drho,
+            interact::Rates {
+                ace: &mut self.ace,
+                drho: &mut self.drho,
+                shift: &mut self.shift,
+            },
+            sums,
         );
         self.times.interaction += t0.elapsed();
         st
@@ -317,7 +326,7 @@ impl CpuBackend {
         if let Some(k) = self.mdbc.as_ref().map(|m| m.paddle) {
             self.apply_mdbc(k);
         }
-        let st = self.interact();
+        let st = self.interact(self.consts.shift_a != 0.0);
         stage(&st)
     }
 }
@@ -364,13 +373,14 @@ impl Backend for CpuBackend {
         if let Some(k) = self.mdbc.as_ref().map(|m| m.paddle) {
             self.apply_mdbc(k);
         }
-        let pre = self.interact();
+        let pre = self.interact(false);
         let t0 = Instant::now();
         integrate::predictor(&mut self.parts, &self.ace, &self.drho, &update(paddle.half));
         self.times.integration += t0.elapsed();
         self.refresh_hot();
         self.apply_mdbc(paddle.half);
-        let cor = self.interact();
+        let shifting = self.consts.shift_a != 0.0;
+        let cor = self.interact(shifting);
         let t0 = Instant::now();
         let n_removed = integrate::corrector(
             &mut self.parts,
@@ -380,6 +390,9 @@ impl Backend for CpuBackend {
             &p.domain,
             (p.rho_min, p.rho_max),
         );
+        if shifting {
+            crate::equations::shifting::shift(&mut self.parts, &self.shift, &self.consts, &p, dt);
+        }
         self.restore_mdbc_rho();
         if let Some(m) = self.mdbc.as_mut() {
             m.paddle = paddle.full;

@@ -78,8 +78,12 @@ pub struct ConstsUniform {
     pub slip: u32,
     pub mdbc_clone: u32,
     pub dp: f32,
-    pub _c0: u32,
-    pub _c1: u32,
+    pub lam: f32,
+    pub shift_a: f32,
+    pub shift_surface: f32,
+    pub lam_form: u32,
+    pub _c2: u32,
+    pub _c3: u32,
 }
 
 impl ConstsUniform {
@@ -137,8 +141,12 @@ impl ConstsUniform {
             },
             mdbc_clone: (p.mdbc_form == flume_core::case::MdbcForm::Clone) as u32,
             dp: p.dp as f32,
-            _c0: 0,
-            _c1: 0,
+            lam: c.lam,
+            shift_a: c.shift_a,
+            shift_surface: c.shift_surface,
+            lam_form: c.lam_form as u32,
+            _c2: 0,
+            _c3: 0,
         }
     }
 }
@@ -267,7 +275,8 @@ mod tests {
                 host_fields!(ConstsUniform; alpha_d, grad_coef, inv_h, support2, eta2, mass,
                     visc, cell, ddt, rho0, kg, inv_gamma, b, gamma7, gamma, diffusion, nx, nz,
                     max_cell_x, max_cell_z, max_off_x, max_off_z, drho_min, drho_max, g,
-                    removed_key, boundary, slip, mdbc_clone, dp),
+                    removed_key, boundary, slip, mdbc_clone, dp, lam, shift_a, shift_surface,
+                    lam_form),
                 std::mem::size_of::<ConstsUniform>(),
             ),
             (
@@ -306,7 +315,7 @@ mod tests {
     /// The sizes the buffers are allocated with (`gpu::setup`) and the WGSL strides.
     #[test]
     fn struct_sizes_match_wgsl() {
-        assert_eq!(std::mem::size_of::<ConstsUniform>(), 128);
+        assert_eq!(std::mem::size_of::<ConstsUniform>(), 144);
         assert_eq!(std::mem::size_of::<StepUniform>(), 64);
         assert_eq!(std::mem::size_of::<StageUniform>(), 16);
         assert_eq!(std::mem::size_of::<Particle>(), 80);

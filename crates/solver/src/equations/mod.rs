@@ -9,6 +9,7 @@
 //! | [`mdbc`] | ghost nodes, boundary density and velocity | `shaders/mdbc.wgsl` | §6.2-6.5 |
 //! | [`interaction`] | momentum, viscosity, continuity, density diffusion | `shaders/interact.wgsl` | §4 |
 //! | [`integration`] | predictor, corrector, DBC, paddle, removal | `shaders/predictor.wgsl`, `corrector.wgsl`, `paddle.wgsl`, `remove.wgsl` | §5.1, §6.1, §7.1 |
+//! | [`shifting`] | Fickian particle shifting (its sums come from the interaction pass) | `shaders/shift.wgsl` | §5.3 |
 //!
 //! A change to an equation touches its folder and its `.wgsl` file together; its parity test
 //! in the folder fails if one side moves without the other. The backends (`crate::cpu`,
@@ -20,6 +21,7 @@ pub mod integration;
 pub mod interaction;
 pub mod mdbc;
 pub mod neighbours;
+pub mod shifting;
 
 use flume_core::particles::Kind;
 

@@ -169,6 +169,8 @@ pub(super) fn build(
     let hot1 = gpu.storage("hot1", n64 * 8);
     let skey = gpu.storage("sorted keys", n64 * 4);
     let rates = gpu.storage("rates", n64 * 16);
+    let shifting = params.shifting != flume_core::case::Shifting::None;
+    let shift = gpu.storage("shifting sums", if shifting { n64 * 16 } else { 16 });
     let stats = gpu.storage("stats", STATS_WORDS as u64 * 4);
     let records = gpu.storage("removal records", n64 * 32);
     let stats_staging = gpu.staging("stats read-back", STATS_WORDS as u64 * 4);
@@ -219,6 +221,7 @@ pub(super) fn build(
                 starts: &starts,
                 rates: &rates,
                 stats: &stats,
+                shift: &shift,
             },
         ),
         integration: integration::gpu::Integration::new(
@@ -230,10 +233,11 @@ pub(super) fn build(
                 stats: &stats,
                 records: &records,
             },
+            shifting.then(|| crate::equations::shifting::gpu::Shift::new(gpu, &u, a, &shift)),
         ),
     };
     let [s0, s1] = stage;
-    let mut other = vec![consts, keys, ranks, s0, s1];
+    let mut other = vec![consts, keys, ranks, s0, s1, shift];
     other.extend(normals);
     let bufs = Buffers {
         step,

@@ -5,7 +5,16 @@
 
 use super::grid::Grid;
 use super::params::SimParams;
-use flume_core::case::DensityDiffusion;
+use flume_core::case::{DensityDiffusion, Shifting, Viscosity};
+
+/// The form of the laminar viscous term (docs/physics.md §4.2.1); the WGSL codes `LAM_*`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LamForm {
+    /// Monaghan, Cleary & Gingold: the artificial viscosity's form on every pair.
+    Mcg = 0,
+    /// Lo & Shao (2002).
+    LoShao = 1,
+}
 use flume_core::kernel::Wendland;
 
 /// Constants of the passes, in f32.
@@ -21,6 +30,13 @@ pub struct Consts {
     pub mass: f32,
     /// 2 alpha c0 h: the viscosity term is `-visc dot/(r^2+eta^2) / (rho_a + rho_b)`.
     pub visc: f32,
+    /// The laminar term's prefactor (0 without it): with [`LamForm::Mcg`] 16 nu, the term being
+    /// the artificial one's on every pair, `-lam m_b (v_ab . r_ab)/(r^2 + eta^2) /
+    /// (rho_a + rho_b) grad W`; with [`LamForm::LoShao`] 4 nu, the term being
+    /// `lam m_b (r . grad W) / ((rho_a + rho_b)(r^2 + eta^2)) v_ab`.
+    pub lam: f32,
+    /// The laminar term's form.
+    pub lam_form: LamForm,
     /// Cell side.
     pub cell: f32,
     /// 2 h delta c0, the diffusion prefactor.
@@ -33,6 +49,10 @@ pub struct Consts {
     pub inv_gamma: f32,
     /// The diffusion term.
     pub diffusion: DensityDiffusion,
+    /// Shifting: A h, the shift's prefactor (0 without shifting).
+    pub shift_a: f32,
+    /// Shifting: the position divergence below which a particle is at the free surface.
+    pub shift_surface: f32,
 }
 
 impl Consts {
@@ -45,12 +65,26 @@ impl Consts {
             eta2: p.eta2 as f32,
             mass: p.mass as f32,
             visc: (2.0 * p.alpha * p.c0 * p.h) as f32,
+            lam: match p.viscosity {
+                Viscosity::Artificial => 0.0,
+                Viscosity::Laminar => (16.0 * p.nu) as f32,
+                Viscosity::LaminarLoShao => (4.0 * p.nu) as f32,
+            },
+            lam_form: match p.viscosity {
+                Viscosity::LaminarLoShao => LamForm::LoShao,
+                _ => LamForm::Mcg,
+            },
             cell: grid.cell as f32,
             ddt: (2.0 * p.h * p.delta * p.c0) as f32,
             rho0: p.rho0 as f32,
             kg: (p.rho0 * p.g / p.b) as f32,
             inv_gamma: (1.0 / p.gamma) as f32,
             diffusion: p.diffusion,
+            shift_a: match p.shifting {
+                Shifting::None => 0.0,
+                Shifting::Fickian => (p.shifting_coef * p.h) as f32,
+            },
+            shift_surface: p.shifting_surface as f32,
         }
     }
 }

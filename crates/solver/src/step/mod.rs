@@ -20,6 +20,6 @@ pub mod input;
 pub mod params;
 
 pub use backend::Backend;
-pub use consts::Consts;
+pub use consts::{Consts, LamForm};
 pub use grid::Grid;
 pub use params::SimParams;

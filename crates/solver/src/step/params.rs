@@ -1,7 +1,7 @@
 //! The constants one run needs, gathered from the resolved case (docs/physics.md §1.3 and
 //! §2-§7).
 
-use flume_core::case::{BoundaryCondition, BoxSpec, DensityDiffusion, Slip};
+use flume_core::case::{BoundaryCondition, BoxSpec, DensityDiffusion, Shifting, Slip, Viscosity};
 use flume_core::ResolvedCase;
 
 /// Physical and numerical parameters of a run, in f64 (backends convert what their hot loops
@@ -28,8 +28,18 @@ pub struct SimParams {
     pub g: f64,
     /// Artificial viscosity alpha.
     pub alpha: f64,
+    /// The viscosity term: artificial alone, or a laminar form (plus alpha's where alpha > 0).
+    pub viscosity: Viscosity,
+    /// Kinematic viscosity of the laminar term [m^2/s].
+    pub nu: f64,
     /// Density diffusion coefficient delta.
     pub delta: f64,
+    /// Particle shifting.
+    pub shifting: Shifting,
+    /// Shifting coefficient A (D = A h |v| dt).
+    pub shifting_coef: f64,
+    /// Shifting's free-surface threshold on the position divergence.
+    pub shifting_surface: f64,
     /// Density diffusion term.
     pub diffusion: DensityDiffusion,
     /// eta^2 = 0.01 h^2 [m^2], the singularity guard of the viscosity and diffusion terms.
@@ -70,7 +80,12 @@ impl SimParams {
             mass: d.mass,
             g: c.g,
             alpha: c.alpha,
+            viscosity: c.viscosity,
+            nu: c.nu,
             delta: c.delta,
+            shifting: c.shifting,
+            shifting_coef: c.shifting_coef,
+            shifting_surface: c.shifting_surface,
             diffusion: c.density_diffusion,
             eta2: d.eta2(),
             cfl: c.cfl,
@@ -82,6 +97,14 @@ impl SimParams {
             boundary: c.boundary,
             slip: c.slip,
             mdbc_form: c.mdbc_form,
+        }
+    }
+
+    /// The laminar term's kinematic viscosity, 0 where the case has none.
+    pub fn laminar_nu(&self) -> f64 {
+        match self.viscosity {
+            Viscosity::Artificial => 0.0,
+            Viscosity::Laminar | Viscosity::LaminarLoShao => self.nu,
         }
     }
 
@@ -105,7 +128,12 @@ impl SimParams {
             mass: rho0 * dp * dp,
             g,
             alpha: 0.01,
+            viscosity: Viscosity::Artificial,
+            nu: 1.0e-6,
             delta: 0.1,
+            shifting: Shifting::None,
+            shifting_coef: 2.0,
+            shifting_surface: 1.5,
             diffusion: DensityDiffusion::None,
             eta2: flume_core::kernel::eta2(h),
             cfl,

@@ -54,11 +54,18 @@ pub struct Integration {
     predictor_bind: wgpu::BindGroup,
     corrector_bind: wgpu::BindGroup,
     remove_bind: wgpu::BindGroup,
+    /// Particle shifting after the corrector (where the case shifts).
+    shift: Option<crate::equations::shifting::gpu::Shift>,
 }
 
 impl Integration {
-    /// Builds the pipelines and bind groups.
-    pub fn new(gpu: &Gpu, u: &Uniforms<'_>, b: &Buffers<'_>) -> Self {
+    /// Builds the pipelines and bind groups; with `shift`, the corrector is followed by it.
+    pub fn new(
+        gpu: &Gpu,
+        u: &Uniforms<'_>,
+        b: &Buffers<'_>,
+        shift: Option<crate::equations::shifting::gpu::Shift>,
+    ) -> Self {
         let predictor = Pass::new(gpu, "predictor", PREDICTOR_SOURCE, "main", &STEP_SLOTS);
         let corrector = Pass::new(gpu, "corrector", CORRECTOR_SOURCE, "main", &STEP_SLOTS);
         let remove = Pass::new(gpu, "remove", REMOVE_SOURCE, "main", &REMOVE_SLOTS);
@@ -74,6 +81,7 @@ impl Integration {
             corrector,
             paddle,
             remove,
+            shift,
         }
     }
 
@@ -85,11 +93,15 @@ impl Integration {
         self.paddle.dispatch(gpu, &mut p, 0, n);
     }
 
-    /// The corrector, the paddle and the removal on buffer A, over `n` particles.
+    /// The corrector, the shifting (if any), the paddle and the removal on buffer A, over `n`
+    /// particles.
     pub fn encode_corrector(&self, gpu: &Gpu, enc: &mut wgpu::CommandEncoder, n: u32) {
         let mut p = compute_pass(enc, "corrector");
         self.corrector
             .dispatch(gpu, &mut p, &self.corrector_bind, n);
+        if let Some(s) = &self.shift {
+            s.dispatch(gpu, &mut p, n);
+        }
         self.paddle.dispatch(gpu, &mut p, 1, n);
         self.remove.dispatch(gpu, &mut p, &self.remove_bind, n);
     }

@@ -7,8 +7,9 @@ use crate::device::{Gpu, Slot, StagedPass, Uniforms};
 /// The pass's WGSL.
 pub const SOURCE: &str = shader!("interact.wgsl");
 
-/// Bindings: consts, step, stage, hot0, hot1, sorted keys, starts (read); rates, stats.
-pub const SLOTS: [Slot; 9] = [
+/// Bindings: consts, step, stage, hot0, hot1, sorted keys, starts (read); rates, stats, shifting
+/// sums.
+pub const SLOTS: [Slot; 10] = [
     Slot::Uniform,
     Slot::Uniform,
     Slot::Uniform,
@@ -16,6 +17,7 @@ pub const SLOTS: [Slot; 9] = [
     Slot::Read,
     Slot::Read,
     Slot::Read,
+    Slot::ReadWrite,
     Slot::ReadWrite,
     Slot::ReadWrite,
 ];
@@ -35,6 +37,8 @@ pub struct Buffers<'a> {
     pub rates: &'a wgpu::Buffer,
     /// The step's maxima (atomic).
     pub stats: &'a wgpu::Buffer,
+    /// Shifting sums (written by the corrector's pass when shifting).
+    pub shift: &'a wgpu::Buffer,
 }
 
 /// Builds the pipeline and its bind groups for both half steps.
@@ -42,6 +46,7 @@ pub fn build(gpu: &Gpu, u: &Uniforms<'_>, b: &Buffers<'_>) -> StagedPass {
     StagedPass::new(gpu, "interact", SOURCE, &SLOTS, |s| {
         vec![
             u.consts, u.step, u.stage[s], b.hot0, b.hot1, b.skey, b.starts, b.rates, b.stats,
+            b.shift,
         ]
     })
 }

@@ -1,4 +1,5 @@
-//! The interaction pass on the GPU against its CPU form, for every density-diffusion variant.
+//! The interaction pass on the GPU against its CPU form, for every density-diffusion variant
+//! and the laminar viscosity.
 
 use crate::cpu::CpuBackend;
 use crate::gpu::tests::{gpu_or_skip, jittered_tank};
@@ -6,7 +7,7 @@ use crate::gpu::GpuBackend;
 use crate::motion::PaddleKinematics;
 use crate::step::backend::{Backend, HostParticles, Selection};
 use crate::step::SimParams;
-use flume_core::case::DensityDiffusion;
+use flume_core::case::{DensityDiffusion, Viscosity};
 use flume_core::eos::tait_pressure;
 use flume_core::particles::Kind;
 
@@ -38,7 +39,9 @@ fn abs_sums(cpu: &CpuBackend, p: &SimParams) -> Vec<(f64, f64)> {
                 let f = k.grad_factor(r).abs() * r * (1.0 + 3.0 * 2.0 * p.h / (2.0 * p.h - r));
                 let dv = ((a.vel[0] - b.vel[0]) as f64).hypot((a.vel[1] - b.vel[1]) as f64);
                 let term = (press(a.rho) + press(b.rho)).abs() / (a.rho * b.rho)
-                    + 2.0 * p.alpha * p.c0 * p.h * dv * r2.sqrt() / (r2 + p.eta2) / (a.rho + b.rho);
+                    + (2.0 * p.alpha * p.c0 * p.h + 16.0 * p.laminar_nu()) * dv * r2.sqrt()
+                        / (r2 + p.eta2)
+                        / (a.rho + b.rho);
                 sa += p.mass * term * f;
                 sr += p.mass * a.rho / b.rho * dv * f;
                 if fluid_b && p.diffusion != DensityDiffusion::None {
@@ -62,15 +65,20 @@ fn interaction_matches_cpu() {
     };
     const K: f64 = 8.0;
     let eps = f32::EPSILON as f64;
-    for diffusion in [
-        DensityDiffusion::None,
-        DensityDiffusion::Molteni,
-        DensityDiffusion::Fourtakas,
-        DensityDiffusion::FourtakasFull,
+    for (diffusion, viscosity) in [
+        (DensityDiffusion::None, Viscosity::Artificial),
+        (DensityDiffusion::Molteni, Viscosity::Artificial),
+        (DensityDiffusion::Fourtakas, Viscosity::Artificial),
+        (DensityDiffusion::FourtakasFull, Viscosity::Artificial),
+        (DensityDiffusion::Fourtakas, Viscosity::Laminar),
+        (DensityDiffusion::None, Viscosity::LaminarLoShao),
     ] {
         let (set, mut p) = jittered_tank(0.01, 40, 30, 2);
         p.diffusion = diffusion;
         p.alpha = 0.1;
+        p.viscosity = viscosity;
+        // strong enough to be seen beside the pressure term
+        p.nu = 0.01;
         let paddle = PaddleKinematics {
             displacement: 0.004,
             velocity: -0.2,
@@ -100,7 +108,7 @@ fn interaction_matches_cpu() {
                 worst_a = worst_a.max(e / (eps * ba));
                 assert!(
                     e <= K * eps * ba + 1e-30,
-                    "{diffusion:?}: a[{k}] of {}: {} vs {} (bound {})",
+                    "{diffusion:?} {viscosity:?}: a[{k}] of {}: {} vs {} (bound {})",
                     q.id,
                     ga[k],
                     ace[c][k],
@@ -111,7 +119,7 @@ fn interaction_matches_cpu() {
             worst_r = worst_r.max(e / (eps * br));
             assert!(
                 e <= K * eps * br + 1e-30,
-                "{diffusion:?}: drho of {}: {gr} vs {} (bound {})",
+                "{diffusion:?} {viscosity:?}: drho of {}: {gr} vs {} (bound {})",
                 q.id,
                 drho[c],
                 K * eps * br

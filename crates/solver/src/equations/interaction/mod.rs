@@ -8,6 +8,10 @@
 //!
 //! Choices, as DualSPHysics makes them:
 //! - momentum pressure term `(p_a + p_b) / (rho_a rho_b)`;
+//! - a laminar viscosity on fluid and boundary neighbours (beside the artificial term where
+//!   alpha > 0): `laminar`, Monaghan, Cleary & Gingold's
+//!   `-16 nu m_b (v_ab . r_ab)/((r^2 + eta^2)(rho_a + rho_b)) grad_a W_ab`, or `laminar_lo_shao`,
+//!   `4 nu m_b (r_ab . grad_a W_ab) / ((rho_a + rho_b)(r^2 + eta^2)) v_ab`;
 //! - continuity `drho_a/dt = sum_b m_b (rho_a / rho_b) v_ab . grad_a W_ab`;
 //! - a fluid particle interacts with fluid and boundary neighbours (pressure, artificial
 //!   viscosity and continuity alike); a boundary particle computes only its continuity sum,
@@ -23,6 +27,7 @@ mod gpu_tests;
 
 use super::neighbours::CellList;
 pub use crate::step::Consts;
+use crate::step::LamForm;
 use flume_core::case::DensityDiffusion;
 use flume_core::eos::hydrostatic_ratio_minus_one;
 use rayon::prelude::*;
@@ -163,14 +168,22 @@ const MOLTENI: u8 = 1;
 const FOURTAKAS: u8 = 2;
 const FOURTAKAS_FULL: u8 = 3;
 
+/// The shifting sums of a fluid particle a over all its neighbours b:
+/// `[sum V_b dW/dx, sum V_b dW/dz, -sum V_b r_ab . grad W]` with V_b = m / rho_b, i.e. the
+/// concentration gradient grad C_a and the position divergence div r_a (2 inside the fluid in
+/// 2-D, less near the free surface). Boundary particles get zeros.
+pub type ShiftSums = [f32; 3];
+
 /// Computes `ace` (acceleration without gravity) and `drho` (density rate) of every particle
-/// (sorted order: the first `hot.key.len()` entries) and the pass maxima.
+/// (sorted order: the first `hot.key.len()` entries) and the pass maxima; where `sums`, also
+/// each particle's shifting sums into `shift` (docs/physics.md §5.3), which is as long as
+/// `ace` either way.
 pub fn interact(
     cells: &CellList,
     hot: &mut Hot,
     k: &Consts,
-    ace: &mut [[f32; 2]],
-    drho: &mut [f32],
+    out: Rates<'_>,
+    sums: bool,
 ) -> PassStats {
     let n = hot.key.len();
     let mut lanes = std::mem::take(&mut hot.lanes);
@@ -180,7 +193,18 @@ pub fn interact(
     let avx2 = std::arch::is_x86_feature_detected!("avx2");
     #[cfg(not(target_arch = "x86_64"))]
     let avx2 = false;
-    run_with(cells, &hot.lanes, n, k, ace, drho, avx2)
+    run_with(cells, &hot.lanes, n, k, out, sums, avx2)
+}
+
+/// What one pass writes, per particle in sorted order.
+#[derive(Debug)]
+pub struct Rates<'a> {
+    /// Acceleration without gravity [m/s^2].
+    pub ace: &'a mut [[f32; 2]],
+    /// Density rate [kg/m^3/s].
+    pub drho: &'a mut [f32],
+    /// Shifting sums, written only by a pass asked for them.
+    pub shift: &'a mut [ShiftSums],
 }
 
 /// [`interact`] on filled lanes, with AVX2 or without.
@@ -189,41 +213,75 @@ fn run_with(
     hot: &Lanes,
     n: usize,
     k: &Consts,
-    ace: &mut [[f32; 2]],
-    drho: &mut [f32],
+    out: Rates<'_>,
+    sums: bool,
+    avx2: bool,
+) -> PassStats {
+    let out = Rates {
+        ace: &mut out.ace[..n],
+        drho: &mut out.drho[..n],
+        shift: &mut out.shift[..n],
+    };
+    let lam = match (k.lam != 0.0, k.lam_form) {
+        (false, _) => LAM_NONE,
+        (true, LamForm::Mcg) => LAM_MCG,
+        (true, LamForm::LoShao) => LAM_LO_SHAO,
+    };
+    match (lam, sums) {
+        (LAM_MCG, false) => with_diffusion::<LAM_MCG, false>(cells, hot, k, out, avx2),
+        (LAM_LO_SHAO, false) => with_diffusion::<LAM_LO_SHAO, false>(cells, hot, k, out, avx2),
+        (_, false) => with_diffusion::<LAM_NONE, false>(cells, hot, k, out, avx2),
+        (LAM_MCG, true) => with_diffusion::<LAM_MCG, true>(cells, hot, k, out, avx2),
+        (LAM_LO_SHAO, true) => with_diffusion::<LAM_LO_SHAO, true>(cells, hot, k, out, avx2),
+        (_, true) => with_diffusion::<LAM_NONE, true>(cells, hot, k, out, avx2),
+    }
+}
+
+/// The laminar term of a pass: none, Monaghan-Cleary-Gingold's, Lo & Shao's.
+const LAM_NONE: u8 = 0;
+const LAM_MCG: u8 = 1;
+const LAM_LO_SHAO: u8 = 2;
+
+/// [`run`] for the case's diffusion term, with or without the laminar term (`LAM`) and the
+/// shifting sums (`SH`).
+fn with_diffusion<const LAM: u8, const SH: bool>(
+    cells: &CellList,
+    hot: &Lanes,
+    k: &Consts,
+    out: Rates<'_>,
     avx2: bool,
 ) -> PassStats {
     match k.diffusion {
-        DensityDiffusion::None => run::<NONE>(cells, hot, n, k, ace, drho, avx2),
-        DensityDiffusion::Molteni => run::<MOLTENI>(cells, hot, n, k, ace, drho, avx2),
-        DensityDiffusion::Fourtakas => run::<FOURTAKAS>(cells, hot, n, k, ace, drho, avx2),
-        DensityDiffusion::FourtakasFull => run::<FOURTAKAS_FULL>(cells, hot, n, k, ace, drho, avx2),
+        DensityDiffusion::None => run::<NONE, LAM, SH>(cells, hot, k, out, avx2),
+        DensityDiffusion::Molteni => run::<MOLTENI, LAM, SH>(cells, hot, k, out, avx2),
+        DensityDiffusion::Fourtakas => run::<FOURTAKAS, LAM, SH>(cells, hot, k, out, avx2),
+        DensityDiffusion::FourtakasFull => run::<FOURTAKAS_FULL, LAM, SH>(cells, hot, k, out, avx2),
     }
 }
 
 const CHUNK: usize = 256;
 
-fn run<const D: u8>(
+fn run<const D: u8, const LAM: u8, const SH: bool>(
     cells: &CellList,
     hot: &Lanes,
-    n: usize,
     k: &Consts,
-    ace: &mut [[f32; 2]],
-    drho: &mut [f32],
+    out: Rates<'_>,
     avx2: bool,
 ) -> PassStats {
-    ace[..n]
+    out.ace
         .par_chunks_mut(CHUNK)
-        .zip(drho[..n].par_chunks_mut(CHUNK))
+        .zip(out.drho.par_chunks_mut(CHUNK))
+        .zip(out.shift.par_chunks_mut(CHUNK))
         .enumerate()
-        .map(|(ci, (ace, drho))| {
+        .map(|(ci, ((ace, drho), shift))| {
+            let out = Rates { ace, drho, shift };
             #[cfg(target_arch = "x86_64")]
             if avx2 {
                 // SAFETY: `avx2` is true only where the CPU has AVX2 (checked by the caller).
-                return unsafe { chunk_avx2::<D>(ci * CHUNK, cells, hot, k, ace, drho) };
+                return unsafe { chunk_avx2::<D, LAM, SH>(ci * CHUNK, cells, hot, k, out) };
             }
             let _ = avx2;
-            chunk::<D>(ci * CHUNK, cells, hot, k, ace, drho)
+            chunk::<D, LAM, SH>(ci * CHUNK, cells, hot, k, out)
         })
         .reduce(PassStats::default, PassStats::merge)
 }
@@ -233,36 +291,38 @@ fn run<const D: u8>(
 /// of the SSE2 build.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-unsafe fn chunk_avx2<const D: u8>(
+unsafe fn chunk_avx2<const D: u8, const LAM: u8, const SH: bool>(
     first: usize,
     cells: &CellList,
     hot: &Lanes,
     k: &Consts,
-    ace: &mut [[f32; 2]],
-    drho: &mut [f32],
+    out: Rates<'_>,
 ) -> PassStats {
-    chunk::<D>(first, cells, hot, k, ace, drho)
+    chunk::<D, LAM, SH>(first, cells, hot, k, out)
 }
 
-/// The rates of sorted particles `first..first + ace.len()`.
+/// The rates of sorted particles `first..first + out.ace.len()`.
 #[inline(always)]
-fn chunk<const D: u8>(
+fn chunk<const D: u8, const LAM: u8, const SH: bool>(
     first: usize,
     cells: &CellList,
     hot: &Lanes,
     k: &Consts,
-    ace: &mut [[f32; 2]],
-    drho: &mut [f32],
+    out: Rates<'_>,
 ) -> PassStats {
+    let Rates { ace, drho, shift } = out;
     let mut st = PassStats::default();
     for j in 0..ace.len() {
         let i = first + j;
         let c = hot.cell[i] as usize;
         let (cx, cz) = (c % cells.nx, c / cells.nx);
         if hot.fluid[i] == 1.0 {
-            let (a, dr, visc) = fluid::<D>(i, cx, cz, cells, hot, k);
+            let (a, dr, visc, sums) = fluid::<D, LAM, SH>(i, cx, cz, cells, hot, k);
             ace[j] = a;
             drho[j] = dr;
+            if SH {
+                shift[j] = sums;
+            }
             let v = [hot.vx[i], hot.vz[i]];
             st.ace2_max = st.ace2_max.max(a[0] * a[0] + a[1] * a[1]);
             st.vel2_max = st.vel2_max.max(v[0] * v[0] + v[1] * v[1]);
@@ -270,6 +330,9 @@ fn chunk<const D: u8>(
             st.nonfinite |= !(a[0].is_finite() && a[1].is_finite() && dr.is_finite());
         } else {
             ace[j] = [0.0; 2];
+            if SH {
+                shift[j] = [0.0; 3];
+            }
             let dr = boundary(i, cx, cz, cells, hot, k);
             drho[j] = dr;
             st.nonfinite |= !dr.is_finite();
@@ -288,6 +351,10 @@ struct Acc {
     visc: [f32; L],
     /// Boundary neighbours within 2h (for the diffusion's wall rule).
     bound: [f32; L],
+    /// Shifting: sum_b F r_ab / rho_b (x, z) and sum_b F r^2 / rho_b (times m: grad C, -div r).
+    gx: [f32; L],
+    gz: [f32; L],
+    div: [f32; L],
 }
 
 /// The particle a whose neighbours are summed.
@@ -366,16 +433,17 @@ fn grad_factor(k: &Consts, r2: f32, m: bool) -> f32 {
     }
 }
 
-/// The rates of fluid particle `i` in cell (cx, cz): (acceleration, density rate, visc max).
+/// The rates of fluid particle `i` in cell (cx, cz): (acceleration, density rate, visc max,
+/// shifting sums (zeros unless `SH`)).
 #[inline(always)]
-fn fluid<const D: u8>(
+fn fluid<const D: u8, const LAM: u8, const SH: bool>(
     i: usize,
     cx: usize,
     cz: usize,
     cells: &CellList,
     hot: &Lanes,
     k: &Consts,
-) -> ([f32; 2], f32, f32) {
+) -> ([f32; 2], f32, f32, ShiftSums) {
     let ra = hot.rho[i];
     let me = Me {
         o: [hot.x[i], hot.z[i]],
@@ -393,7 +461,7 @@ fn fluid<const D: u8>(
         let r = cells.row_range(z, x0, x1);
         let mut base = r.start;
         while base < r.end {
-            pairs::<D>(base, lanes_left(r.end - base), az, &me, hot, k, &mut acc);
+            pairs::<D, LAM, SH>(base, lanes_left(r.end - base), az, &me, hot, k, &mut acc);
             base += L;
         }
     }
@@ -407,13 +475,27 @@ fn fluid<const D: u8>(
             _ => -k.ddt * k.mass * sum(&acc.dd),
         };
     }
-    ([k.mass * sum(&acc.ax), k.mass * sum(&acc.az)], dr, visc)
+    let sums = if SH {
+        [
+            k.mass * sum(&acc.gx),
+            k.mass * sum(&acc.gz),
+            -k.mass * sum(&acc.div),
+        ]
+    } else {
+        [0.0; 3]
+    };
+    (
+        [k.mass * sum(&acc.ax), k.mass * sum(&acc.az)],
+        dr,
+        visc,
+        sums,
+    )
 }
 
 /// Fluid particle a against the [`L`] candidates from `base` (fluid and boundary; those beyond
 /// 2h or beyond the range's `rem` lanes contribute nothing). Branch-free, so the compiler vectorises it.
 #[inline(always)]
-fn pairs<const D: u8>(
+fn pairs<const D: u8, const LAM: u8, const SH: bool>(
     base: usize,
     rem: f32,
     az: f32,
@@ -452,9 +534,25 @@ fn pairs<const D: u8>(
         // Branch-free: the sign of v_ab . r_ab is a coin toss the CPU cannot predict.
         let neg = if dot_rr2 < 0.0 { dot_rr2 } else { 0.0 };
         term -= k.visc * neg * (inv * r2e);
+        if LAM == LAM_MCG {
+            // the artificial term's form on every pair, 16 nu for 2 alpha c0 h
+            term -= k.lam * dot_rr2 * (inv * r2e);
+        }
         acc.ax[l] -= term * frx;
         acc.az[l] -= term * frz;
+        if LAM == LAM_LO_SHAO {
+            // Lo & Shao: 4 nu (r . grad W) / ((rho_a + rho_b)(r^2 + eta^2)) v_ab, per m_b.
+            let lam = k.lam * (fac * r2[l]) * inv;
+            acc.ax[l] += lam * dvx;
+            acc.az[l] += lam * dvz;
+        }
         acc.ar[l] += (dvx * frx + dvz * frz) * irb;
+        if SH {
+            // every neighbour, fluid and boundary, fills the concentration
+            acc.gx[l] += frx * irb;
+            acc.gz[l] += frz * irb;
+            acc.div[l] += fac * r2[l] * irb;
+        }
         if D != NONE {
             // Diffusion over fluid neighbours only; a boundary neighbour marks the wall.
             let f = fl[l];
@@ -511,6 +609,14 @@ mod tests {
     use crate::testutil::lcg;
     use flume_core::case::BoxSpec;
     use flume_core::eos::tait_pressure;
+
+    fn out<'a>(
+        ace: &'a mut [[f32; 2]],
+        drho: &'a mut [f32],
+        shift: &'a mut [ShiftSums],
+    ) -> Rates<'a> {
+        Rates { ace, drho, shift }
+    }
 
     /// A jittered lattice with random densities and velocities, a bed of boundary particles
     /// (the bottom 3 rows, some moving), sorted; returns the cell list, the hot data (sorted)
@@ -587,6 +693,17 @@ mod tests {
                     let term = (press(ra) + press(rb)) / (ra * rb) + pi;
                     acc[0] -= m * term * fac * d[0];
                     acc[1] -= m * term * fac * d[1];
+                    let nu = p.laminar_nu();
+                    let (mcg, lo_shao) = match p.viscosity {
+                        flume_core::case::Viscosity::LaminarLoShao => (0.0, 4.0 * nu),
+                        _ => (16.0 * nu, 0.0),
+                    };
+                    let visc = -mcg * dot / (r2 + p.eta2) / (ra + rb);
+                    acc[0] -= m * visc * fac * d[0];
+                    acc[1] -= m * visc * fac * d[1];
+                    let lam = lo_shao * fac * r2 / ((ra + rb) * (r2 + p.eta2));
+                    acc[0] += m * lam * dv[0];
+                    acc[1] += m * lam * dv[1];
                     if fb {
                         let rh =
                             p.rho0 * ((1.0 + p.rho0 * p.g / p.b * d[1]).powf(1.0 / p.gamma) - 1.0);
@@ -610,6 +727,89 @@ mod tests {
             .collect()
     }
 
+    /// The laminar term alone (the pass with it minus the pass without) against brute force in
+    /// f64, within 1e-3 of its largest value, and large enough in this setup (above 1 % of the
+    /// largest acceleration) for the comparison to mean something; AVX2 against SSE2 bit for bit.
+    #[test]
+    fn laminar_term_matches_brute_force() {
+        let domain = BoxSpec {
+            min: [0.0, 0.0],
+            max: [1.2, 0.8],
+        };
+        let mut p = SimParams::for_test(0.02, 0.5, 10.0, domain);
+        p.alpha = 0.0;
+        p.nu = 0.02;
+        let rates = |p: &SimParams| {
+            let (cells, mut hot, parts) = setup(p);
+            let k = Consts::new(p, &crate::step::Grid::new(p));
+            let n = parts.len();
+            let (mut ace, mut drho, mut sh) = (vec![[0.0; 2]; n], vec![0.0; n], vec![[0.0; 3]; n]);
+            interact(
+                &cells,
+                &mut hot,
+                &k,
+                out(&mut ace, &mut drho, &mut sh),
+                true,
+            );
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx2") {
+                let (mut a2, mut d2) = (vec![[0.0; 2]; n], vec![0.0; n]);
+                run_with(
+                    &cells,
+                    &hot.lanes,
+                    n,
+                    &k,
+                    out(&mut a2, &mut d2, &mut sh),
+                    true,
+                    false,
+                );
+                assert!(a2 == ace && d2 == drho, "SSE2 and AVX2 differ");
+            }
+            (ace, reference(p, &parts))
+        };
+        let (plain, want_plain) = rates(&p);
+        for form in [
+            flume_core::case::Viscosity::Laminar,
+            flume_core::case::Viscosity::LaminarLoShao,
+        ] {
+            p.viscosity = form;
+            let (lam, want_lam) = rates(&p);
+            check_laminar(&plain, &want_plain, &lam, &want_lam, form);
+        }
+    }
+
+    /// The laminar term (`lam` minus `plain`) against brute force (`want_*`).
+    fn check_laminar(
+        plain: &[[f32; 2]],
+        want_plain: &[([f64; 2], f64)],
+        lam: &[[f32; 2]],
+        want_lam: &[([f64; 2], f64)],
+        form: flume_core::case::Viscosity,
+    ) {
+        let amax = want_lam
+            .iter()
+            .map(|w| w.0[0].hypot(w.0[1]))
+            .fold(0.0, f64::max);
+        let mut dmax = 0.0f64;
+        let mut worst = 0.0f64;
+        for s in 0..lam.len() {
+            for c in 0..2 {
+                let want = want_lam[s].0[c] - want_plain[s].0[c];
+                let got = lam[s][c] as f64 - plain[s][c] as f64;
+                dmax = dmax.max(want.abs());
+                worst = worst.max((got - want).abs());
+            }
+        }
+        assert!(
+            dmax > 0.01 * amax,
+            "{form:?}: laminar term {dmax} vs |a| {amax}"
+        );
+        assert!(
+            worst < 1e-3 * dmax,
+            "{form:?}: laminar term off by {worst} (largest {dmax})"
+        );
+    }
+
     /// The lane pass against brute force in f64, for each diffusion term, and the AVX2 build
     /// against the SSE2 one bit for bit.
     #[test]
@@ -630,8 +830,14 @@ mod tests {
             let (cells, mut hot, parts) = setup(&p);
             let k = Consts::new(&p, &crate::step::Grid::new(&p));
             let n = parts.len();
-            let (mut ace, mut drho) = (vec![[0.0; 2]; n], vec![0.0; n]);
-            let st = interact(&cells, &mut hot, &k, &mut ace, &mut drho);
+            let (mut ace, mut drho, mut sh) = (vec![[0.0; 2]; n], vec![0.0; n], vec![[0.0; 3]; n]);
+            let st = interact(
+                &cells,
+                &mut hot,
+                &k,
+                out(&mut ace, &mut drho, &mut sh),
+                true,
+            );
             assert!(!st.nonfinite && st.visc_max > 0.0);
             let want = reference(&p, &parts);
             let amax = want
@@ -660,7 +866,15 @@ mod tests {
             #[cfg(target_arch = "x86_64")]
             if std::arch::is_x86_feature_detected!("avx2") {
                 let (mut a2, mut d2) = (vec![[0.0; 2]; n], vec![0.0; n]);
-                let st2 = run_with(&cells, &hot.lanes, n, &k, &mut a2, &mut d2, false);
+                let st2 = run_with(
+                    &cells,
+                    &hot.lanes,
+                    n,
+                    &k,
+                    out(&mut a2, &mut d2, &mut sh),
+                    true,
+                    false,
+                );
                 assert_eq!(st, st2);
                 assert!(
                     a2 == ace && d2 == drho,

@@ -51,6 +51,8 @@ fn shared_constants_match_the_cpu() {
         ("SLIP_WALL", types::SLIP_WALL),
         ("SLIP_NO_SLIP", types::SLIP_NO_SLIP),
         ("SLIP_FREE_SLIP", types::SLIP_FREE_SLIP),
+        ("LAM_MCG", crate::step::LamForm::Mcg as u32),
+        ("LAM_LO_SHAO", crate::step::LamForm::LoShao as u32),
     ] {
         assert_eq!(value(name), naga::Literal::U32(v), "{name}");
     }
