@@ -266,20 +266,27 @@ mod tests {
         l
     }
 
+    impl Lattice {
+        /// A sampler over this lattice with water's particle mass for spacing `dp`.
+        fn sampler(&self, dp: f64, h: f64, set: InterpSettings) -> Sampler<'_> {
+            Sampler::new(
+                &self.pos,
+                &self.vel,
+                &self.rho,
+                &self.press,
+                1000.0 * dp * dp,
+                h,
+                dp,
+                set,
+            )
+        }
+    }
+
     #[test]
     fn shepard_reproduces_linear_fields_inside() {
         let dp = 0.02;
         let l = lattice(dp, 30);
-        let s = Sampler::new(
-            &l.pos,
-            &l.vel,
-            &l.rho,
-            &l.press,
-            1000.0 * dp * dp,
-            1.2 * 2f64.sqrt() * dp,
-            dp,
-            InterpSettings::default(),
-        );
+        let s = l.sampler(dp, 1.2 * 2f64.sqrt() * dp, InterpSettings::default());
         let smp = s.sample([0.5013, 0.3037]);
         assert!(
             (smp.kernel_sum - 1.0).abs() < 0.01,
@@ -302,29 +309,11 @@ mod tests {
         let l = lattice(dp, rows);
         let h = 1.2 * 2f64.sqrt() * dp;
         let mut set = InterpSettings::default();
-        let s = Sampler::new(
-            &l.pos,
-            &l.vel,
-            &l.rho,
-            &l.press,
-            1000.0 * dp * dp,
-            h,
-            dp,
-            set,
-        );
+        let s = l.sampler(dp, h, set);
         let eta = s.elevation(0.5, 0.3, 0.8).unwrap();
         assert!((eta - 0.6).abs() < 0.06 * dp, "threshold 0.5: {eta}");
         set.surface_threshold = 0.4;
-        let s = Sampler::new(
-            &l.pos,
-            &l.vel,
-            &l.rho,
-            &l.press,
-            1000.0 * dp * dp,
-            h,
-            dp,
-            set,
-        );
+        let s = l.sampler(dp, h, set);
         let eta4 = s.elevation(0.5, 0.3, 0.8).unwrap();
         assert!(
             (eta4 - 0.6 - 0.22 * dp).abs() < 0.06 * dp,
@@ -350,28 +339,10 @@ mod tests {
         }
         let h = 1.2 * 2f64.sqrt() * dp;
         let mut set = InterpSettings::default();
-        let s = Sampler::new(
-            &l.pos,
-            &l.vel,
-            &l.rho,
-            &l.press,
-            1000.0 * dp * dp,
-            h,
-            dp,
-            set,
-        );
+        let s = l.sampler(dp, h, set);
         assert!((s.elevation(0.5, 0.1, 1.2).unwrap() - 0.6).abs() < 0.1 * dp);
         set.crossing = Crossing::Highest;
-        let s = Sampler::new(
-            &l.pos,
-            &l.vel,
-            &l.rho,
-            &l.press,
-            1000.0 * dp * dp,
-            h,
-            dp,
-            set,
-        );
+        let s = l.sampler(dp, h, set);
         assert!(s.elevation(0.5, 0.1, 1.2).unwrap() > 0.9);
     }
 

@@ -3,7 +3,7 @@
 //! `W(q) = alpha_D (1 - q/2)^4 (2q + 1)`, `alpha_D = 7 / (4 pi h^2)`, `q = r / h`, and
 //! `grad_a W = F(r) r_ab` with `F = -(5 alpha_D / h^2) (1 - q/2)^3`. The functions are generic
 //! over `f32`/`f64` so the CPU hot loop (f32) and the post-processing (f64) share one definition;
-//! `shaders/common.wgsl` mirrors [`Wendland::w`] and [`Wendland::grad_factor`] line for line.
+//! `shaders/common.wgsl` mirrors [`Wendland::w`] and [`Wendland::grad_factor`] operation for operation.
 
 use num_traits::Float;
 
@@ -39,26 +39,32 @@ impl<T: Float> Wendland<T> {
     /// Kernel value W at distance `r` (zero beyond 2h).
     #[inline(always)]
     pub fn w(&self, r: T) -> T {
-        let two = T::one() + T::one();
-        let q = r * self.inv_h;
-        if q >= two {
+        let Some((q, a)) = self.inside(r) else {
             return T::zero();
-        }
-        let a = T::one() - q / two;
+        };
         let a2 = a * a;
+        let two = T::one() + T::one();
         self.alpha_d * a2 * a2 * (two * q + T::one())
     }
 
     /// Gradient factor F(r): `grad_a W_ab = F(r_ab) (r_a - r_b)` (zero beyond 2h).
     #[inline(always)]
     pub fn grad_factor(&self, r: T) -> T {
+        let Some((_, a)) = self.inside(r) else {
+            return T::zero();
+        };
+        self.grad_coef * a * a * a
+    }
+
+    /// `(q, 1 - q/2)` with `q = r/h` inside the support (q < 2); `None` beyond it.
+    #[inline(always)]
+    fn inside(&self, r: T) -> Option<(T, T)> {
         let two = T::one() + T::one();
         let q = r * self.inv_h;
         if q >= two {
-            return T::zero();
+            return None;
         }
-        let a = T::one() - q / two;
-        self.grad_coef * a * a * a
+        Some((q, T::one() - q / two))
     }
 }
 

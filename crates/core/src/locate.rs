@@ -182,24 +182,21 @@ mod tests {
 
     #[test]
     fn finds_keys_in_the_right_item() {
-        assert_eq!(
-            item_key_line(LIST_TEXT, "probes", 0, Some("points")),
-            Some(5)
-        );
-        assert_eq!(
-            item_key_line(LIST_TEXT, "probes", 1, Some("count")),
-            Some(9)
-        );
-        assert_eq!(item_key_line(LIST_TEXT, "probes", 1, Some("kind")), Some(8));
-        assert_eq!(
-            item_key_line(LIST_TEXT, "probes", 2, Some("spacing")),
-            Some(10)
-        );
-        // a key the item lacks: the item's first line, not another item's key
-        assert_eq!(
-            item_key_line(LIST_TEXT, "probes", 0, Some("count")),
-            Some(3)
-        );
+        // (item, key, line); a key the item lacks: the item's first line, not another item's key
+        let cases = [
+            (0, "points", 5),
+            (1, "count", 9),
+            (1, "kind", 8),
+            (2, "spacing", 10),
+            (0, "count", 3),
+        ];
+        for (item, key, line) in cases {
+            assert_eq!(
+                item_key_line(LIST_TEXT, "probes", item, Some(key)),
+                Some(line),
+                "item {item}, key {key}"
+            );
+        }
         assert_eq!(item_key_line(LIST_TEXT, "probes", 3, None), None);
         assert_eq!(item_key_line(LIST_TEXT, "crests", 0, None), None);
     }

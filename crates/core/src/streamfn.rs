@@ -104,17 +104,26 @@ fn psi(k: f64, u_mean: f64, b: &[f64], d: f64, x: f64, z: f64) -> f64 {
     p
 }
 
-#[allow(clippy::too_many_arguments)]
-fn residuals(
-    v: &[f64],
-    lay: &Layout,
+/// One height step's equations: the unknowns' layout, depth `d`, height `h`, period `t`,
+/// gravity `g` and the current criterion.
+struct Problem<'a> {
+    lay: &'a Layout,
     d: f64,
     h: f64,
     t: f64,
     g: f64,
     cur: Current,
-    out: &mut [f64],
-) {
+}
+
+fn residuals(v: &[f64], p: &Problem, out: &mut [f64]) {
+    let Problem {
+        lay,
+        d,
+        h,
+        t,
+        g,
+        cur,
+    } = *p;
     let m = lay.m;
     let eta = &v[0..=m];
     let b = &v[m + 1..m + 1 + lay.n];
@@ -193,7 +202,15 @@ impl StreamWave {
                     v[m + 1 + j] *= f;
                 }
             }
-            let res = newton(&mut v, &lay, depth, hs, period, g, current)?;
+            let problem = Problem {
+                lay: &lay,
+                d: depth,
+                h: hs,
+                t: period,
+                g,
+                cur: current,
+            };
+            let res = newton(&mut v, &problem)?;
             if s == steps {
                 let k = v[m + 4 + n];
                 return Ok(Self {
@@ -265,21 +282,13 @@ impl StreamWave {
     }
 }
 
-fn newton(
-    v: &mut [f64],
-    lay: &Layout,
-    d: f64,
-    h: f64,
-    t: f64,
-    g: f64,
-    cur: Current,
-) -> Result<f64, StreamError> {
-    let n = lay.len();
+fn newton(v: &mut [f64], p: &Problem) -> Result<f64, StreamError> {
+    let n = p.lay.len();
     let mut r = vec![0.0; n];
     let mut r2 = vec![0.0; n];
     let mut res = f64::INFINITY;
     for _ in 0..60 {
-        residuals(v, lay, d, h, t, g, cur, &mut r);
+        residuals(v, p, &mut r);
         res = r.iter().fold(0.0f64, |a, x| a.max(x.abs()));
         if res < 1e-12 {
             return Ok(res);
@@ -289,7 +298,7 @@ fn newton(
             let step = 1e-7 * v[c].abs().max(1e-3);
             let keep = v[c];
             v[c] = keep + step;
-            residuals(v, lay, d, h, t, g, cur, &mut r2);
+            residuals(v, p, &mut r2);
             v[c] = keep;
             for row in 0..n {
                 jac[(row, c)] = (r2[row] - r[row]) / step;

@@ -23,28 +23,31 @@ pub fn show(v: f64) -> String {
 
 /// Checks that `v` is a finite number > 0 (the error names `field` and its line in `text`).
 pub fn check_positive(file: &Path, text: &str, field: &str, v: f64) -> Result<(), CaseError> {
-    if !(v.is_finite() && v > 0.0) {
-        return Err(CaseError::at_field(
-            file,
-            text,
-            field,
-            format!("must be a positive number, got {}", show(v)),
-        ));
-    }
-    Ok(())
+    require(v.is_finite() && v > 0.0, file, text, field, || {
+        format!("must be a positive number, got {}", show(v))
+    })
 }
 
 /// Checks that `v` is a finite number >= 0.
 pub fn check_non_negative(file: &Path, text: &str, field: &str, v: f64) -> Result<(), CaseError> {
-    if !(v.is_finite() && v >= 0.0) {
-        return Err(CaseError::at_field(
-            file,
-            text,
-            field,
-            format!("must be >= 0, got {}", show(v)),
-        ));
+    require(v.is_finite() && v >= 0.0, file, text, field, || {
+        format!("must be >= 0, got {}", show(v))
+    })
+}
+
+/// `Ok` where `ok` holds, else the error `message()` located at `field` in `text`.
+fn require(
+    ok: bool,
+    file: &Path,
+    text: &str,
+    field: &str,
+    message: impl FnOnce() -> String,
+) -> Result<(), CaseError> {
+    if ok {
+        Ok(())
+    } else {
+        Err(CaseError::at_field(file, text, field, message()))
     }
-    Ok(())
 }
 
 /// Why `name` is not a case name, or None: a case name is one folder name (the default output
@@ -124,25 +127,14 @@ pub fn check_layers(
     let which = wall
         .map(|i| format!("wall {}: ", i + 1))
         .unwrap_or_default();
-    if layers == 0 {
-        return Err(CaseError::at_field(
-            file,
-            text,
-            field,
-            format!("{which}layers must be at least 1"),
-        ));
-    }
-    if layers > MAX_LAYERS {
-        return Err(CaseError::at_field(
-            file,
-            text,
-            field,
-            format!(
-                "{which}layers must be at most {MAX_LAYERS}, got {layers}: full kernel support takes ceil(2h/dp) layers (4 at the default h)"
-            ),
-        ));
-    }
-    Ok(())
+    require(layers != 0, file, text, field, || {
+        format!("{which}layers must be at least 1")
+    })?;
+    require(layers <= MAX_LAYERS, file, text, field, || {
+        format!(
+            "{which}layers must be at most {MAX_LAYERS}, got {layers}: full kernel support takes ceil(2h/dp) layers (4 at the default h)"
+        )
+    })
 }
 
 pub(super) fn finite2(p: &[f64; 2]) -> bool {
@@ -158,20 +150,15 @@ pub fn check_box(
     i: usize,
     b: &BoxSpec,
 ) -> Result<(), CaseError> {
-    if !finite2(&b.min) || !finite2(&b.max) || b.max[0] <= b.min[0] || b.max[1] <= b.min[1] {
-        return Err(CaseError::at_field(
-            file,
-            text,
-            field,
-            format!(
-                "item {}: a box needs finite min < max in x and z, got min {:?} max {:?}",
-                i + 1,
-                b.min,
-                b.max
-            ),
-        ));
-    }
-    Ok(())
+    let bad = !finite2(&b.min) || !finite2(&b.max) || b.max[0] <= b.min[0] || b.max[1] <= b.min[1];
+    require(!bad, file, text, field, || {
+        format!(
+            "item {}: a box needs finite min < max in x and z, got min {:?} max {:?}",
+            i + 1,
+            b.min,
+            b.max
+        )
+    })
 }
 
 pub(super) fn check_polygon(
@@ -182,17 +169,53 @@ pub(super) fn check_polygon(
     p: &[[f64; 2]],
     min: usize,
 ) -> Result<(), CaseError> {
-    if p.len() < min || !p.iter().all(finite2) {
-        return Err(CaseError::at_field(
+    let bad = p.len() < min || !p.iter().all(finite2);
+    require(!bad, file, text, field, || {
+        format!(
+            "item {}: needs at least {min} finite vertices [x, z], got {}",
+            i + 1,
+            p.len()
+        )
+    })
+}
+
+/// Which list of `geometry:` regions: fluid regions (`box` or `polygon`) or walls (`box` or
+/// `polyline`).
+pub(super) struct RegionList {
+    /// The list's field, `geometry.fluid` or `geometry.walls`.
+    pub list: &'static str,
+    /// What one item is called in the message (`fluid region`, `wall`).
+    pub noun: &'static str,
+    /// The key of the vertex-list form (`polygon`, `polyline`).
+    pub points_key: &'static str,
+    /// The fewest vertices the vertex-list form takes.
+    pub min_points: usize,
+}
+
+/// Checks item `i` of a region list: exactly one of a box or a vertex list, and that one valid.
+pub(super) fn check_region(
+    file: &Path,
+    text: &str,
+    kind: &RegionList,
+    i: usize,
+    shape: (Option<&BoxSpec>, Option<&Vec<[f64; 2]>>),
+) -> Result<(), CaseError> {
+    match shape {
+        (Some(b), None) => check_box(file, text, &format!("{}.box", kind.list), i, b),
+        (None, Some(p)) => {
+            let field = format!("{}.{}", kind.list, kind.points_key);
+            check_polygon(file, text, &field, i, p, kind.min_points)
+        }
+        _ => Err(CaseError::at_field(
             file,
             text,
-            field,
+            kind.list,
             format!(
-                "item {}: needs at least {min} finite vertices [x, z], got {}",
+                "{} {} needs exactly one of `box` or `{}`",
+                kind.noun,
                 i + 1,
-                p.len()
+                kind.points_key
             ),
-        ));
+        )),
     }
-    Ok(())
 }

@@ -21,6 +21,22 @@ pub use run::*;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
+/// `geometry.fluid`: boxes or polygons of at least 3 vertices.
+const FLUID_REGIONS: RegionList = RegionList {
+    list: "geometry.fluid",
+    noun: "fluid region",
+    points_key: "polygon",
+    min_points: 3,
+};
+
+/// `geometry.walls`: boxes or polylines of at least 2 vertices.
+const WALLS: RegionList = RegionList {
+    list: "geometry.walls",
+    noun: "wall",
+    points_key: "polyline",
+    min_points: 2,
+};
+
 /// A case file: what to simulate and how.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -158,35 +174,12 @@ impl CaseFile {
                 return err("geometry.fluid", "the case has no fluid region".into());
             }
             for (i, s) in g.fluid.iter().enumerate() {
-                match (&s.box_, &s.polygon) {
-                    (Some(b), None) => check_box(file, text, "geometry.fluid.box", i, b)?,
-                    (None, Some(p)) => {
-                        check_polygon(file, text, "geometry.fluid.polygon", i, p, 3)?
-                    }
-                    _ => {
-                        return err(
-                            "geometry.fluid",
-                            format!(
-                                "fluid region {} needs exactly one of `box` or `polygon`",
-                                i + 1
-                            ),
-                        )
-                    }
-                }
+                let shape = (s.box_.as_ref(), s.polygon.as_ref());
+                check_region(file, text, &FLUID_REGIONS, i, shape)?;
             }
             for (i, s) in g.walls.iter().enumerate() {
-                match (&s.box_, &s.polyline) {
-                    (Some(b), None) => check_box(file, text, "geometry.walls.box", i, b)?,
-                    (None, Some(p)) => {
-                        check_polygon(file, text, "geometry.walls.polyline", i, p, 2)?
-                    }
-                    _ => {
-                        return err(
-                            "geometry.walls",
-                            format!("wall {} needs exactly one of `box` or `polyline`", i + 1),
-                        )
-                    }
-                }
+                let shape = (s.box_.as_ref(), s.polyline.as_ref());
+                check_region(file, text, &WALLS, i, shape)?;
                 if let Some(l) = s.layers {
                     check_layers(file, text, "geometry.walls.layers", Some(i), l)?;
                 }
