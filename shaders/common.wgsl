@@ -209,3 +209,27 @@ fn max_key(v: f32) -> u32 {
     }
     return b;
 }
+
+// The built-in inputs of a 1-D pass dispatched as a 2-D grid of workgroups: every pass's
+// entry point takes them as one argument.
+struct Invocation {
+    @builtin(workgroup_id) wid: vec3<u32>,
+    @builtin(num_workgroups) nwg: vec3<u32>,
+    @builtin(local_invocation_index) lid: u32,
+}
+
+// The flat index of an invocation's workgroup in the 2-D grid.
+fn workgroup_index(inv: Invocation) -> u32 {
+    return inv.wid.y * inv.nwg.x + inv.wid.x;
+}
+
+// The flat invocation index (flat_index of the invocation's built-ins).
+fn invocation_index(inv: Invocation) -> u32 {
+    return flat_index(inv.wid, inv.nwg, inv.lid);
+}
+
+// How many particles the cell index and sort passes cover: every slot at stage 0 (the step's
+// first sort, which drops the removed), else the alive ones.
+fn sorted_count(s: Step, g: Stage) -> u32 {
+    return select(s.n_alive, s.n_slots, g.stage == 0u);
+}

@@ -10,15 +10,10 @@
 @group(0) @binding(2) var<storage, read_write> parts: array<Particle>;
 @group(0) @binding(3) var<storage, read> rates: array<vec4<f32>>;
 
-@compute @workgroup_size(256)
-fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
-        @builtin(local_invocation_index) lid: u32) {
-    let i = flat_index(wid, nwg, lid);
-    if (i >= S.n_alive) {
-        return;
-    }
-    var p = parts[i];
-    let r = rates[i];
+// The particle at t^(n+1) from its state at t^(n+1/2) (and the saved start of the step) and
+// its rates r = (a_x, a_z, drho/dt).
+fn corrected(p0: Particle, r: vec4<f32>) -> Particle {
+    var p = p0;
     let eps = -r.z * S.dt / (K.rho0 + p.rho);
     let rho = p.pre_rho - (K.rho0 + p.pre_rho) * (2.0 * eps / (2.0 + eps));
     if (kind_of(p.tag) == FLUID) {
@@ -31,5 +26,13 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec
     } else if (K.boundary == BC_DBC) {
         p.rho = max(rho, 0.0);
     }
-    parts[i] = p;
+    return p;
+}
+
+@compute @workgroup_size(256)
+fn main(inv: Invocation) {
+    let i = invocation_index(inv);
+    if (i < S.n_alive) {
+        parts[i] = corrected(parts[i], rates[i]);
+    }
 }

@@ -118,9 +118,8 @@ fn clone_deviation(c0: vec3<f32>, c1: vec3<f32>, c2: vec3<f32>, rhs: vec3<f32>,
 }
 
 @compute @workgroup_size(256)
-fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
-        @builtin(local_invocation_index) lid: u32) {
-    let i = flat_index(wid, nwg, lid);
+fn main(inv: Invocation) {
+    let i = invocation_index(inv);
     if (i >= S.n_alive) {
         return;
     }

@@ -7,15 +7,10 @@
 @group(0) @binding(2) var<storage, read_write> parts: array<Particle>;
 @group(0) @binding(3) var<storage, read> rates: array<vec4<f32>>;
 
-@compute @workgroup_size(256)
-fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
-        @builtin(local_invocation_index) lid: u32) {
-    let i = flat_index(wid, nwg, lid);
-    if (i >= S.n_alive) {
-        return;
-    }
-    var p = parts[i];
-    let r = rates[i];
+// The particle at t^(n+1/2), its state at t^n saved in the pre_ fields, from its rates
+// r = (a_x, a_z, drho/dt).
+fn predicted(p0: Particle, r: vec4<f32>) -> Particle {
+    var p = p0;
     p.pre_cell = p.cell;
     p.pre_off = p.off;
     p.pre_vel = p.vel;
@@ -29,5 +24,13 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec
     } else {
         p.rho = max(p.rho, 0.0);
     }
-    parts[i] = p;
+    return p;
+}
+
+@compute @workgroup_size(256)
+fn main(inv: Invocation) {
+    let i = invocation_index(inv);
+    if (i < S.n_alive) {
+        parts[i] = predicted(parts[i], rates[i]);
+    }
 }

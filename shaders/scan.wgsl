@@ -19,10 +19,9 @@ struct ScanParams {
 
 var<workgroup> tmp: array<u32, 256>;
 
-@compute @workgroup_size(256)
-fn reduce(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
-          @builtin(local_invocation_index) lid: u32) {
-    let wg = wid.y * nwg.x + wid.x;
+// Loads the block's value of invocation `lid` (0 past the end) into `tmp` and returns it, once
+// the whole workgroup has loaded.
+fn load_block(wg: u32, lid: u32) -> u32 {
     let i = wg * WG + lid;
     var v = 0u;
     if (i < P.n) {
@@ -30,6 +29,14 @@ fn reduce(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: v
     }
     tmp[lid] = v;
     workgroupBarrier();
+    return v;
+}
+
+@compute @workgroup_size(256)
+fn reduce(inv: Invocation) {
+    let wg = workgroup_index(inv);
+    let lid = inv.lid;
+    load_block(wg, lid);
     for (var s = WG / 2u; s > 0u; s = s >> 1u) {
         if (lid < s) {
             tmp[lid] = tmp[lid] + tmp[lid + s];
@@ -42,16 +49,10 @@ fn reduce(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: v
 }
 
 @compute @workgroup_size(256)
-fn scan(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
-        @builtin(local_invocation_index) lid: u32) {
-    let wg = wid.y * nwg.x + wid.x;
-    let i = wg * WG + lid;
-    var v = 0u;
-    if (i < P.n) {
-        v = data_in[i];
-    }
-    tmp[lid] = v;
-    workgroupBarrier();
+fn scan(inv: Invocation) {
+    let wg = workgroup_index(inv);
+    let lid = inv.lid;
+    let v = load_block(wg, lid);
     // Hillis-Steele inclusive scan.
     for (var s = 1u; s < WG; s = s << 1u) {
         var add = 0u;
@@ -66,6 +67,7 @@ fn scan(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec
     if (P.has_offset == 1u && wg * WG < P.n) {
         offset = block[wg];
     }
+    let i = wg * WG + lid;
     if (i < P.n) {
         data_out[i] = tmp[lid] - v + offset;
     }

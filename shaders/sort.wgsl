@@ -15,11 +15,9 @@
 @group(0) @binding(10) var<storage, read_write> skey: array<u32>;
 
 @compute @workgroup_size(256)
-fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
-        @builtin(local_invocation_index) lid: u32) {
-    let i = flat_index(wid, nwg, lid);
-    let n = select(S.n_alive, S.n_slots, G.stage == 0u);
-    if (i >= n) {
+fn main(inv: Invocation) {
+    let i = invocation_index(inv);
+    if (i >= sorted_count(S, G)) {
         return;
     }
     let k = keys[i];

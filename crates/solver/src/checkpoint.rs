@@ -334,6 +334,15 @@ impl<'a> Cursor<'a> {
             Err(DecodeError::NotFinite { what, value: v })
         }
     }
+    /// A finite f64 that must also be > 0.
+    fn positive(&mut self, what: &'static str) -> Result<f64, DecodeError> {
+        let v = self.finite(what)?;
+        if v > 0.0 {
+            Ok(v)
+        } else {
+            Err(DecodeError::NotPositive { what, value: v })
+        }
+    }
     /// A count of records of `size` bytes each, checked against the bytes left.
     fn count(&mut self, size: usize, what: &'static str) -> Result<usize, DecodeError> {
         let n = self.u64(what)?;
@@ -455,25 +464,13 @@ pub fn decode(bytes: &[u8]) -> Result<Checkpoint, DecodeError> {
     };
     let time = c.finite("time")?;
     let steps = c.u64("step count")?;
-    let dt = c.finite("dt")?;
-    if dt <= 0.0 {
-        return Err(DecodeError::NotPositive {
-            what: "dt",
-            value: dt,
-        });
-    }
+    let dt = c.positive("dt")?;
     let dt_floored = c.u64("dt_min count")?;
     let dt_floor_run = c.u64("dt_min run")?;
     let particle_steps = c.u64("particle-step count")?;
     let removed = c.u64("removed count")?;
     let fluid_initial = c.u64("initial fluid count")?;
-    let tout = c.finite("tout")?;
-    if tout <= 0.0 {
-        return Err(DecodeError::NotPositive {
-            what: "tout",
-            value: tout,
-        });
-    }
+    let tout = c.positive("tout")?;
     let next_out = c.finite("next frame time")?;
     let last_frame_t = c.finite("last frame time")?;
     let next_checkpoint_t = c.f64("next checkpoint time")?;

@@ -3,7 +3,7 @@
 use super::*;
 use crate::motion::PaddleState;
 use crate::step::backend::{Backend, StepStats};
-use crate::testutil::lcg;
+use crate::testutil::{lcg, push_hydrostatic_block};
 use crate::timestep::TimeStep;
 use flume_core::case::BoxSpec;
 
@@ -150,13 +150,7 @@ fn hydrostatic_pressure_gradient_balances_gravity() {
     };
     let p = SimParams::for_test(dp, depth, 20.0, domain);
     let mut s = ParticleSet::default();
-    for j in 0..n {
-        for i in 0..n {
-            let z = (j as f64 + 0.5) * dp;
-            let rho = flume_core::eos::hydrostatic_density(z, depth, p.rho0, p.g, p.b, p.gamma);
-            s.push([(i as f64 + 0.5) * dp, z], rho as f32, Kind::Fluid);
-        }
-    }
+    push_hydrostatic_block(&mut s, &p, n, dp);
     let mut b = CpuBackend::new(&s, p, Default::default()).unwrap();
     b.compute_rates();
     let (ace, drho) = b.rates();
@@ -181,6 +175,16 @@ fn hydrostatic_pressure_gradient_balances_gravity() {
     assert!(checked > 100, "{checked}");
 }
 
+/// A CPU backend over `s` with the paddle sliding at 0.2 m/s from its rest position.
+fn with_sliding_paddle(s: &ParticleSet, p: SimParams) -> CpuBackend {
+    let paddle = PaddleKinematics {
+        displacement: 0.0,
+        velocity: 0.2,
+        acceleration: 0.0,
+    };
+    CpuBackend::new(s, p, paddle).unwrap()
+}
+
 /// A boundary particle's density rate comes from fluid neighbours only, and boundaries do not
 /// accelerate.
 #[test]
@@ -196,16 +200,7 @@ fn boundary_particles_see_only_fluid() {
     s.push([0.5 + dp, 0.5], 1000.0, Kind::Moving);
     s.push([0.5, 0.5 + dp], 1000.0, Kind::Fluid);
     s.vel[2] = [0.0, -0.3]; // approaching the wall
-    let mut b = CpuBackend::new(
-        &s,
-        p,
-        PaddleKinematics {
-            displacement: 0.0,
-            velocity: 0.2,
-            acceleration: 0.0,
-        },
-    )
-    .unwrap();
+    let mut b = with_sliding_paddle(&s, p);
     b.compute_rates();
     let (ace, drho) = b.rates();
     let parts = b.particles().to_vec();
@@ -229,16 +224,7 @@ fn boundary_particles_see_only_fluid() {
     s.push([0.5, 0.5], 1000.0, Kind::Fixed);
     s.push([0.5 + dp, 0.5], 1000.0, Kind::Moving);
     s.push([0.9, 0.9], 1000.0, Kind::Fluid);
-    let mut b = CpuBackend::new(
-        &s,
-        p,
-        PaddleKinematics {
-            displacement: 0.0,
-            velocity: 0.2,
-            acceleration: 0.0,
-        },
-    )
-    .unwrap();
+    let mut b = with_sliding_paddle(&s, p);
     b.compute_rates();
     assert!(b.rates().1.iter().all(|&d| d == 0.0));
 }
@@ -287,13 +273,7 @@ fn block_on_bed(d: flume_core::case::DensityDiffusion) -> (CpuBackend, SimParams
     let mut p = SimParams::for_test(dp, depth, 10.0, domain);
     p.diffusion = d;
     let mut s = ParticleSet::default();
-    for j in 0..n {
-        for i in 0..n {
-            let z = (j as f64 + 0.5) * dp;
-            let rho = flume_core::eos::hydrostatic_density(z, depth, p.rho0, p.g, p.b, p.gamma);
-            s.push([(i as f64 + 0.5) * dp, z], rho as f32, Kind::Fluid);
-        }
-    }
+    push_hydrostatic_block(&mut s, &p, n, dp);
     for j in 0..4 {
         for i in 0..n {
             s.push(

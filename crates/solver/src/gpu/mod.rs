@@ -138,9 +138,7 @@ impl GpuBackend {
         params: SimParams,
         paddle: PaddleKinematics,
     ) -> Result<Self, GpuError> {
-        setup::validate(set)?;
-        check_normals(set, normals, params.boundary)?;
-        Self::with_gpu_normals(Gpu::new()?, set, normals, params, paddle)
+        Self::build(Gpu::new, set, normals, params, paddle)
     }
 
     /// As [`GpuBackend::new`] on an already open device.
@@ -161,8 +159,21 @@ impl GpuBackend {
         params: SimParams,
         paddle: PaddleKinematics,
     ) -> Result<Self, GpuError> {
+        Self::build(|| Ok(gpu), set, normals, params, paddle)
+    }
+
+    /// Checks the particles and normals, then opens the device with `open` (so bad input is
+    /// reported before a missing device) and builds the backend on it.
+    fn build(
+        open: impl FnOnce() -> Result<Gpu, GpuError>,
+        set: &ParticleSet,
+        normals: Option<&[[f32; 2]]>,
+        params: SimParams,
+        paddle: PaddleKinematics,
+    ) -> Result<Self, GpuError> {
         setup::validate(set)?;
         check_normals(set, normals, params.boundary)?;
+        let gpu = open()?;
         let grid = Grid::new(&params);
         let n = set.len();
         let up = setup::upload(set, &params, &grid, &paddle);

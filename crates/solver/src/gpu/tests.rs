@@ -145,15 +145,7 @@ fn common_wgsl_matches_core_eos_and_kernel() {
     let Some(gpu) = gpu_or_skip("common_wgsl_matches_core_eos_and_kernel") else {
         return;
     };
-    let p = SimParams::for_test(
-        0.02,
-        1.4,
-        10.0,
-        BoxSpec {
-            min: [0.0, 0.0],
-            max: [1.0, 1.0],
-        },
-    );
+    let p = unit_box_params();
     let grid = Grid::new(&p);
     let consts = gpu.uniform("consts", &ConstsUniform::new(&p, &grid));
     let mut seed = 5;
@@ -227,6 +219,15 @@ pub(crate) fn read_vec<T: bytemuck::Pod>(gpu: &Gpu, b: &wgpu::Buffer, n: usize) 
         .collect()
 }
 
+/// Test constants for dp 0.02 on a 1.4 m depth at coefsound 10, in the unit box.
+pub(crate) fn unit_box_params() -> SimParams {
+    let domain = BoxSpec {
+        min: [0.0, 0.0],
+        max: [1.0, 1.0],
+    };
+    SimParams::for_test(0.02, 1.4, 10.0, domain)
+}
+
 /// A dam break: a `w` x `hgt` column at hydrostatic density in the left of a `tank_w` x
 /// `tank_h` tank with 3-layer walls (bed, left and right), spacing `dp`, coefsound 20.
 pub(crate) fn dam_break(
@@ -277,6 +278,18 @@ pub(crate) struct SideBySide {
     pub cpu: HostParticles,
     pub gpu: HostParticles,
     pub at: Vec<usize>,
+}
+
+impl SideBySide {
+    /// Each particle's index in the CPU's final state with its slot in the GPU's (by id),
+    /// checking that both give it the same kind.
+    pub fn matched(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        (0..self.cpu.set.len()).map(|c| {
+            let s = self.at[self.cpu.set.id[c] as usize];
+            assert_eq!(self.gpu.set.kind[s], self.cpu.set.kind[c]);
+            (c, s)
+        })
+    }
 }
 
 /// Runs `steps` steps on the CPU and the GPU backend side by side, each choosing its own dt
@@ -335,19 +348,10 @@ fn parity_with_cpu_dam_break() {
     let (set, p) = dam_break(0.01, 0.2, 0.2, 0.6, 0.4);
     let mut cpu = CpuBackend::new(&set, p, Default::default()).unwrap();
     let mut g = GpuBackend::with_gpu(gpu, &set, p, Default::default()).unwrap();
-    let SideBySide {
-        worst_dt,
-        steps,
-        time,
-        elapsed: el,
-        cpu: hc,
-        gpu: hg,
-        at,
-    } = side_by_side(&mut cpu, &mut g, &p, set.len(), 400);
+    let run = side_by_side(&mut cpu, &mut g, &p, set.len(), 400);
+    let (hc, hg) = (&run.cpu, &run.gpu);
     let (mut dx, mut dv, mut dr, mut vmax) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
-    for c in 0..hc.set.len() {
-        let s = at[hc.set.id[c] as usize];
-        assert_eq!(hg.set.kind[s], hc.set.kind[c]);
+    for (c, s) in run.matched() {
         for k in 0..2 {
             dx = dx.max((hg.set.pos[s][k] - hc.set.pos[c][k]).abs());
             dv = dv.max((hg.set.vel[s][k] - hc.set.vel[c][k]).abs() as f64);
@@ -355,10 +359,11 @@ fn parity_with_cpu_dam_break() {
         }
         dr = dr.max((hg.set.rho[s] - hc.set.rho[c]).abs() as f64);
     }
+    let (steps, worst_dt) = (run.steps, run.worst_dt);
     println!(
         "parity after {steps} steps (t = {:.4} s, max |v| {vmax:.3} m/s): worst dt ratio {worst_dt:.2e}, |dx| {dx:.2e} m, |dv| {dv:.2e} m/s, |drho| {dr:.2e} kg/m^3 ({:.1} s for both)",
-        time,
-        el.as_secs_f64()
+        run.time,
+        run.elapsed.as_secs_f64()
     );
     assert!(vmax > 0.3, "the column must be collapsing: {vmax}");
     assert!(worst_dt < 1e-4, "dt differs by {worst_dt:e}");
