@@ -15,9 +15,8 @@ fn inside_domain(c: vec2<i32>, o: vec2<f32>) -> bool {
 }
 
 @compute @workgroup_size(256)
-fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
-        @builtin(local_invocation_index) lid: u32) {
-    let i = flat_index(wid, nwg, lid);
+fn main(inv: Invocation) {
+    let i = invocation_index(inv);
     if (i >= S.n_alive) {
         return;
     }

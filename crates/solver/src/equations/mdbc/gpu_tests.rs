@@ -7,7 +7,7 @@ use crate::device::layout as types;
 use crate::equations::mdbc::{
     beyond_support, clone_pressure, extrapolate, slip_velocity, Method, Neighbour, SlipMode, Tait,
 };
-use crate::gpu::tests::{dam_break, gpu_or_skip, lcg, side_by_side, SideBySide};
+use crate::gpu::tests::{dam_break, gpu_or_skip, lcg, side_by_side};
 use crate::gpu::GpuBackend;
 use crate::motion::PaddleKinematics;
 use crate::step::input::InputError;
@@ -332,20 +332,11 @@ fn parity_with_cpu_mdbc_dam_break() {
     let mut cpu = CpuBackend::with_normals(&set, Some(&normals), p, Default::default()).unwrap();
     let mut g =
         GpuBackend::with_gpu_normals(gpu, &set, Some(&normals), p, Default::default()).unwrap();
-    let SideBySide {
-        worst_dt,
-        steps,
-        time,
-        elapsed: el,
-        cpu: hc,
-        gpu: hg,
-        at,
-    } = side_by_side(&mut cpu, &mut g, &p, set.len(), 400);
+    let run = side_by_side(&mut cpu, &mut g, &p, set.len(), 400);
+    let (hc, hg) = (&run.cpu, &run.gpu);
     let (mut dx, mut dv, mut dr, mut drb, mut vmax, mut rb_max) =
         (0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64);
-    for c in 0..hc.set.len() {
-        let s = at[hc.set.id[c] as usize];
-        assert_eq!(hg.set.kind[s], hc.set.kind[c]);
+    for (c, s) in run.matched() {
         for k in 0..2 {
             dx = dx.max((hg.set.pos[s][k] - hc.set.pos[c][k]).abs());
             dv = dv.max((hg.set.vel[s][k] - hc.set.vel[c][k]).abs() as f64);
@@ -359,13 +350,15 @@ fn parity_with_cpu_mdbc_dam_break() {
         }
     }
     println!(
-        "mdbc parity after {steps} steps (t = {:.4} s, max |v| {vmax:.3} m/s, boundary density up to rho0 + {rb_max:.2}): worst dt ratio {worst_dt:.2e}, |dx| {dx:.2e} m, |dv| {dv:.2e} m/s, |drho| {dr:.2e} kg/m^3 ({drb:.2e} on the boundary) ({:.1} s for both)",
-        time,
-        el.as_secs_f64()
+        "mdbc parity after {} steps (t = {:.4} s, max |v| {vmax:.3} m/s, boundary density up to rho0 + {rb_max:.2}): worst dt ratio {:.2e}, |dx| {dx:.2e} m, |dv| {dv:.2e} m/s, |drho| {dr:.2e} kg/m^3 ({drb:.2e} on the boundary) ({:.1} s for both)",
+        run.steps,
+        run.time,
+        run.worst_dt,
+        run.elapsed.as_secs_f64()
     );
     assert!(vmax > 0.3, "the column must be collapsing: {vmax}");
     assert!(rb_max > 1.0, "mDBC must load the bed: {rb_max}");
-    assert!(worst_dt < 1e-4, "dt differs by {worst_dt:e}");
+    assert!(run.worst_dt < 1e-4, "dt differs by {:e}", run.worst_dt);
     assert!(
         dx < 1e-6 && dv < 1e-4 && dr < 1e-3,
         "dx {dx:e} dv {dv:e} drho {dr:e}"

@@ -545,7 +545,7 @@ mod tests {
         paddle_vel: f64,
     ) -> (crate::cpu::CpuBackend, crate::step::params::SimParams) {
         use flume_core::case::{BoundaryCondition, BoxSpec};
-        use flume_core::particles::{Kind, ParticleSet};
+        use flume_core::particles::ParticleSet;
         let (dp, n) = (0.01, 30);
         let depth = n as f64 * dp;
         let domain = BoxSpec {
@@ -556,16 +556,9 @@ mod tests {
         p.boundary = BoundaryCondition::Mdbc;
         p.slip = slip;
         let mut s = ParticleSet::default();
-        let mut normals = Vec::new();
-        for j in 0..n {
-            for i in 0..n {
-                let z = (j as f64 + 0.5) * dp;
-                let rho = flume_core::eos::hydrostatic_density(z, depth, p.rho0, p.g, p.b, p.gamma);
-                s.push([(i as f64 + 0.5) * dp, z], rho as f32, Kind::Fluid);
-                *s.vel.last_mut().unwrap() = vel;
-                normals.push([0.0; 2]);
-            }
-        }
+        crate::testutil::push_hydrostatic_block(&mut s, &p, n, dp);
+        s.vel.iter_mut().for_each(|v| *v = vel);
+        let mut normals = vec![[0.0f32; 2]; s.len()];
         for j in 0..4 {
             for i in 0..n {
                 let z = -(j as f64 + 0.5) * dp;

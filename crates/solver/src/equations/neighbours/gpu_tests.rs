@@ -7,8 +7,6 @@ use crate::gpu::tests::{gpu_or_skip, jittered_tank, lcg, read_vec};
 use crate::gpu::GpuBackend;
 use crate::motion::{PaddleKinematics, PaddleState};
 use crate::step::Grid;
-use crate::step::SimParams;
-use flume_core::case::BoxSpec;
 use flume_core::eos::tait_pressure;
 use flume_core::particles::Kind;
 
@@ -18,15 +16,7 @@ fn prefix_scan_matches_cpu() {
     let Some(gpu) = gpu_or_skip("prefix_scan_matches_cpu") else {
         return;
     };
-    let p = SimParams::for_test(
-        0.02,
-        1.4,
-        10.0,
-        BoxSpec {
-            min: [0.0, 0.0],
-            max: [1.0, 1.0],
-        },
-    );
+    let p = crate::gpu::tests::unit_box_params();
     let consts = gpu.uniform("consts", &ConstsUniform::new(&p, &Grid::new(&p)));
     let mut seed = 11;
     for &n in &[1usize, 7, 255, 256, 257, 4097, 65_536, 65_537, 200_003] {
