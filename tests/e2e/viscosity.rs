@@ -1,9 +1,12 @@
 //! The viscosity terms end to end: a standing wave in a closed basin (`cases/standing_wave.yaml`,
 //! the first mode of a basin 1 m long and 0.5 m deep) decays as linear theory says a viscosity
-//! nu damps it, exp(-2 nu k^2 t), and oscillates with the linear period (docs/physics.md §4.2.1).
+//! nu damps it, exp(-2 nu k^2 t), and oscillates with the linear period (docs/physics.md §4.2.1);
+//! and the dam break keeps its front with the laminar viscosity.
 
 use crate::harness::run_ok;
+use crate::solver::{assert_front_follows_martin_moyce, generate};
 use flume_core::layout::CaseDir;
+use flume_core::resolve::ResolvedCase;
 use std::path::Path;
 
 /// The basin's length, depth and the wave's wavenumber (the first mode: half a wavelength).
@@ -110,10 +113,11 @@ fn solve3(mut m: [[f64; 4]; 3]) -> [f64; 3] {
             .max_by(|&a, &b| m[a][c].abs().total_cmp(&m[b][c].abs()))
             .unwrap();
         m.swap(c, p);
-        for r in c + 1..3 {
-            let f = m[r][c] / m[c][c];
-            for k in c..4 {
-                m[r][k] -= f * m[c][k];
+        let pivot = m[c];
+        for row in m.iter_mut().skip(c + 1) {
+            let f = row[c] / pivot[c];
+            for (x, p) in row.iter_mut().zip(pivot).skip(c) {
+                *x -= f * p;
             }
         }
     }
@@ -172,4 +176,33 @@ fn laminar_standing_wave_decays_at_two_nu_k_squared() {
         "damping rate {gamma} vs {want}"
     );
     assert!((w / w0 - 1.0).abs() < 0.01, "omega {w} vs {w0}");
+}
+
+/// The laminar viscosity keeps the dam break right: with water's nu, no artificial viscosity
+/// and Fourtakas diffusion, the surge front (as in `dam_break_front_follows_martin_moyce`) stays
+/// within 15 % of Martin & Moyce (1952) for T in [1.3, 3.0]. (Fickian shifting on top runs the
+/// front 16.9 % ahead: docs/results/README.md.)
+#[test]
+fn dam_break_with_laminar_viscosity_follows_martin_moyce() {
+    let tmp = tempfile::tempdir().unwrap();
+    let yaml = "
+name: dam_laminar
+dp: 0.0025
+constants: {coefsound: 20, cfl: 0.2, viscosity: laminar, nu: 1.0e-6, alpha: 0.0,
+  density_diffusion: fourtakas}
+run: {tmax: 0.32, tout: 0.01}
+geometry:
+  fluid:
+    - box: {min: [0, 0], max: [0.1, 0.1]}
+  walls:
+    - polyline: [[0, 0.3], [0, 0], [0.8, 0], [0.8, 0.3]]
+";
+    let dir = generate(tmp.path(), "dam_laminar", yaml);
+    let rc = ResolvedCase::load(&dir.case_file()).unwrap();
+    run_ok(
+        "solver",
+        &[dir.root.to_str().unwrap(), "--quiet", "--device", "cpu"],
+        tmp.path(),
+    );
+    assert_front_follows_martin_moyce(&dir, &rc, 0.1, "dam break, laminar");
 }
