@@ -14,7 +14,7 @@
 //! The same functions run on the exact stream-function wave (the report's sanity column),
 //! where every check must pass.
 
-use crate::nan_json::{nan_f64, nan_vec};
+use crate::nan_json::{nan, nan_f64, nan_vec};
 use serde::{Deserialize, Serialize};
 
 /// A least-squares line with the standard error of its slope.
@@ -242,36 +242,48 @@ pub struct Field {
     pub beds: Vec<BedLine>,
 }
 
-/// Thresholds of the checks.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+/// Thresholds of the checks. Read back from a report, a missing threshold is NaN (the
+/// thinning distance 0).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Settings {
     /// Thinning distance for the trends [m] (at least 2h).
+    #[serde(default, deserialize_with = "nan_f64")]
     pub min_spacing: f64,
     /// Fraction of consecutive samples in order for a trend to hold.
+    #[serde(default = "nan", deserialize_with = "nan_f64")]
     pub min_fraction: f64,
     /// Velocity scale (H/2) omega [m/s].
+    #[serde(default = "nan", deserialize_with = "nan_f64")]
     pub vel_scale: f64,
     /// RMS(v) / velocity scale below which v = 0 holds.
+    #[serde(default = "nan", deserialize_with = "nan_f64")]
     pub v_tolerance: f64,
     /// Pressure scale rho g H [Pa].
+    #[serde(default = "nan", deserialize_with = "nan_f64")]
     pub p_scale: f64,
     /// |p extrapolated to the surface| / (rho g H) below which the surface minimum holds.
+    #[serde(default = "nan", deserialize_with = "nan_f64")]
     pub p_surface_tolerance: f64,
     /// The kernel's support 2h [m]: samples nearer the surface are not used to extrapolate
     /// the pressure to it.
+    #[serde(default = "nan", deserialize_with = "nan_f64")]
     pub support: f64,
 }
 
 /// One measured item of a check (one profile or bed line).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct Item {
     /// Which profile or line.
     pub label: String,
     /// The measured figure (a fraction, a ratio, or a pressure) its `measure` names.
+    #[serde(deserialize_with = "nan_f64")]
     pub value: f64,
     /// The fitted slope (trends), else NaN.
+    #[serde(deserialize_with = "nan_f64")]
     pub slope: f64,
     /// Its standard error, else NaN.
+    #[serde(deserialize_with = "nan_f64")]
     pub slope_se: f64,
     /// Free text: what else was measured (sign changes, where an extremum lies).
     pub detail: String,
@@ -279,13 +291,28 @@ pub struct Item {
     pub pass: bool,
 }
 
-/// One of Constantin's results, checked.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// NaN numbers, no text, not passed: what a reader takes for a key a report lacks.
+impl Default for Item {
+    fn default() -> Self {
+        Self {
+            label: String::new(),
+            value: f64::NAN,
+            slope: f64::NAN,
+            slope_se: f64::NAN,
+            detail: String::new(),
+            pass: false,
+        }
+    }
+}
+
+/// One of Constantin's results, checked (read back from a report: without its figure's data).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default)]
 pub struct Check {
     /// Short identifier (stable; used in file names and tests).
-    pub id: &'static str,
+    pub id: String,
     /// The statement checked.
-    pub statement: &'static str,
+    pub statement: String,
     /// What `Item::value` measures and the rule for passing.
     pub measure: String,
     /// Per profile or line.
@@ -310,8 +337,8 @@ fn check(
 ) -> Check {
     let pass = !items.is_empty() && items.iter().all(|i| i.pass);
     Check {
-        id,
-        statement,
+        id: id.into(),
+        statement: statement.into(),
         measure,
         items,
         pass,

@@ -11,7 +11,8 @@
 //! enforces modulo half a wavelength (for a regular wave only sin(k dx) matters).
 //! [`harmonic_fit`] also serves the report's phase averages.
 
-use serde::Serialize;
+use crate::nan_json::{nan, nan_f64};
+use serde::{Deserialize, Serialize};
 
 /// A complex number (re, im), just what the split needs.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -135,19 +136,25 @@ pub fn first_harmonic(t: &[f64], eta: &[f64], omega: f64, window: [f64; 2]) -> O
 }
 
 /// Incident and reflected amplitudes from two gauges.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Reflection {
     /// Gauge positions [m].
+    #[serde(default = "nan", deserialize_with = "nan_f64")]
     pub x1: f64,
     /// Second gauge [m].
+    #[serde(default = "nan", deserialize_with = "nan_f64")]
     pub x2: f64,
     /// Their distance over the wavelength [-].
+    #[serde(default = "nan", deserialize_with = "nan_f64")]
     pub spacing_over_l: f64,
     /// Incident (+x) first-harmonic amplitude [m].
+    #[serde(default = "nan", deserialize_with = "nan_f64")]
     pub incident: f64,
     /// Reflected (-x) amplitude [m].
+    #[serde(default = "nan", deserialize_with = "nan_f64")]
     pub reflected: f64,
     /// Reflection coefficient a_R / a_I [-].
+    #[serde(default = "nan", deserialize_with = "nan_f64")]
     pub kr: f64,
 }
 

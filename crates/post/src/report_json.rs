@@ -1,18 +1,18 @@
-//! report.json's layout, shared by its writer ([`crate::report`]) and its reader (the
-//! comparison, [`crate::compare`]): the version written into the file, the rows both sides
-//! use (crests and troughs, gauges, profiles, the fitted phase, skipped sections, a run's
-//! settings) and what a compared run is read back as ([`RunReport`]).
+//! report.json's layout: one set of types, [`ReportJson`] and its parts, that its writer
+//! ([`crate::report`]) fills and serialises and its reader (the comparison,
+//! [`crate::compare`]) deserialises; the version written into the file ([`VERSION`]).
 //!
-//! Reading is tolerant, so that reports of older versions still read: every key optional
-//! (a missing number is NaN), unknown keys ignored, and `null` numbers (serde_json writes a
-//! NaN as `null`) read back as NaN ([`crate::nan_json`]).
+//! Reading is tolerant, so that reports of older versions still read: every key optional,
+//! unknown keys ignored, and `null` numbers (serde_json writes a NaN as `null`) read back as
+//! NaN ([`crate::nan_json`]).
 
 use crate::analysis::WaveStats;
-use crate::checks::Field;
-use crate::nan_json::{nan, nan_f64, nan_pair, nan_pairs};
+use crate::checks::{BedLine, Check, Field, Profile, Settings};
+use crate::nan_json::{nan, nan_f64, nan_pair, nan_pairs, nan_vec};
 use crate::probes::WaveSpec;
+use crate::reflection::Reflection;
 use serde::{Deserialize, Serialize};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// The version of report.json's layout, written into the file as `version` (first key).
 /// Reports from before the field read as version 0.
@@ -290,105 +290,60 @@ impl CaseInfo {
     }
 }
 
-/// One item of a check as a report stores it.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-pub struct RunItem {
-    /// What it measures on (`crest1-trough2`).
-    #[serde(default)]
-    pub label: String,
-    /// The measured value.
-    #[serde(default = "nan", deserialize_with = "nan_f64")]
-    pub value: f64,
-}
-
-/// One of Constantin's checks as a report stores it.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-pub struct RunCheck {
-    /// Its id (`bed_u_monotonic`).
-    #[serde(default)]
-    pub id: String,
-    /// Whether it passed.
-    #[serde(default)]
-    pub pass: bool,
-    /// Its items (none: the check did not apply).
-    #[serde(default)]
-    pub items: Vec<RunItem>,
-}
-
-/// The thresholds a report used, as far as the comparison needs them.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
-pub struct RunSettings {
-    /// Thinning distance of the trends [m].
-    #[serde(default, deserialize_with = "nan_f64")]
-    pub min_spacing: f64,
-    /// Velocity scale (H/2) omega [m/s].
-    #[serde(default = "nan", deserialize_with = "nan_f64")]
-    pub vel_scale: f64,
-}
-
-/// A run's `report.json` as the comparison reads it back; every key optional, unknown keys
-/// ignored, `null` numbers NaN.
-#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
+/// The phase-averaged profiles at a fixed x and their comparison: report.json's
+/// `phase_average`, with the lines its figures draw besides (not written).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(default)]
-pub struct RunReport {
-    /// The layout's version ([`VERSION`]; 0: a report from before the field).
-    pub version: u32,
-    /// Case name.
-    pub case: String,
-    /// Analysis time [s].
-    #[serde(deserialize_with = "nan_f64")]
-    pub time: f64,
-    /// dp [m].
-    #[serde(deserialize_with = "nan_f64")]
-    pub dp: f64,
-    /// H and T.
-    pub wave: Option<WaveSpec>,
-    /// The exact wave's wavelength [m].
-    #[serde(deserialize_with = "nan_f64")]
-    pub exact_length: f64,
-    /// The exact wave's crest elevation [m].
-    #[serde(deserialize_with = "nan_f64")]
-    pub exact_crest: f64,
-    /// Its trough elevation [m].
-    #[serde(deserialize_with = "nan_f64")]
-    pub exact_trough: f64,
-    /// Crests and troughs.
-    pub extrema: Vec<ExtremumRow>,
-    /// Mean crest-to-crest and trough-to-trough spacing [m].
-    #[serde(deserialize_with = "nan_f64")]
-    pub mean_spacing: f64,
-    /// Gauges.
-    pub gauges: Vec<GaugeRow>,
-    /// The generation check H / H_target.
-    #[serde(deserialize_with = "nan_f64")]
-    pub generation: f64,
-    /// Constantin's checks on SPH.
-    pub checks: Vec<RunCheck>,
-    /// The thresholds.
-    pub settings: Option<RunSettings>,
-    /// The run's settings (reports from this version on).
-    pub run_info: Option<CaseInfo>,
-    /// The sampled surface at the analysis time, (x, eta) (reports from this version on).
-    #[serde(deserialize_with = "nan_pairs")]
-    pub surface: Option<Vec<(f64, f64)>>,
-    /// The SPH profiles and bed lines (reports from this version on).
-    pub sph_lines: Option<Field>,
-    /// The phase-averaged lines' checks, where the report has them.
-    pub phase_average: Option<RunPhaseAverage>,
-}
-
-/// What the comparison reads of a report's phase average.
-#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
-#[serde(default)]
-pub struct RunPhaseAverage {
-    /// Its x [m].
+pub struct PhaseAverage {
+    /// Position [m].
     #[serde(default = "nan", deserialize_with = "nan_f64")]
     pub x: f64,
-    /// Constantin's checks on the phase-averaged lines.
-    pub checks: Vec<RunCheck>,
+    /// Window [s].
+    #[serde(default = "nan_window", deserialize_with = "nan_pair")]
+    pub window: [f64; 2],
+    /// Frames in it.
+    pub frames: usize,
+    /// Crest elevation of the fitted elevation [m].
+    #[serde(default = "nan", deserialize_with = "nan_f64")]
+    pub crest_eta: f64,
+    /// Trough elevation [m].
+    #[serde(default = "nan", deserialize_with = "nan_f64")]
+    pub trough_eta: f64,
+    /// Their difference: the local wave height [m].
+    #[serde(default = "nan", deserialize_with = "nan_f64")]
+    pub local_height: f64,
+    /// Crest and trough profiles against the exact wave.
+    pub rows: Vec<ProfileRow>,
+    /// Constantin's checks that apply to the phase-averaged lines (no surface sample).
+    pub checks: Vec<Check>,
+    /// The bed line from the crest to the trough, phase-averaged at the bed line's height:
+    /// the crest at the phase average's x, the trough behind it (x decreasing by the distance
+    /// the wave travels after the crest's phase).
+    pub bed: Option<BedLine>,
+    /// The phase-averaged crest and trough profiles (drawn, not written).
+    #[serde(skip)]
+    pub(crate) sph: Vec<Profile>,
+    /// The exact profiles for H nominal (drawn, not written).
+    #[serde(skip)]
+    pub(crate) nominal: Vec<Profile>,
+    /// The exact profiles for H local (drawn, not written).
+    #[serde(skip)]
+    pub(crate) local: Vec<Profile>,
+    /// The exact bed line for H nominal and H local, sampled alike (drawn, not written).
+    #[serde(skip)]
+    pub(crate) bed_exact: Vec<BedLine>,
 }
 
-impl RunPhaseAverage {
+fn nan_window() -> [f64; 2] {
+    [f64::NAN; 2]
+}
+
+/// A missing `generation` reads as 0 (as the reader before [`ReportJson`] read it).
+fn zero() -> Option<f64> {
+    Some(0.0)
+}
+
+impl PhaseAverage {
     /// The first item's value of check `id`, if it applied.
     pub fn value(&self, id: &str) -> Option<f64> {
         self.checks
@@ -399,16 +354,204 @@ impl RunPhaseAverage {
     }
 }
 
-impl RunReport {
+/// One run's line of the comparison's table (and of compare.csv).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct CompareRow {
+    /// Label.
+    pub label: String,
+    /// Case directory.
+    pub dir: Option<PathBuf>,
+    /// The report read.
+    pub report: PathBuf,
+    /// Whether the report was found and read.
+    pub found: bool,
+    /// Why not, and how to make it.
+    pub missing: Option<String>,
+    /// Case name.
+    pub case: Option<String>,
+    /// dp [m].
+    pub dp: Option<f64>,
+    /// Fluid particles.
+    pub particles: Option<usize>,
+    /// Analysis time [s].
+    pub time: Option<f64>,
+    /// Boundary and diffusion settings in words.
+    pub settings: Option<String>,
+    /// Crest positions [m].
+    #[serde(deserialize_with = "nan_vec")]
+    pub crests: Vec<f64>,
+    /// Trough positions [m].
+    #[serde(deserialize_with = "nan_vec")]
+    pub troughs: Vec<f64>,
+    /// Mean crest and trough spacing [m].
+    pub mean_spacing: Option<f64>,
+    /// Generation check H / H_target.
+    pub generation: Option<f64>,
+    /// H at each of the comparison's gauge positions [m] (None: no such gauge in this run).
+    pub heights: Vec<Option<f64>>,
+    /// Constantin's checks passed.
+    pub checks_passed: Option<usize>,
+    /// Constantin's checks that applied (had something to measure).
+    pub checks_applicable: Option<usize>,
+    /// The bed line used (`crest1-trough2`).
+    pub bed_line: Option<String>,
+    /// Fraction of consecutive bed samples with u decreasing from the crest.
+    pub bed_u_fraction: Option<f64>,
+    /// RMS(v) on the bed line / ((H/2) omega).
+    pub bed_v_rms: Option<f64>,
+    /// Where the bed numbers come from: `samples` (the bed line) or `checks` (an older
+    /// report's check values).
+    pub bed_from: Option<String>,
+    /// The phase-averaged bed line's fraction of consecutive samples decreasing (None: the
+    /// report has no phase-averaged bed line).
+    pub pa_bed_u_fraction: Option<f64>,
+    /// The phase-averaged bed line's RMS(v) / ((H/2) omega).
+    pub pa_bed_v_rms: Option<f64>,
+    /// The phase average's x [m].
+    pub pa_x: Option<f64>,
+}
+
+/// The comparison's table as report.json holds it (`comparison`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ComparisonTable {
+    /// Gauge positions of the H rows: every gauge of every run [m].
+    #[serde(deserialize_with = "nan_vec")]
+    pub gauge_x: Vec<f64>,
+    /// One row per run, the main run first; missing runs with `found: false`.
+    pub rows: Vec<CompareRow>,
+    /// What is missing or left out, and why.
+    pub notes: Vec<String>,
+}
+
+/// The whole of report.json, keys in the order written: what the report fills and writes,
+/// and what the comparison reads back of another run's report.
+///
+/// Read tolerantly (reports of older versions): a missing key takes its default (0 for the
+/// top-level numbers, as before; `None` for what older reports lack: the run's settings, the
+/// wave, the thresholds, the sampled surface and lines), unknown keys are ignored and `null`
+/// numbers read as NaN.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ReportJson {
+    /// The layout's version ([`VERSION`]; 0: a report from before the field).
+    pub version: u32,
+    /// Case name.
+    pub case: String,
+    /// The run's label in a comparison (`report.label`, default the case directory's name).
+    pub label: String,
+    /// The run's settings (dp, particles, boundary, diffusion), for comparisons.
+    pub run_info: Option<CaseInfo>,
+    /// Frame time used [s].
+    #[serde(deserialize_with = "nan_f64")]
+    pub time: f64,
+    /// dp [m].
+    #[serde(deserialize_with = "nan_f64")]
+    pub dp: f64,
+    /// h [m].
+    #[serde(deserialize_with = "nan_f64")]
+    pub h: f64,
+    /// Still-water depth [m].
+    #[serde(deserialize_with = "nan_f64")]
+    pub depth: f64,
+    /// H and T.
+    pub wave: Option<WaveSpec>,
+    /// The exact wave's convention.
+    pub current: String,
+    /// Linear wavelength [m].
+    #[serde(deserialize_with = "nan_f64")]
+    pub linear_length: f64,
+    /// Linear group velocity [m/s].
+    #[serde(deserialize_with = "nan_f64")]
+    pub group_velocity: f64,
+    /// The exact wave's wavelength [m].
+    #[serde(deserialize_with = "nan_f64")]
+    pub exact_length: f64,
+    /// Its celerity [m/s].
+    #[serde(deserialize_with = "nan_f64")]
+    pub exact_celerity: f64,
+    /// Its crest elevation [m].
+    #[serde(deserialize_with = "nan_f64")]
+    pub exact_crest: f64,
+    /// Its trough elevation [m].
+    #[serde(deserialize_with = "nan_f64")]
+    pub exact_trough: f64,
+    /// Second-order Stokes crest [m].
+    #[serde(deserialize_with = "nan_f64")]
+    pub stokes_crest: f64,
+    /// Second-order Stokes trough [m].
+    #[serde(deserialize_with = "nan_f64")]
+    pub stokes_trough: f64,
+    /// Crests and troughs.
+    pub extrema: Vec<ExtremumRow>,
+    /// Mean crest-to-crest and trough-to-trough spacing [m] (NaN with fewer than two).
+    #[serde(deserialize_with = "nan_f64")]
+    pub mean_spacing: f64,
+    /// All spacings between consecutive crests and between consecutive troughs [m].
+    #[serde(deserialize_with = "nan_vec")]
+    pub spacings: Vec<f64>,
+    /// The fitted phase.
+    pub phase: Option<PhaseFit>,
+    /// The gauges' steady-window formula, in words.
+    pub window_rule: String,
+    /// Gauges.
+    pub gauges: Vec<GaugeRow>,
+    /// H / H_target one to two wavelengths from the paddle (the generation check; `null`:
+    /// none, or NaN).
+    #[serde(default = "zero")]
+    pub generation: Option<f64>,
+    /// Two-gauge reflection per pair.
+    pub reflection: Vec<Reflection>,
+    /// Mean reflection coefficient.
+    pub kr: Option<f64>,
+    /// Profile comparisons.
+    pub profiles: Vec<ProfileRow>,
+    /// Constantin's checks on the SPH profiles.
+    pub checks: Vec<Check>,
+    /// The same checks on the exact wave (H nominal), sampled alike.
+    pub checks_exact: Vec<Check>,
+    /// Phase-averaged profiles at a fixed x.
+    pub phase_average: Option<PhaseAverage>,
+    /// The thresholds.
+    pub settings: Option<Settings>,
+    /// Notes (what could not be done and why).
+    pub notes: Vec<String>,
+    /// Sections skipped because this run cannot support them (each also warned on stderr).
+    pub skipped: Vec<Skipped>,
+    /// `report.time` as written in the probes file (`16.78`, `end - 0.22`).
+    pub time_spec: String,
+    /// The comparison with other runs (`report.compare`).
+    pub comparison: Option<ComparisonTable>,
+    /// The sampled surface at the analysis time, (x, eta) [m] (reports from version 1 on).
+    #[serde(deserialize_with = "nan_pairs")]
+    pub surface: Option<Vec<(f64, f64)>>,
+    /// The SPH profiles under the crests and troughs and the bed lines (reports from
+    /// version 1 on).
+    pub sph_lines: Option<Field>,
+}
+
+impl ReportJson {
     /// Reads a report.json.
-    pub fn read(path: &Path) -> Result<Self, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        Self::parse(&text).map_err(|e| format!("{}: not a report: {e}", path.display()))
+    pub fn read(path: &Path) -> Result<Self, ReportReadError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ReportReadError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::parse(&text).map_err(|source| ReportReadError::NotAReport {
+            path: path.to_path_buf(),
+            source,
+        })
     }
 
     /// Parses report.json's text.
-    pub fn parse(text: &str) -> Result<Self, String> {
-        serde_json::from_str(text).map_err(|e| e.to_string())
+    pub fn parse(text: &str) -> Result<Self, serde_json::Error> {
+        serde_json::from_str(text)
+    }
+
+    /// The document as written: pretty JSON, NaN as `null`.
+    pub fn to_text(&self) -> Result<String, serde_json::Error> {
+        serde_json::to_string_pretty(self)
     }
 
     /// The velocity scale (H/2) omega [m/s]: the report's, else from its wave.
@@ -421,13 +564,34 @@ impl RunReport {
     }
 }
 
+/// Why a report.json could not be read.
+#[derive(Debug, thiserror::Error)]
+pub enum ReportReadError {
+    /// The file could not be read.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The error.
+        source: std::io::Error,
+    },
+    /// The file is not report.json's layout.
+    #[error("{}: not a report: {source}", path.display())]
+    NotAReport {
+        /// The file.
+        path: PathBuf,
+        /// The parser's error.
+        source: serde_json::Error,
+    },
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
     fn reads_nulls_in_the_shared_rows_and_reports_without_a_version() {
-        let r = RunReport::parse(
+        let r = ReportJson::parse(
             r#"{"version": 1, "extrema": [{"label": "crest1", "crest": true, "x": 2.5, "eta": null, "paper_x": null}],
                 "gauges": [{"x": 1.0, "window": [null, 3.0], "waves": 2, "height": null}]}"#,
         )
@@ -436,6 +600,72 @@ mod tests {
         assert!(r.extrema[0].eta.is_nan() && r.extrema[0].fitted_x.is_nan());
         assert!(r.gauges[0].window[0].is_nan() && r.gauges[0].height.is_nan());
         assert_eq!((r.gauges[0].window[1], r.gauges[0].waves), (3.0, 2));
-        assert_eq!(RunReport::parse("{}").unwrap().version, 0);
+        assert_eq!(ReportJson::parse("{}").unwrap().version, 0);
+    }
+
+    /// A report written by post from frames of a synthetic travelling wave, read back with
+    /// [`ReportJson`] and written again, is the same file byte for byte (every key read back,
+    /// in the order written, numbers and nulls alike).
+    #[test]
+    fn a_written_report_reads_back_and_writes_again_byte_for_byte() {
+        use crate::testutil;
+        use flume_core::case::BoxSpec;
+        use std::f64::consts::PI;
+        let tmp = tempfile::tempdir().unwrap();
+        let (dp, depth, a, l, period) = (0.01, 0.3, 0.05, 1.2, 0.9);
+        let mut case = testutil::case(
+            dp,
+            depth,
+            BoxSpec {
+                min: [-0.1, -0.1],
+                max: [3.1, 0.6],
+            },
+        );
+        let mut frames = Vec::new();
+        for k in 0..=24 {
+            let t = k as f64 * 0.05;
+            let theta = move |x: f64| 2.0 * PI * (x / l - t / period);
+            let (s, p) = testutil::block(
+                dp,
+                0.0,
+                3.0,
+                |x| depth + a * theta(x).cos(),
+                3,
+                |x, z| {
+                    let u = a * 2.0 * PI / period * theta(x).cos() * (0.5 + z);
+                    (u, 0.1 * u, 1000.0, 9810.0 * (depth - z).max(0.0))
+                },
+            );
+            frames.push((t, s, p));
+        }
+        let n = frames[0].1.len();
+        case.counts.fluid = n;
+        case.counts.total = n;
+        testutil::write_case(&tmp.path().join("case"), &case, &frames, true);
+        let lines = "case: case\nprobes:\n  - {name: gauges, kind: elevation, x: [0.6, 1.2, 1.8, 2.4]}\nreport:\n  time: 1.0\n  x_range: [0.2, 2.8]\n  gauges: gauges\n  wave: {height: 0.1, period: 0.9}\n  phase_average: {x: 1.5}\n";
+        std::fs::write(tmp.path().join("lines.yaml"), lines).unwrap();
+        crate::run(&crate::Options {
+            lines: "lines.yaml".into(),
+            case: None,
+            out: None,
+            long: None,
+            separator: None,
+            decimal_comma: false,
+            dry: None,
+            plots: Some(false),
+            set: vec![],
+            cwd: tmp.path().to_path_buf(),
+        })
+        .unwrap();
+        let path = tmp.path().join("case/post/report/report.json");
+        let written = std::fs::read_to_string(&path).unwrap();
+        let read = ReportJson::read(&path).unwrap();
+        assert_eq!(read.version, VERSION);
+        assert!(!read.checks.is_empty() && read.surface.is_some());
+        let again = read.to_text().unwrap();
+        assert!(
+            again == written,
+            "report.json written again differs from post's"
+        );
     }
 }

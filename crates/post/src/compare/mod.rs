@@ -15,9 +15,7 @@
 
 mod write;
 
-pub use crate::report_json::{
-    CaseInfo, RunCheck, RunItem, RunPhaseAverage, RunReport, RunSettings,
-};
+pub use crate::report_json::{CaseInfo, CompareRow as Row, ComparisonTable, ReportJson};
 pub use write::write;
 
 use crate::checks::{self, BedLine, Profile};
@@ -26,7 +24,6 @@ use crate::plot::{self, Chart, Curve};
 pub use crate::probes::CompareSpec;
 
 use crate::PostError;
-use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -40,7 +37,7 @@ pub struct Run {
     /// Its report.json.
     pub report: PathBuf,
     /// The report, or why there is none and how to make it.
-    pub data: Result<RunReport, String>,
+    pub data: Result<ReportJson, String>,
     /// Its settings: from `<dir>/case.yaml`, else from its report.
     pub info: Option<CaseInfo>,
 }
@@ -73,7 +70,7 @@ pub fn load(spec: &CompareSpec, cwd: &Path, lines: &str) -> Run {
         };
         Err(format!("no report {}: {how}", show(&report)))
     } else {
-        RunReport::read(&report)
+        ReportJson::read(&report).map_err(|e| e.to_string())
     };
     let mut info = dir
         .as_ref()
@@ -131,61 +128,6 @@ pub fn bed_stats(b: &BedLine, min_spacing: f64, vel_scale: f64) -> (f64, f64) {
     (t.fraction, checks::rms(&b.v) / vel_scale)
 }
 
-/// One run's line of the table (and of compare.csv).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Row {
-    /// Label.
-    pub label: String,
-    /// Case directory.
-    pub dir: Option<PathBuf>,
-    /// The report read.
-    pub report: PathBuf,
-    /// Whether the report was found and read.
-    pub found: bool,
-    /// Why not, and how to make it.
-    pub missing: Option<String>,
-    /// Case name.
-    pub case: Option<String>,
-    /// dp [m].
-    pub dp: Option<f64>,
-    /// Fluid particles.
-    pub particles: Option<usize>,
-    /// Analysis time [s].
-    pub time: Option<f64>,
-    /// Boundary and diffusion settings in words.
-    pub settings: Option<String>,
-    /// Crest positions [m].
-    pub crests: Vec<f64>,
-    /// Trough positions [m].
-    pub troughs: Vec<f64>,
-    /// Mean crest and trough spacing [m].
-    pub mean_spacing: Option<f64>,
-    /// Generation check H / H_target.
-    pub generation: Option<f64>,
-    /// H at each of the comparison's gauge positions [m] (None: no such gauge in this run).
-    pub heights: Vec<Option<f64>>,
-    /// Constantin's checks passed.
-    pub checks_passed: Option<usize>,
-    /// Constantin's checks that applied (had something to measure).
-    pub checks_applicable: Option<usize>,
-    /// The bed line used (`crest1-trough2`).
-    pub bed_line: Option<String>,
-    /// Fraction of consecutive bed samples with u decreasing from the crest.
-    pub bed_u_fraction: Option<f64>,
-    /// RMS(v) on the bed line / ((H/2) omega).
-    pub bed_v_rms: Option<f64>,
-    /// Where the bed numbers come from: `samples` (the bed line) or `checks` (an older
-    /// report's check values).
-    pub bed_from: Option<String>,
-    /// The phase-averaged bed line's fraction of consecutive samples decreasing (None: the
-    /// report has no phase-averaged bed line).
-    pub pa_bed_u_fraction: Option<f64>,
-    /// The phase-averaged bed line's RMS(v) / ((H/2) omega).
-    pub pa_bed_v_rms: Option<f64>,
-    /// The phase average's x [m].
-    pub pa_x: Option<f64>,
-}
-
 /// One run's curves for the plots.
 #[derive(Debug, Clone, Default)]
 struct Curves {
@@ -199,7 +141,7 @@ struct Curves {
 }
 
 /// The comparison: the table, what was left out, and the curves.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone)]
 pub struct Comparison {
     /// Gauge positions of the H rows: every gauge of every run [m].
     pub gauge_x: Vec<f64>,
@@ -207,10 +149,19 @@ pub struct Comparison {
     pub rows: Vec<Row>,
     /// What is missing or left out, and why.
     pub notes: Vec<String>,
-    #[serde(skip)]
     curves: Vec<Curves>,
-    #[serde(skip)]
     reference: Reference,
+}
+
+impl Comparison {
+    /// Its table as report.json holds it.
+    pub fn table(&self) -> ComparisonTable {
+        ComparisonTable {
+            gauge_x: self.gauge_x.clone(),
+            rows: self.rows.clone(),
+            notes: self.notes.clone(),
+        }
+    }
 }
 
 fn finite(v: f64) -> Option<f64> {
@@ -335,7 +286,7 @@ fn empty_row(run: &Run, gauges: usize) -> Row {
 
 /// Fills the row of a run whose report `d` was read: its case, times, crests and troughs,
 /// spacing, generation, H at each of `gauge_x` and its checks' count.
-fn fill_numbers(row: &mut Row, d: &RunReport, gauge_x: &[f64]) {
+fn fill_numbers(row: &mut Row, d: &ReportJson, gauge_x: &[f64]) {
     row.found = true;
     row.case = (!d.case.is_empty()).then(|| d.case.clone());
     row.dp = row.dp.or(finite(d.dp));
@@ -343,21 +294,22 @@ fn fill_numbers(row: &mut Row, d: &RunReport, gauge_x: &[f64]) {
     row.crests = d.extrema.iter().filter(|e| e.crest).map(|e| e.x).collect();
     row.troughs = d.extrema.iter().filter(|e| !e.crest).map(|e| e.x).collect();
     row.mean_spacing = finite(d.mean_spacing);
-    row.generation = finite(d.generation);
+    row.generation = d.generation.and_then(finite);
     for g in &d.gauges {
         if let Some(k) = gauge_x.iter().position(|x| (x - g.x).abs() < 1e-9) {
             row.heights[k] = finite(g.height);
         }
     }
     if !d.checks.is_empty() {
-        let applicable: Vec<&RunCheck> = d.checks.iter().filter(|c| !c.items.is_empty()).collect();
+        let applicable: Vec<&checks::Check> =
+            d.checks.iter().filter(|c| !c.items.is_empty()).collect();
         row.checks_applicable = Some(applicable.len());
         row.checks_passed = Some(applicable.iter().filter(|c| c.pass).count());
     }
 }
 
 /// The run's surface and H curves (the bed and crest curves are added later).
-fn base_curves(label: &str, d: &RunReport) -> Curves {
+fn base_curves(label: &str, d: &ReportJson) -> Curves {
     Curves {
         label: label.to_string(),
         time: d.time,
@@ -373,7 +325,7 @@ fn base_curves(label: &str, d: &RunReport) -> Curves {
 }
 
 /// What an older report lacks of the samples the plots need.
-fn lacking(d: &RunReport) -> Vec<&'static str> {
+fn lacking(d: &ReportJson) -> Vec<&'static str> {
     let mut lacks = Vec::new();
     if d.surface.is_none() {
         lacks.push("the sampled surface");
@@ -386,7 +338,13 @@ fn lacking(d: &RunReport) -> Vec<&'static str> {
 
 /// The bed line's numbers and curves from the report's first bed line; without one, the
 /// numbers of an older report's checks (and a note where the report has lines but no bed).
-fn bed_numbers(row: &mut Row, c: &mut Curves, d: &RunReport, label: &str, notes: &mut Vec<String>) {
+fn bed_numbers(
+    row: &mut Row,
+    c: &mut Curves,
+    d: &ReportJson,
+    label: &str,
+    notes: &mut Vec<String>,
+) {
     if let Some(b) = d.sph_lines.as_ref().and_then(|f| f.beds.first()) {
         let vel_scale = d.vel_scale();
         let min_spacing = d.settings.map_or(0.0, |s| s.min_spacing);

@@ -14,7 +14,7 @@ fn bed(label: &str, x: &[f64], u: &[f64], v: &[f64]) -> BedLine {
     }
 }
 
-fn run(label: &str, d: Result<RunReport, String>) -> Run {
+fn run(label: &str, d: Result<ReportJson, String>) -> Run {
     Run {
         label: label.into(),
         dir: None,
@@ -24,8 +24,8 @@ fn run(label: &str, d: Result<RunReport, String>) -> Run {
     }
 }
 
-fn report(beds: Vec<BedLine>) -> RunReport {
-    RunReport {
+fn report(beds: Vec<BedLine>) -> ReportJson {
+    ReportJson {
         case: "flume".into(),
         time: 16.8,
         dp: 0.04,
@@ -33,10 +33,7 @@ fn report(beds: Vec<BedLine>) -> RunReport {
             height: 0.2,
             period: 1.31,
         }),
-        settings: Some(RunSettings {
-            min_spacing: 0.0,
-            vel_scale: 0.1,
-        }),
+        settings: Some(serde_json::from_str(r#"{"min_spacing": 0.0, "vel_scale": 0.1}"#).unwrap()),
         surface: Some(vec![(1.0, 0.1), (2.0, -0.1)]),
         sph_lines: Some(Field {
             crests: vec![Profile {
@@ -123,8 +120,8 @@ fn phase_averaged_bed_numbers_are_read_from_the_report() {
               {"id": "crest_u_depth", "pass": true, "items": [{"label": "crest (phase-averaged)", "value": 1.0}]},
               {"id": "bed_u_monotonic", "pass": false, "items": [{"label": "crest-trough (phase-averaged)", "value": 0.875}]},
               {"id": "v_zero_bed", "pass": true, "items": [{"label": "crest-trough (phase-averaged)", "value": 0.0123}]}]}}"#;
-    let with = RunReport::parse(text).unwrap();
-    let without = RunReport::parse(r#"{"case": "flume", "time": 17.0}"#).unwrap();
+    let with = ReportJson::parse(text).unwrap();
+    let without = ReportJson::parse(r#"{"case": "flume", "time": 17.0}"#).unwrap();
     let c = compare(
         &[run("mdbc", Ok(with)), run("old", Ok(without))],
         &Reference::default(),
@@ -244,7 +241,7 @@ fn old_reports_are_read_tolerantly() {
               {"id": "bed_u_monotonic", "pass": true, "items": [{"label": "crest1-trough2", "value": 1.0}]},
               {"id": "v_zero_bed", "pass": true, "items": [{"label": "crest1-trough2", "value": 0.008}]},
               {"id": "p_min_surface", "pass": false, "items": []}]}"#;
-    let d = RunReport::parse(json).unwrap();
+    let d = ReportJson::parse(json).unwrap();
     assert!(d.mean_spacing.is_nan() && d.surface.is_none() && d.sph_lines.is_none());
     let c = compare(&[run("old", Ok(d))], &Reference::default());
     let r = &c.rows[0];
@@ -268,7 +265,7 @@ fn old_reports_are_read_tolerantly() {
         "{:?}",
         c.notes
     );
-    assert!(RunReport::parse("[1, 2]").is_err());
+    assert!(ReportJson::parse("[1, 2]").is_err());
 }
 
 #[test]

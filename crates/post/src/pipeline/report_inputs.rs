@@ -262,10 +262,10 @@ pub(super) fn report_stage(
     )?;
     notes.resolved.push(format!(
         "report.time = {} -> frame t = {} s",
-        rd.time_spec,
-        fmt_coord(rd.time)
+        rd.json.time_spec,
+        fmt_coord(rd.json.time)
     ));
-    if let Some(pa) = &rd.phase_average {
+    if let Some(pa) = &rd.json.phase_average {
         notes.resolved.push(format!(
             "report.phase_average.window -> {} to {} s ({} frames)",
             fmt_coord(pa.window[0]),
@@ -273,7 +273,7 @@ pub(super) fn report_stage(
             pa.frames
         ));
     }
-    for sk in &rd.skipped {
+    for sk in &rd.json.skipped {
         notes
             .warnings
             .push(format!("report: {} skipped: {}", sk.section, sk.reason));
@@ -292,7 +292,7 @@ pub(super) fn add_comparison(
 ) {
     if spec.label.is_none() {
         if let Some(n) = dir.root.file_name() {
-            rd.label = n.to_string_lossy().into_owned();
+            rd.json.label = n.to_string_lossy().into_owned();
         }
     }
     if spec.compare.is_empty() {
@@ -300,18 +300,19 @@ pub(super) fn add_comparison(
     }
     let lines_arg = opts.lines.display().to_string();
     let mut runs = vec![compare::Run {
-        label: rd.label.clone(),
+        label: rd.json.label.clone(),
         dir: Some(dir.root.clone()),
         report: out_dir.join("report").join("report.json"),
         data: Ok(rd.as_run()),
-        info: Some(rd.run_info.clone()),
+        info: rd.json.run_info.clone(),
     }];
     runs.extend(
         spec.compare
             .iter()
             .map(|c| compare::load(c, &opts.cwd, &lines_arg)),
     );
-    rd.comparison = Some(compare::compare(&runs, &rd.reference()));
+    let c = compare::compare(&runs, &rd.reference());
+    rd.set_comparison(c);
 }
 
 /// Warns (stderr, summary and report.md) of a report whose plots compare a wave still ramping
@@ -328,7 +329,7 @@ pub(super) fn warn_unsteady(
     let steady = |x: f64| {
         report::steady_at(
             case,
-            rd.wave.period,
+            rd.wave().period,
             x,
             spec.reflection_x,
             f64::NEG_INFINITY,
@@ -336,13 +337,17 @@ pub(super) fn warn_unsteady(
         )[0]
     };
     let phase = rd
+        .json
         .phase_average
         .as_ref()
         .map(|pa| (pa.x, pa.window, steady(pa.x)));
-    if let Some(w) =
-        solver_gauges::unsteady_warning(rd.time, spec.x_range[1], steady(spec.x_range[1]), phase)
-    {
-        rd.notes.push(format!("warning: {w}"));
+    if let Some(w) = solver_gauges::unsteady_warning(
+        rd.json.time,
+        spec.x_range[1],
+        steady(spec.x_range[1]),
+        phase,
+    ) {
+        rd.json.notes.push(format!("warning: {w}"));
         notes.warnings.push(w);
     }
 }

@@ -43,8 +43,10 @@ use phase::*;
 use write::f4;
 
 pub use crate::probes::{CurrentSpec, PaperSpec, PhaseAverageSpec, ReportSpec, WaveSpec};
-use crate::report_json::{CaseInfo, RunReport};
-pub use crate::report_json::{ExtremumRow, GaugeRow, PhaseFit, ProfileRow, Skipped};
+use crate::report_json::CaseInfo;
+pub use crate::report_json::{
+    ExtremumRow, GaugeRow, PhaseAverage, PhaseFit, ProfileRow, ReportJson, Skipped,
+};
 
 use crate::analysis::{self, CrestResult, ZeroCrossing};
 use crate::checks::{self, BedLine, Check, Field, Profile, Settings};
@@ -55,109 +57,28 @@ use crate::PostError;
 use flume_core::streamfn::StreamWave;
 use flume_core::waves::{stokes2_eta, LinearWave};
 use flume_core::ResolvedCase;
-use serde::Serialize;
 use std::f64::consts::PI;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-/// The whole report.
-#[derive(Debug, Clone, Serialize)]
+/// The whole report: report.json's document and what only the figures draw.
+#[derive(Debug, Clone)]
 pub struct Report {
-    /// The layout's version, [`crate::report_json::VERSION`].
-    pub version: u32,
-    /// Case name.
-    pub case: String,
-    /// The run's label in a comparison (`report.label`, default the case directory's name).
-    pub label: String,
-    /// The run's settings (dp, particles, boundary, diffusion), for comparisons.
-    pub run_info: CaseInfo,
-    /// Frame time used [s].
-    pub time: f64,
-    /// dp [m].
-    pub dp: f64,
-    /// h [m].
-    pub h: f64,
-    /// Still-water depth [m].
-    pub depth: f64,
-    /// H and T.
-    pub wave: WaveSpec,
-    /// The exact wave's convention.
-    pub current: String,
-    /// Linear wavelength [m].
-    pub linear_length: f64,
-    /// Linear group velocity [m/s].
-    pub group_velocity: f64,
-    /// The exact wave's wavelength [m].
-    pub exact_length: f64,
-    /// Its celerity [m/s].
-    pub exact_celerity: f64,
-    /// Its crest elevation [m].
-    pub exact_crest: f64,
-    /// Its trough elevation [m].
-    pub exact_trough: f64,
-    /// Second-order Stokes crest [m].
-    pub stokes_crest: f64,
-    /// Second-order Stokes trough [m].
-    pub stokes_trough: f64,
-    /// Crests and troughs.
-    pub extrema: Vec<ExtremumRow>,
-    /// Mean crest-to-crest and trough-to-trough spacing [m] (NaN with fewer than two).
-    pub mean_spacing: f64,
-    /// All spacings between consecutive crests and between consecutive troughs [m].
-    pub spacings: Vec<f64>,
-    /// The fitted phase.
-    pub phase: Option<PhaseFit>,
-    /// The gauges' steady-window formula, in words.
-    pub window_rule: String,
-    /// Gauges.
-    pub gauges: Vec<GaugeRow>,
-    /// H / H_target one to two wavelengths from the paddle (the generation check).
-    pub generation: Option<f64>,
-    /// Two-gauge reflection per pair.
-    pub reflection: Vec<Reflection>,
-    /// Mean reflection coefficient.
-    pub kr: Option<f64>,
-    /// Profile comparisons.
-    pub profiles: Vec<ProfileRow>,
-    /// Constantin's checks on the SPH profiles.
-    pub checks: Vec<Check>,
-    /// The same checks on the exact wave (H nominal), sampled alike.
-    pub checks_exact: Vec<Check>,
-    /// Phase-averaged profiles at a fixed x.
-    pub phase_average: Option<PhaseAverage>,
-    /// The thresholds.
-    pub settings: Settings,
-    /// Notes (what could not be done and why).
-    pub notes: Vec<String>,
-    /// Sections skipped because this run cannot support them (each also warned on stderr).
-    pub skipped: Vec<Skipped>,
-    /// `report.time` as written in the probes file (`16.78`, `end - 0.22`).
-    pub time_spec: String,
-    /// The comparison with other runs (`report.compare`).
+    /// Every number of the report, as report.json holds it.
+    pub json: ReportJson,
+    /// The comparison with other runs (`report.compare`), with its curves; its table is also
+    /// in `json` ([`Report::set_comparison`]).
     pub comparison: Option<crate::compare::Comparison>,
-    /// The sampled surface at the analysis time, (x, eta) [m] (null: no surface found).
-    pub surface: Vec<(f64, f64)>,
-    /// The SPH profiles under the crests and troughs and the bed lines (null: no fluid).
-    #[serde(rename = "sph_lines")]
-    sph: Field,
-    #[serde(skip)]
+    /// The exact wave's profiles and bed lines sampled as SPH's (the comparison's reference).
     exact_field: Field,
-    #[serde(skip)]
     exact_nominal: Vec<Profile>,
-    #[serde(skip)]
     exact_local: Vec<Profile>,
-    #[serde(skip)]
     stokes: Vec<Profile>,
-    #[serde(skip)]
     bed_exact: Vec<BedLine>,
-    #[serde(skip)]
     bed_exact_local: Vec<BedLine>,
-    #[serde(skip)]
     curves_exact: Vec<(f64, f64)>,
-    #[serde(skip)]
     curves_stokes: Vec<(f64, f64)>,
     /// Decimals of times in plot titles, from the output interval ([`crate::plot::series_digits`]).
-    #[serde(skip)]
     pub time_digits: usize,
 }
 
@@ -210,44 +131,10 @@ pub struct PhaseSamples {
     pub p: Vec<Vec<f64>>,
 }
 
-/// The phase-averaged profiles and their comparison.
-#[derive(Debug, Clone, Serialize)]
-pub struct PhaseAverage {
-    /// Position [m].
-    pub x: f64,
-    /// Window [s].
-    pub window: [f64; 2],
-    /// Frames in it.
-    pub frames: usize,
-    /// Crest elevation of the fitted elevation [m].
-    pub crest_eta: f64,
-    /// Trough elevation [m].
-    pub trough_eta: f64,
-    /// Their difference: the local wave height [m].
-    pub local_height: f64,
-    /// Crest and trough profiles against the exact wave.
-    pub rows: Vec<ProfileRow>,
-    /// Constantin's checks that apply to the phase-averaged lines (no surface sample).
-    pub checks: Vec<Check>,
-    /// The bed line from the crest to the trough, phase-averaged at the bed line's height:
-    /// the crest at the phase average's x, the trough behind it (x decreasing by the distance
-    /// the wave travels after the crest's phase).
-    pub bed: Option<BedLine>,
-    #[serde(skip)]
-    sph: Vec<Profile>,
-    #[serde(skip)]
-    nominal: Vec<Profile>,
-    #[serde(skip)]
-    local: Vec<Profile>,
-    /// The exact bed line for H nominal and H local, sampled alike.
-    #[serde(skip)]
-    bed_exact: Vec<BedLine>,
-}
-
 impl Report {
     /// This report as a compared run reads it back from report.json.
-    pub fn as_run(&self) -> RunReport {
-        serde_json::to_value(self)
+    pub fn as_run(&self) -> ReportJson {
+        serde_json::to_value(&self.json)
             .ok()
             .and_then(|v| serde_json::from_value(v).ok())
             .unwrap_or_default()
@@ -257,17 +144,47 @@ impl Report {
     /// its bed line from crest to trough and its profile under the crest.
     pub fn reference(&self) -> crate::compare::Reference {
         crate::compare::Reference {
-            crest: self.exact_crest,
-            trough: self.exact_trough,
-            height: self.wave.height,
+            crest: self.json.exact_crest,
+            trough: self.json.exact_trough,
+            height: self.wave().height,
             bed: self.exact_field.beds.first().cloned(),
             crest_profile: self.exact_field.crests.first().cloned(),
         }
+    }
+
+    /// Sets the comparison, its table also into report.json's document.
+    pub fn set_comparison(&mut self, c: crate::compare::Comparison) {
+        self.json.comparison = Some(c.table());
+        self.comparison = Some(c);
+    }
+
+    /// H and T compared with (a built report always has them; NaN otherwise).
+    pub fn wave(&self) -> WaveSpec {
+        self.json.wave.unwrap_or(WaveSpec {
+            height: f64::NAN,
+            period: f64::NAN,
+        })
+    }
+
+    /// The SPH profiles and bed lines (empty where none were sampled).
+    fn sph(&self) -> &Field {
+        static NONE: Field = Field {
+            crests: Vec::new(),
+            troughs: Vec::new(),
+            beds: Vec::new(),
+        };
+        self.json.sph_lines.as_ref().unwrap_or(&NONE)
+    }
+
+    /// The checks' thresholds' thinning distance [m].
+    fn min_spacing(&self) -> f64 {
+        self.json.settings.map_or(f64::NAN, |s| s.min_spacing)
     }
 }
 
 /// A few lines for the summary.
 pub fn summary(r: &Report) -> String {
+    let r = &r.json;
     let mut s = String::new();
     let pass = |cs: &[Check]| cs.iter().filter(|c| c.pass).count();
     let _ = writeln!(

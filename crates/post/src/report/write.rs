@@ -98,9 +98,9 @@ pub fn write(
         m.push_str(&sec);
         files.extend(fs);
     }
-    if !r.notes.is_empty() {
+    if !r.json.notes.is_empty() {
         let _ = writeln!(m, "## Notes\n");
-        for n in &r.notes {
+        for n in &r.json.notes {
             let _ = writeln!(m, "- {n}");
         }
     }
@@ -109,7 +109,9 @@ pub fn write(
     flume_core::fsio::write_string_atomic(&p, &m).map_err(io(&p))?;
     files.push(p);
     let p = dir.join("report.json");
-    let json = serde_json::to_string_pretty(r)
+    let json = r
+        .json
+        .to_text()
         .map_err(|e| PostError::msg(format!("{}: {e}", p.display())))?;
     flume_core::fsio::write_string_atomic(&p, &json).map_err(io(&p))?;
     files.push(p);
@@ -125,7 +127,7 @@ pub fn write(
         "detail",
     ]);
     let mut rows = Vec::new();
-    for (src, cs) in [("sph", &r.checks), ("exact", &r.checks_exact)] {
+    for (src, cs) in [("sph", &r.json.checks), ("exact", &r.json.checks_exact)] {
         for c in cs {
             for it in &c.items {
                 rows.push(vec![
@@ -154,6 +156,7 @@ pub fn write(
         "local H [m]",
     ]);
     let rows: Vec<Vec<String>> = r
+        .json
         .extrema
         .iter()
         .map(|e| {
@@ -182,6 +185,7 @@ pub fn write(
         "T / T_target [-]",
     ]);
     let rows: Vec<Vec<String>> = r
+        .json
         .gauges
         .iter()
         .map(|g| {
@@ -191,9 +195,9 @@ pub fn write(
                 fmt_coord(g.window[1]),
                 g.waves.to_string(),
                 fmt_value(g.height),
-                fmt_value(g.height / r.wave.height),
+                fmt_value(g.height / r.wave().height),
                 fmt_value(g.period),
-                fmt_value(g.period / r.wave.period),
+                fmt_value(g.period / r.wave().period),
             ]
         })
         .collect();
@@ -205,7 +209,7 @@ pub fn write(
 
 /// Why a section was skipped, where it was.
 fn skip_note(m: &mut String, r: &Report, section: &str) {
-    if let Some(sk) = r.skipped.iter().find(|k| k.section == section) {
+    if let Some(sk) = r.json.skipped.iter().find(|k| k.section == section) {
         let _ = writeln!(m, "Skipped: {}.\n", sk.reason);
     }
 }
@@ -215,24 +219,28 @@ fn intro(m: &mut String, r: &Report) {
     let _ = writeln!(
         m,
         "# Report: case `{}` at t = {} s\n",
-        r.case,
-        fmt_coord(r.time)
+        r.json.case,
+        fmt_coord(r.json.time)
     );
-    let _ =
-        writeln!(
+    let _ = writeln!(
         m,
         "dp = {} m, h = {:.4} m, still water d = {} m; wave H = {} m, T = {} s. Coordinates: {}\n",
-        r.dp, r.h, r.depth, r.wave.height, r.wave.period, flume_core::resolve::CONVENTIONS
+        r.json.dp,
+        r.json.h,
+        r.json.depth,
+        r.wave().height,
+        r.wave().period,
+        flume_core::resolve::CONVENTIONS
     );
     let _ = writeln!(
         m,
         "Theory for this wave: linear L = {:.4} m, c_g = {:.4} m/s; exact steady wave (Fourier stream function, Rienecker & Fenton 1981; {}) L = {:.4} m, c = {:.4} m/s, crest {:.4} m, trough {:.4} m; second-order Stokes crest {:.4} m, trough {:.4} m.\n",
-        r.linear_length, r.group_velocity, r.current, r.exact_length, r.exact_celerity, r.exact_crest, r.exact_trough, r.stokes_crest, r.stokes_trough
+        r.json.linear_length, r.json.group_velocity, r.json.current, r.json.exact_length, r.json.exact_celerity, r.json.exact_crest, r.json.exact_trough, r.json.stokes_crest, r.json.stokes_trough
     );
 
-    if !r.skipped.is_empty() {
+    if !r.json.skipped.is_empty() {
         let _ = writeln!(m, "Skipped sections (this run cannot support them):\n");
-        for sk in &r.skipped {
+        for sk in &r.json.skipped {
             let _ = writeln!(m, "- **{}** skipped: {}", sk.section, cell(&sk.reason));
         }
         let _ = writeln!(m);
@@ -248,7 +256,7 @@ fn surface(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError>
     );
     let mut curves = vec![Curve {
         label: "SPH".into(),
-        points: r.surface.clone(),
+        points: r.json.surface.clone().unwrap_or_default(),
     }];
     if !r.curves_exact.is_empty() {
         curves.push(Curve {
@@ -262,7 +270,7 @@ fn surface(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError>
     }
     let title = format!(
         "surface elevation at t = {} s",
-        crate::plot::fmt_time(r.time, r.time_digits)
+        crate::plot::fmt_time(r.json.time, r.time_digits)
     );
     let f = figs.fig(
         "surface",
@@ -277,7 +285,7 @@ fn surface(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError>
     img(m, "surface elevation", f);
     let _ = writeln!(m, "| | x SPH [m] | eta [m] | paper x [m] | SPH - paper [m] | fitted exact x [m] | local H [m] |");
     let _ = writeln!(m, "|---|---|---|---|---|---|---|");
-    for e in &r.extrema {
+    for e in &r.json.extrema {
         let px = e.paper_x.unwrap_or(f64::NAN);
         let _ = writeln!(
             m,
@@ -291,16 +299,16 @@ fn surface(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError>
             f4(e.local_height)
         );
     }
-    if r.mean_spacing.is_finite() {
+    if r.json.mean_spacing.is_finite() {
         let _ = writeln!(
             m,
             "\nCrest-to-crest and trough-to-trough spacings: {} m; mean {} m, against linear L = {:.4} m ({:+.2} %) and exact L = {:.4} m ({:+.2} %). Absolute positions depend on the paddle's phase, its ramp and the x origin; the spacings do not.\n",
-            r.spacings.iter().map(|s| f4(*s)).collect::<Vec<_>>().join(", "),
-            f4(r.mean_spacing),
-            r.linear_length,
-            100.0 * (r.mean_spacing / r.linear_length - 1.0),
-            r.exact_length,
-            100.0 * (r.mean_spacing / r.exact_length - 1.0)
+            r.json.spacings.iter().map(|s| f4(*s)).collect::<Vec<_>>().join(", "),
+            f4(r.json.mean_spacing),
+            r.json.linear_length,
+            100.0 * (r.json.mean_spacing / r.json.linear_length - 1.0),
+            r.json.exact_length,
+            100.0 * (r.json.mean_spacing / r.json.exact_length - 1.0)
         );
     } else {
         let _ = writeln!(
@@ -308,7 +316,7 @@ fn surface(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError>
             "\nCrest spacings: fewer than two crests (or two troughs) along x_range at this time: no spacing to compare with the wavelengths.\n"
         );
     }
-    if let Some(p) = r.phase {
+    if let Some(p) = r.json.phase {
         let _ = writeln!(
             m,
             "Fitted phase: eta(x) = eta_exact(x - x0) by least squares over the flat bed gives x0 = {:.4} m (mod L), phase k x0 = {:.4} rad, RMS residual {:.4} m; second-order Stokes fits x0 = {:.4} m with RMS {:.4} m.\n",
@@ -322,10 +330,10 @@ fn surface(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError>
 fn gauges(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError> {
     // 2. gauges
     let _ = writeln!(m, "## 2. Wave height and period along the flume\n");
-    let _ = writeln!(m, "Steady window per gauge: {}.\n", r.window_rule);
-    if r.skipped.iter().any(|k| k.section == "gauges") {
+    let _ = writeln!(m, "Steady window per gauge: {}.\n", r.json.window_rule);
+    if r.json.skipped.iter().any(|k| k.section == "gauges") {
         skip_note(m, r, "gauges");
-    } else if r.gauges.is_empty() {
+    } else if r.json.gauges.is_empty() {
         let _ = writeln!(m, "No gauges (report.gauges names no elevation set).\n");
     } else {
         let _ = writeln!(
@@ -333,7 +341,7 @@ fn gauges(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError> 
             "| x [m] | window [s] | waves | H [m] | H / H_target | T [s] | T / T_target |"
         );
         let _ = writeln!(m, "|---|---|---|---|---|---|---|");
-        for g in &r.gauges {
+        for g in &r.json.gauges {
             let _ = writeln!(
                 m,
                 "| {} | {} to {} | {} | {} | {} | {} | {} |",
@@ -342,15 +350,15 @@ fn gauges(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError> 
                 f4(g.window[1]),
                 g.waves,
                 f4(g.height),
-                f4(g.height / r.wave.height),
+                f4(g.height / r.wave().height),
                 f4(g.period),
-                f4(g.period / r.wave.period)
+                f4(g.period / r.wave().period)
             );
         }
         let height = AlongFlume {
             value: |g| g.height,
             label: "H (zero down-crossing, steady window)",
-            target: r.wave.height,
+            target: r.wave().height,
             target_label: "H target",
             stem: "gauges_height",
             title: "wave height along the flume",
@@ -360,7 +368,7 @@ fn gauges(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError> 
         let period = AlongFlume {
             value: |g| g.period,
             label: "T (zero down-crossing)",
-            target: r.wave.period,
+            target: r.wave().period,
             target_label: "T target",
             stem: "gauges_period",
             title: "wave period along the flume",
@@ -371,21 +379,21 @@ fn gauges(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError> 
             along_flume(m, figs, r, &q)?;
         }
     }
-    match r.generation {
+    match r.json.generation {
         Some(g) => {
             let _ = writeln!(m, "Generation check: H one to two wavelengths from the paddle is {:.4} of the target ({:+.2} %), separating the paddle's error from the decay along the flume.\n", g, 100.0 * (g - 1.0));
         }
-        None if r.gauges.is_empty() => {}
+        None if r.json.gauges.is_empty() => {}
         None => {
             let _ = writeln!(m, "Generation check: no gauge one to two wavelengths from the paddle with a steady window.\n");
         }
     }
     skip_note(m, r, "reflection");
-    if !r.reflection.is_empty() {
-        let _ = writeln!(m, "Reflection (two gauges, Goda & Suzuki 1976; first harmonic at omega = 2 pi / T by least squares, exact k = 2 pi / {:.4} m):\n", r.exact_length);
+    if !r.json.reflection.is_empty() {
+        let _ = writeln!(m, "Reflection (two gauges, Goda & Suzuki 1976; first harmonic at omega = 2 pi / T by least squares, exact k = 2 pi / {:.4} m):\n", r.json.exact_length);
         let _ = writeln!(m, "| x1 [m] | x2 [m] | dx / L | a_I [m] | a_R [m] | Kr |");
         let _ = writeln!(m, "|---|---|---|---|---|---|");
-        for q in &r.reflection {
+        for q in &r.json.reflection {
             let _ = writeln!(
                 m,
                 "| {} | {} | {:.3} | {:.4} | {:.4} | {:.3} |",
@@ -397,7 +405,7 @@ fn gauges(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError> 
                 q.kr
             );
         }
-        if let Some(kr) = r.kr {
+        if let Some(kr) = r.json.kr {
             let _ = writeln!(m, "\nMean reflection coefficient Kr = {kr:.3}.\n");
         }
     }
@@ -427,11 +435,11 @@ fn along_flume(
     r: &Report,
     q: &AlongFlume,
 ) -> Result<(), PostError> {
-    let x_ends = (r.gauges[0].x, r.gauges[r.gauges.len() - 1].x);
+    let x_ends = (r.json.gauges[0].x, r.json.gauges[r.json.gauges.len() - 1].x);
     let curves = vec![
         Curve {
             label: q.label.into(),
-            points: r.gauges.iter().map(|g| (g.x, (q.value)(g))).collect(),
+            points: r.json.gauges.iter().map(|g| (g.x, (q.value)(g))).collect(),
         },
         Curve {
             label: q.target_label.into(),
@@ -460,10 +468,10 @@ fn profiles(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError
         "## 3. Profiles under crests and troughs and along the bed (the paper's Figs. 9 to 14)\n"
     );
     skip_note(m, r, "crests");
-    let _ = writeln!(m, "SPH against the exact wave with H nominal ({} m) and with H measured locally, second-order Stokes beside (velocities only; not stretched above still water). RMS differences over the samples at least 2h below the local surface (nearer it the surface truncates the kernel):\n", r.wave.height);
+    let _ = writeln!(m, "SPH against the exact wave with H nominal ({} m) and with H measured locally, second-order Stokes beside (velocities only; not stretched above still water). RMS differences over the samples at least 2h below the local surface (nearer it the surface truncates the kernel):\n", r.wave().height);
     let _ = writeln!(m, "| | x [m] | local H [m] | RMS du, H nominal [m/s] | RMS du, H local [m/s] | RMS dp, H nominal [Pa] | RMS dp, H local [Pa] | u SPH at z [m/s] | u exact there [m/s] | z [m] |");
     let _ = writeln!(m, "|---|---|---|---|---|---|---|---|---|---|");
-    for p in &r.profiles {
+    for p in &r.json.profiles {
         let _ = writeln!(
             m,
             "| {} | {} | {} | {} |",
@@ -473,7 +481,7 @@ fn profiles(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError
             profile_cells(p, f1)
         );
     }
-    let all: Vec<&Profile> = r.sph.crests.iter().chain(&r.sph.troughs).collect();
+    let all: Vec<&Profile> = r.sph().crests.iter().chain(&r.sph().troughs).collect();
     for (k, (name, _)) in QUANTITIES.iter().enumerate() {
         let pick = |p: &Profile| profile_points(p, k);
         for sp in &all {
@@ -488,11 +496,11 @@ fn profiles(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError
                     points: pick(sp),
                 },
                 Curve {
-                    label: format!("exact, H = {} m", r.wave.height),
+                    label: format!("exact, H = {} m", r.wave().height),
                     points: pick(&r.exact_nominal[i]),
                 },
                 Curve {
-                    label: format!("exact, H local = {} m", f4(r.profiles[i].local_height)),
+                    label: format!("exact, H local = {} m", f4(r.json.profiles[i].local_height)),
                     points: pick(&r.exact_local[i]),
                 },
             ];
@@ -506,7 +514,7 @@ fn profiles(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError
                 "{name} under {} (x = {:.3} m), t = {} s",
                 sp.label,
                 sp.x,
-                crate::plot::fmt_time(r.time, r.time_digits)
+                crate::plot::fmt_time(r.json.time, r.time_digits)
             );
             let stem = format!("profile_{}_{name}", sp.label);
             let f = figs.profile(&stem, &title, QUANTITIES[k], &curves)?;
@@ -514,12 +522,15 @@ fn profiles(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError
                 img(m, &title, f);
             }
         }
-        for (bi, b) in r.sph.beds.iter().enumerate() {
+        for (bi, b) in r.sph().beds.iter().enumerate() {
             let curves = bed_curves(
                 k,
                 [
                     ("SPH".into(), b),
-                    (format!("exact, H = {} m", r.wave.height), &r.bed_exact[bi]),
+                    (
+                        format!("exact, H = {} m", r.wave().height),
+                        &r.bed_exact[bi],
+                    ),
                     ("exact, H local (crest's)".into(), &r.bed_exact_local[bi]),
                 ],
                 |x| x,
@@ -554,11 +565,12 @@ fn profile_cells(p: &ProfileRow, p_fmt: fn(f64) -> String) -> String {
 /// Section 3b: the phase-averaged profiles.
 fn phase_average(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError> {
     // 3b. phase-averaged profiles
-    if r.phase_average.is_none() && r.skipped.iter().any(|k| k.section == "phase_average") {
+    if r.json.phase_average.is_none() && r.json.skipped.iter().any(|k| k.section == "phase_average")
+    {
         let _ = writeln!(m, "## 3b. Phase-averaged profiles\n");
         skip_note(m, r, "phase_average");
     }
-    if let Some(pa) = &r.phase_average {
+    if let Some(pa) = &r.json.phase_average {
         let _ = writeln!(
             m,
             "## 3b. Phase-averaged profiles at x = {} m\n\n{} frames from t = {} to {} s: at each height u, v and p fitted with a mean and four harmonics of T (least squares), evaluated at the crest's and the trough's phase of the elevation fitted alike there (crest {:.4} m, trough {:.4} m: local H = {:.4} m). Heights dry in any frame are left out; RMS differences over heights at least 2h below the surface. The bed line is the lowest height's fit from the crest's phase to the trough's, read as the line from the crest back to the trough behind it (distance s = (phase - phase of the crest) / k: the fields travel as k x - omega t). This is the clean comparison: the snapshot's noise averages out, the wave's own phase does not.\n",
@@ -582,6 +594,7 @@ fn phase_average(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), Post
         );
         for c in &pa.checks {
             let ex = r
+                .json
                 .checks_exact
                 .iter()
                 .find(|e| e.id == c.id)
@@ -612,7 +625,7 @@ fn phase_average(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), Post
                 curves.push(Curve {
                     label: format!(
                         "exact H = {} m, {}",
-                        r.wave.height,
+                        r.wave().height,
                         if i == 0 { "crest" } else { "trough" }
                     ),
                     points: pick(&pa.nominal[i]),
@@ -635,7 +648,7 @@ fn phase_average(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), Post
                     k,
                     [
                         ("SPH (phase-averaged)".into(), b),
-                        (format!("exact, H = {} m", r.wave.height), en),
+                        (format!("exact, H = {} m", r.wave().height), en),
                         (format!("exact, H local = {:.4} m", pa.local_height), el),
                     ],
                     |x| (x - pa.x).abs(),
@@ -660,21 +673,21 @@ fn checks(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError> 
     let _ = writeln!(m, "## 4. Constantin's exact results, one by one\n");
     skip_note(m, r, "checks");
     skip_note(m, r, "crests");
-    let _ = writeln!(m, "Trends are sampled at least {:.4} m ({} h) apart; the exact column runs the same checks on the exact wave (H nominal) sampled alike and must pass.\n", r.settings.min_spacing, crate::csv_out::fmt_num(r.settings.min_spacing / r.h));
+    let _ = writeln!(m, "Trends are sampled at least {:.4} m ({} h) apart; the exact column runs the same checks on the exact wave (H nominal) sampled alike and must pass.\n", r.min_spacing(), crate::csv_out::fmt_num(r.min_spacing() / r.json.h));
     let _ = writeln!(m, "| check | statement | SPH | exact wave |");
     let _ = writeln!(m, "|---|---|---|---|");
-    for (a, b) in r.checks.iter().zip(&r.checks_exact) {
+    for (a, b) in r.json.checks.iter().zip(&r.json.checks_exact) {
         let _ = writeln!(
             m,
             "| `{}` | {} | {} | {} |",
             a.id,
-            cell(a.statement),
+            cell(&a.statement),
             verdict(a.pass),
             verdict(b.pass)
         );
     }
     let _ = writeln!(m);
-    for (a, b) in r.checks.iter().zip(&r.checks_exact) {
+    for (a, b) in r.json.checks.iter().zip(&r.json.checks_exact) {
         let _ = writeln!(
             m,
             "### `{}`: {}\n\nMeasure: {}.\n",
@@ -727,7 +740,7 @@ fn checks(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError> 
                 markers: true,
             },
         )?;
-        img(m, a.id, f);
+        img(m, &a.id, f);
     }
     Ok(())
 }
