@@ -58,6 +58,17 @@ pub struct CsvStyle {
     pub max_columns: usize,
 }
 
+/// A CSV style [`CsvStyle::check`] refuses.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum StyleError {
+    /// A decimal comma with `,` as the separator.
+    #[error("--decimal-comma with `,` as separator would make every number two cells: give --separator ';' or tab")]
+    DecimalCommaWithComma,
+    /// A dry text (given) holding the separator or a line break.
+    #[error("--dry `{0}`: the dry text may not hold the separator or a line break")]
+    DryHoldsSeparator(String),
+}
+
 impl Default for CsvStyle {
     fn default() -> Self {
         Self {
@@ -78,19 +89,14 @@ impl CsvStyle {
         }
     }
 
-    /// Checks the combination: a decimal comma with `,` as separator is refused.
-    pub fn check(&self) -> Result<(), String> {
+    /// Checks the combination: a decimal comma with `,` as separator is refused, and a dry
+    /// text holding the separator or a line break.
+    pub fn check(&self) -> Result<(), StyleError> {
         if self.decimal_comma && self.separator == b',' {
-            return Err(
-                "--decimal-comma with `,` as separator would make every number two cells: give --separator ';' or tab"
-                    .into(),
-            );
+            return Err(StyleError::DecimalCommaWithComma);
         }
         if self.dry.bytes().any(|b| b == self.separator || b == b'\n') {
-            return Err(format!(
-                "--dry `{}`: the dry text may not hold the separator or a line break",
-                self.dry
-            ));
+            return Err(StyleError::DryHoldsSeparator(self.dry.clone()));
         }
         Ok(())
     }
@@ -450,7 +456,7 @@ mod tests {
             decimal_comma: true,
             ..CsvStyle::default()
         };
-        let e = st.check().unwrap_err();
+        let e = st.check().unwrap_err().to_string();
         assert!(
             e.contains("--decimal-comma") && e.contains("--separator"),
             "{e}"
@@ -469,7 +475,10 @@ mod tests {
         assert_eq!(parse_separator("\t").unwrap(), b'\t');
         assert_eq!(parse_separator("\\t").unwrap(), b'\t');
         assert_eq!(parse_separator("tab").unwrap(), b'\t');
-        assert!(parse_separator("|").unwrap_err().contains("`|`"));
+        assert!(parse_separator("|")
+            .unwrap_err()
+            .to_string()
+            .contains("`|`"));
     }
 
     #[test]

@@ -123,7 +123,7 @@ struct Cli {
 }
 
 /// `--separator`: `,`, `;`, or a tab (`\t`, `tab` or a tab character).
-fn separator(s: &str) -> Result<char, String> {
+fn separator(s: &str) -> Result<char, post::probes::BadSeparator> {
     post::csv_out::parse_separator(s).map(char::from)
 }
 

@@ -253,11 +253,23 @@ fn size_for(c: &Chart) -> (u32, u32) {
     (SIZE.0, SIZE.1 * n)
 }
 
-fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, c: &Chart) -> Result<(), String>
+/// What plotters could not draw, in its words.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct DrawError(String);
+
+impl DrawError {
+    /// A plotters error (of any backend) in its words.
+    fn of(e: impl std::fmt::Display) -> Self {
+        Self(e.to_string())
+    }
+}
+
+fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, c: &Chart) -> Result<(), DrawError>
 where
     DB::ErrorType: 'static,
 {
-    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    root.fill(&WHITE).map_err(DrawError::of)?;
     let ps = panels(c);
     let areas = root.split_evenly((ps.len(), 1));
     for ((title, curves), area) in ps.iter().zip(areas) {
@@ -270,11 +282,11 @@ where
             },
         )?;
     }
-    root.present().map_err(|e| e.to_string())?;
+    root.present().map_err(DrawError::of)?;
     Ok(())
 }
 
-fn draw_panel<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Chart) -> Result<(), String>
+fn draw_panel<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Chart) -> Result<(), DrawError>
 where
     DB::ErrorType: 'static,
 {
@@ -297,7 +309,7 @@ where
         .x_label_area_size(45)
         .y_label_area_size(75)
         .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(|e| e.to_string())?;
+        .map_err(DrawError::of)?;
     chart
         .configure_mesh()
         .x_desc(c.x_label)
@@ -305,7 +317,7 @@ where
         .label_style((FAMILY, 14))
         .axis_desc_style((FAMILY, 16))
         .draw()
-        .map_err(|e| e.to_string())?;
+        .map_err(DrawError::of)?;
     for (k, curve) in c.curves.iter().enumerate() {
         let color = colour(k);
         if is_dry(curve) {
@@ -315,7 +327,7 @@ where
                     Vec::<(f64, f64)>::new(),
                     color.stroke_width(2),
                 ))
-                .map_err(|e| e.to_string())?
+                .map_err(DrawError::of)?
                 .label(format!("{} (dry: no fluid)", curve.label))
                 .legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
@@ -335,7 +347,7 @@ where
         for seg in segs.into_iter().filter(|s| !s.is_empty()) {
             let ann = chart
                 .draw_series(LineSeries::new(seg.clone(), color.stroke_width(2)))
-                .map_err(|e| e.to_string())?;
+                .map_err(DrawError::of)?;
             if first {
                 ann.label(curve.label.clone()).legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
@@ -345,7 +357,7 @@ where
             if c.markers {
                 chart
                     .draw_series(seg.iter().map(|&p| Circle::new(p, 3, color.filled())))
-                    .map_err(|e| e.to_string())?;
+                    .map_err(DrawError::of)?;
             }
         }
     }
@@ -364,7 +376,7 @@ where
             .border_style(BLACK)
             .label_font((FAMILY, 13))
             .draw()
-            .map_err(|e| e.to_string())?;
+            .map_err(DrawError::of)?;
     }
     Ok(())
 }
@@ -391,8 +403,9 @@ pub fn write_counted(stem: &Path, chart: &Chart) -> Result<Drawn, PostError> {
         path: dir.to_path_buf(),
         source,
     })?;
-    let plot_err =
-        |p: &Path, m: String| PostError::msg(format!("{}: cannot draw the plot: {m}", p.display()));
+    let plot_err = |p: &Path, m: DrawError| {
+        PostError::msg(format!("{}: cannot draw the plot: {m}", p.display()))
+    };
     // PNG: drawn to a temporary name in the same directory, then renamed.
     let name = png
         .file_name()

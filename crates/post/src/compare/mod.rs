@@ -28,7 +28,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 /// One run: where it is, and what was read (or why it could not be).
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct Run {
     /// Label.
     pub label: String,
@@ -37,7 +37,7 @@ pub struct Run {
     /// Its report.json.
     pub report: PathBuf,
     /// The report, or why there is none and how to make it.
-    pub data: Result<ReportJson, String>,
+    pub data: Result<ReportJson, MissingReport>,
     /// Its settings: from `<dir>/case.yaml`, else from its report.
     pub info: Option<CaseInfo>,
 }
@@ -56,9 +56,10 @@ pub fn load(spec: &CompareSpec, cwd: &Path, lines: &str) -> Run {
     let show = |p: &Path| p.display().to_string();
     let case_arg = spec.dir.as_deref().map_or("CASE_DIR".to_string(), show);
     let data = if dir.as_ref().is_some_and(|d| !d.is_dir()) {
-        Err(format!(
-            "no case directory {case_arg}: make it with `gencase CASE.yaml --dp DP --out {case_arg}`, run `solver {case_arg}`, then `post {lines} --case {case_arg}`"
-        ))
+        Err(MissingReport::NoCaseDir {
+            dir: case_arg,
+            lines: lines.to_string(),
+        })
     } else if !report.is_file() {
         let how = match &spec.report {
             // <out>/report/report.json: post --out <out>
@@ -68,9 +69,12 @@ pub fn load(spec: &CompareSpec, cwd: &Path, lines: &str) -> Run {
             ),
             None => format!("write it with `post {lines} --case {case_arg}`"),
         };
-        Err(format!("no report {}: {how}", show(&report)))
+        Err(MissingReport::NoReport {
+            report: show(&report),
+            how,
+        })
     } else {
-        ReportJson::read(&report).map_err(|e| e.to_string())
+        ReportJson::read(&report).map_err(MissingReport::Unreadable)
     };
     let mut info = dir
         .as_ref()
@@ -85,6 +89,30 @@ pub fn load(spec: &CompareSpec, cwd: &Path, lines: &str) -> Run {
         data,
         info,
     }
+}
+
+/// Why a compared run has no report to read, and how to make it.
+#[derive(Debug, thiserror::Error)]
+pub enum MissingReport {
+    /// Its case directory (as given) does not exist.
+    #[error("no case directory {dir}: make it with `gencase CASE.yaml --dp DP --out {dir}`, run `solver {dir}`, then `post {lines} --case {dir}`")]
+    NoCaseDir {
+        /// The case directory as given.
+        dir: String,
+        /// The probes file as given.
+        lines: String,
+    },
+    /// Its report.json does not exist.
+    #[error("no report {report}: {how}")]
+    NoReport {
+        /// The report's path.
+        report: String,
+        /// How to write it.
+        how: String,
+    },
+    /// Its report.json cannot be read.
+    #[error(transparent)]
+    Unreadable(#[from] crate::report_json::ReportReadError),
 }
 
 /// The exact wave for the plots: its crest and trough levels, the target H, and the exact
@@ -181,7 +209,7 @@ pub fn compare(runs: &[Run], reference: &Reference) -> Comparison {
             Ok(d) => d,
             Err(m) => {
                 notes.push(format!("`{}` is missing: {m}", run.label));
-                row.missing = Some(m.clone());
+                row.missing = Some(m.to_string());
                 rows.push(row);
                 continue;
             }

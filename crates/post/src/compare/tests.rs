@@ -14,7 +14,7 @@ fn bed(label: &str, x: &[f64], u: &[f64], v: &[f64]) -> BedLine {
     }
 }
 
-fn run(label: &str, d: Result<ReportJson, String>) -> Run {
+fn run(label: &str, d: Result<ReportJson, MissingReport>) -> Run {
     Run {
         label: label.into(),
         dir: None,
@@ -153,7 +153,7 @@ fn a_missing_run_is_listed_as_missing() {
         label: "dp 0.02".into(),
     };
     let r = load(&spec, tmp.path(), "cases/lines.yaml");
-    let m = r.data.as_ref().unwrap_err();
+    let m = r.data.as_ref().unwrap_err().to_string();
     assert!(
             m.starts_with("no case directory out/flume_dp002: make it with `gencase CASE.yaml --dp DP --out out/flume_dp002`"),
             "{m}"
@@ -165,7 +165,7 @@ fn a_missing_run_is_listed_as_missing() {
     // a case directory without a report: how to write one
     std::fs::create_dir_all(tmp.path().join("out/flume_dp002")).unwrap();
     let r2 = load(&spec, tmp.path(), "cases/lines.yaml");
-    let m2 = r2.data.as_ref().unwrap_err();
+    let m2 = r2.data.as_ref().unwrap_err().to_string();
     assert!(
         m2.contains("no report") && m2.contains("post/report/report.json"),
         "{m2}"

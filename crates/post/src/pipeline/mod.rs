@@ -93,7 +93,7 @@ pub struct Summary {
 /// and `--dry`.
 fn csv_style(opts: &Options, lf: &probes::LinesFile) -> Result<CsvStyle, PostError> {
     let mut style = CsvStyle::with_separator(
-        csv_out::parse_separator(&lf.csv.separator).map_err(PostError::msg)?,
+        csv_out::parse_separator(&lf.csv.separator).map_err(|e| PostError::msg(e.to_string()))?,
     );
     style.decimal_comma = opts.decimal_comma;
     if let Some(d) = &opts.dry {
@@ -110,7 +110,7 @@ fn csv_style(opts: &Options, lf: &probes::LinesFile) -> Result<CsvStyle, PostErr
         );
         style.separator = b';';
     }
-    style.check().map_err(PostError::msg)?;
+    style.check().map_err(|e| PostError::msg(e.to_string()))?;
     Ok(style)
 }
 

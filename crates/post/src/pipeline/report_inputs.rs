@@ -110,7 +110,7 @@ pub(super) fn build_report(
         Some(pa) => match phase_samples(pa, r, all_frames, case, lf, src, depth, needs)? {
             Ok(ps) => Some(ps),
             Err(why) => {
-                skipped.push(report::Skipped::new("phase_average", why));
+                skipped.push(report::Skipped::new("phase_average", why.to_string()));
                 None
             }
         },
@@ -144,7 +144,7 @@ pub(super) fn phase_samples(
     src: &Source,
     depth: f64,
     needs: &sample::Needs,
-) -> Result<Result<report::PhaseSamples, String>, PostError> {
+) -> Result<Result<report::PhaseSamples, TooFewFrames>, PostError> {
     use rayon::prelude::*;
     let dom = case.domain;
     if pa.x < dom.min[0] || pa.x > dom.max[0] {
@@ -180,18 +180,14 @@ pub(super) fn phase_samples(
         .collect();
     let span = window[1] - window[0];
     if frames.len() < 8 || span.is_nan() || span < 2.0 * wave.period {
-        return Ok(Err(format!(
-            "the window {} to {} s at x = {} m ({}) holds {} output frame(s) over {} s; the phase average needs two periods (2 T = {} s) and at least 8 frames (the frames run from {} to {} s)",
-            fmt_num(window[0]),
-            fmt_num(window[1]),
-            fmt_num(pa.x),
-            pa.window.map_or("steady".into(), |w| w.describe()),
-            frames.len(),
-            fmt_num((window[1] - window[0]).max(0.0)),
-            fmt_num(2.0 * wave.period),
-            fmt_num(t0),
-            fmt_num(t1)
-        )));
+        return Ok(Err(TooFewFrames {
+            window,
+            x: pa.x,
+            spec: pa.window.map_or("steady".into(), |w| w.describe()),
+            frames: frames.len(),
+            period: wave.period,
+            run: [t0, t1],
+        }));
     }
     let z = probes::spaced(
         r.height_h * case.derived.h,
@@ -236,6 +232,33 @@ pub(super) fn phase_samples(
         out.p.push(p);
     }
     Ok(Ok(out))
+}
+
+/// A phase average's window with too few frames or under two periods: why it is skipped.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error(
+    "the window {} to {} s at x = {} m ({spec}) holds {frames} output frame(s) over {} s; the phase average needs two periods (2 T = {} s) and at least 8 frames (the frames run from {} to {} s)",
+    fmt_num(window[0]),
+    fmt_num(window[1]),
+    fmt_num(*x),
+    fmt_num((window[1] - window[0]).max(0.0)),
+    fmt_num(2.0 * period),
+    fmt_num(run[0]),
+    fmt_num(run[1])
+)]
+pub(super) struct TooFewFrames {
+    /// The window [s].
+    window: [f64; 2],
+    /// The phase average's x [m].
+    x: f64,
+    /// The window as the file gives it (`steady` without one).
+    spec: String,
+    /// Frames in the window.
+    frames: usize,
+    /// The wave's period [s].
+    period: f64,
+    /// The run's first and last output times [s].
+    run: [f64; 2],
 }
 
 /// The report (when the file asks for one): its inputs built, its resolved times listed and

@@ -242,7 +242,7 @@ pub fn validate_report(r: &ReportSpec, src: &Source) -> Result<(), flume_core::c
     }
     if let Some(w) = r.window {
         if let Err(m) = w.check() {
-            return bad("window", &m);
+            return bad("window", &m.to_string());
         }
     }
     if r.label.as_ref().is_some_and(|l| l.trim().is_empty()) {
@@ -251,7 +251,7 @@ pub fn validate_report(r: &ReportSpec, src: &Source) -> Result<(), flume_core::c
     validate_compare(&r.compare, r.label.as_deref(), src)?;
     if let Some(pa) = &r.phase_average {
         if let Some(Err(m)) = pa.window.map(|w| w.check()) {
-            return bad("phase_average.window", &m);
+            return bad("phase_average.window", &m.to_string());
         }
         if pa.count < 3 {
             return bad("phase_average.count", "at least 3 points");

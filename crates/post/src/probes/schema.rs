@@ -20,15 +20,48 @@ pub enum ZeroCrossing {
 
 /// Parses a separator as the probes file or `--separator` gives it: `,`, `;`, or a tab (a tab
 /// character, `\t` or `tab`).
-pub fn parse_separator(s: &str) -> Result<u8, String> {
+pub fn parse_separator(s: &str) -> Result<u8, BadSeparator> {
     match s {
         "," => Ok(b','),
         ";" => Ok(b';'),
         "\t" | "\\t" | "tab" | "TAB" => Ok(b'\t'),
-        _ => Err(format!(
-            "expected `,`, `;` or tab (`\\t` or `tab`), got `{s}`"
-        )),
+        _ => Err(BadSeparator(s.to_string())),
     }
+}
+
+/// A CSV separator (given) other than `,`, `;` or a tab.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("expected `,`, `;` or tab (`\\t` or `tab`), got `{0}`")]
+pub struct BadSeparator(pub String);
+
+/// A time [`TimeRef::parse`] refuses; each names the text given.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum BadTime {
+    /// Neither a number nor `end` nor `end - SECONDS`.
+    #[error("expected a time: seconds (`16.78`), `end` (the run's last output time) or `end - SECONDS` (`end - 0.22`), got `{0}`")]
+    NotATime(String),
+    /// `end + SECONDS`.
+    #[error("`{0}` is after the run's end: give `end` or `end - SECONDS`")]
+    AfterEnd(String),
+    /// `end - X` with X negative or not finite.
+    #[error("`{text}`: the offset before the end must be a finite number of seconds >= 0, got {}", num(*offset))]
+    BadOffset {
+        /// The time as given.
+        text: String,
+        /// X [s].
+        offset: f64,
+    },
+}
+
+/// A window [`WindowSpec::check`] refuses (as written in the file).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum BadWindow {
+    /// An end not finite.
+    #[error("expected finite times, got {0}")]
+    NotFinite(String),
+    /// The ends out of order.
+    #[error("expected [t_from, t_to] with t_to > t_from, got {0}")]
+    NotOrdered(String),
 }
 
 /// The whole probes file.
@@ -138,11 +171,9 @@ impl TimeRef {
         }
     }
     /// Parses `end`, `end - SECONDS` (spaces optional) or a number.
-    pub fn parse(text: &str) -> Result<Self, String> {
+    pub fn parse(text: &str) -> Result<Self, BadTime> {
         let t = text.trim();
-        let bad = || {
-            format!("expected a time: seconds (`16.78`), `end` (the run's last output time) or `end - SECONDS` (`end - 0.22`), got `{text}`")
-        };
+        let bad = || BadTime::NotATime(text.to_string());
         if let Ok(v) = t.parse::<f64>() {
             return Ok(Self::At(v));
         }
@@ -155,9 +186,7 @@ impl TimeRef {
         }
         if let Some(d) = rest.strip_prefix('+') {
             if d.trim().parse::<f64>().is_ok() {
-                return Err(format!(
-                    "`{text}` is after the run's end: give `end` or `end - SECONDS`"
-                ));
+                return Err(BadTime::AfterEnd(text.to_string()));
             }
             return Err(bad());
         }
@@ -166,10 +195,10 @@ impl TimeRef {
         };
         match d.trim().parse::<f64>() {
             Ok(v) if v.is_finite() && v >= 0.0 => Ok(Self::FromEnd(v)),
-            Ok(v) => Err(format!(
-                "`{text}`: the offset before the end must be a finite number of seconds >= 0, got {}",
-                num(v)
-            )),
+            Ok(v) => Err(BadTime::BadOffset {
+                text: text.to_string(),
+                offset: v,
+            }),
             Err(_) => Err(bad()),
         }
     }
@@ -249,12 +278,12 @@ impl WindowSpec {
         }
     }
     /// Checks a range's ends: finite, and (when both are of one kind) in order.
-    pub fn check(self) -> Result<(), String> {
+    pub fn check(self) -> Result<(), BadWindow> {
         let Self::Range([a, b]) = self else {
             return Ok(());
         };
         if !(a.is_finite() && b.is_finite()) {
-            return Err(format!("expected finite times, got {}", self.describe()));
+            return Err(BadWindow::NotFinite(self.describe()));
         }
         let ordered = match (a, b) {
             (TimeRef::At(x), TimeRef::At(y)) => y > x,
@@ -262,10 +291,7 @@ impl WindowSpec {
             _ => true,
         };
         if !ordered {
-            return Err(format!(
-                "expected [t_from, t_to] with t_to > t_from, got {}",
-                self.describe()
-            ));
+            return Err(BadWindow::NotOrdered(self.describe()));
         }
         Ok(())
     }

@@ -432,6 +432,7 @@ fn times_relative_to_the_end_and_steady_windows_parse_and_resolve() {
     }
     assert!(TimeRef::parse("end + 1")
         .unwrap_err()
+        .to_string()
         .contains("after the run's end"));
     // in the file: numbers, `end - X` and `steady`, with the error at the field's line
     let text = "probes:

@@ -22,7 +22,7 @@ pub fn load_with(path: &Path, sets: &[String]) -> Result<(LinesFile, String), Ca
 pub fn validate(lf: &LinesFile, src: &Source) -> Result<(), CaseError> {
     lf.interp.validate(src.file, src.text, "interp")?;
     if let Err(m) = parse_separator(&lf.csv.separator) {
-        return Err(src.err("csv.separator", m));
+        return Err(src.err("csv.separator", m.to_string()));
     }
     check_times(&lf.times, src)?;
     if let Some(r) = &lf.report {
@@ -160,7 +160,8 @@ fn check_waves(w: &WavesSpec, probes: &[ProbeSpec], src: &Source) -> Result<(), 
         ));
     }
     if let Some(win) = w.window {
-        win.check().map_err(|m| src.err("waves.window", m))?;
+        win.check()
+            .map_err(|m| src.err("waves.window", m.to_string()))?;
     }
     Ok(())
 }
@@ -349,15 +350,24 @@ pub fn fmt_count(n: f64) -> String {
 }
 
 /// Ok when `n` points (an estimate from [`spaced_len`]) fit [`MAX_POINTS`]; else what is wrong.
-pub fn check_count(n: f64, what: &str) -> Result<(), String> {
+pub fn check_count(n: f64, what: &str) -> Result<(), TooManyPoints> {
     if n <= MAX_POINTS as f64 {
         return Ok(());
     }
-    Err(format!(
-        "{what} would have {} points, more than the {} a set may hold",
-        fmt_count(n),
-        "2 000 000"
-    ))
+    Err(TooManyPoints {
+        what: what.to_string(),
+        count: n,
+    })
+}
+
+/// A set (or a search, a line) of more points than [`MAX_POINTS`].
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{what} would have {} points, more than the 2 000 000 a set may hold", fmt_count(*count))]
+pub struct TooManyPoints {
+    /// What would have them (`the set (x_range with spacing 1e-9 m)`).
+    pub what: String,
+    /// How many [`spaced_len`] estimates (NaN: not a number of points).
+    pub count: f64,
 }
 
 /// Evenly spaced values from `a` to `b`: `count` of them, or as many as fit `spacing`
