@@ -14,7 +14,7 @@ fn bed(label: &str, x: &[f64], u: &[f64], v: &[f64]) -> BedLine {
     }
 }
 
-fn run(label: &str, d: Result<RunReport, String>) -> Run {
+fn run(label: &str, d: Result<ReportJson, MissingReport>) -> Run {
     Run {
         label: label.into(),
         dir: None,
@@ -24,8 +24,8 @@ fn run(label: &str, d: Result<RunReport, String>) -> Run {
     }
 }
 
-fn report(beds: Vec<BedLine>) -> RunReport {
-    RunReport {
+fn report(beds: Vec<BedLine>) -> ReportJson {
+    ReportJson {
         case: "flume".into(),
         time: 16.8,
         dp: 0.04,
@@ -33,10 +33,7 @@ fn report(beds: Vec<BedLine>) -> RunReport {
             height: 0.2,
             period: 1.31,
         }),
-        settings: Some(RunSettings {
-            min_spacing: 0.0,
-            vel_scale: 0.1,
-        }),
+        settings: Some(serde_json::from_str(r#"{"min_spacing": 0.0, "vel_scale": 0.1}"#).unwrap()),
         surface: Some(vec![(1.0, 0.1), (2.0, -0.1)]),
         sph_lines: Some(Field {
             crests: vec![Profile {
@@ -123,8 +120,8 @@ fn phase_averaged_bed_numbers_are_read_from_the_report() {
               {"id": "crest_u_depth", "pass": true, "items": [{"label": "crest (phase-averaged)", "value": 1.0}]},
               {"id": "bed_u_monotonic", "pass": false, "items": [{"label": "crest-trough (phase-averaged)", "value": 0.875}]},
               {"id": "v_zero_bed", "pass": true, "items": [{"label": "crest-trough (phase-averaged)", "value": 0.0123}]}]}}"#;
-    let with = RunReport::parse(text).unwrap();
-    let without = RunReport::parse(r#"{"case": "flume", "time": 17.0}"#).unwrap();
+    let with = ReportJson::parse(text).unwrap();
+    let without = ReportJson::parse(r#"{"case": "flume", "time": 17.0}"#).unwrap();
     let c = compare(
         &[run("mdbc", Ok(with)), run("old", Ok(without))],
         &Reference::default(),
@@ -156,7 +153,7 @@ fn a_missing_run_is_listed_as_missing() {
         label: "dp 0.02".into(),
     };
     let r = load(&spec, tmp.path(), "cases/lines.yaml");
-    let m = r.data.as_ref().unwrap_err();
+    let m = r.data.as_ref().unwrap_err().to_string();
     assert!(
             m.starts_with("no case directory out/flume_dp002: make it with `gencase CASE.yaml --dp DP --out out/flume_dp002`"),
             "{m}"
@@ -168,7 +165,7 @@ fn a_missing_run_is_listed_as_missing() {
     // a case directory without a report: how to write one
     std::fs::create_dir_all(tmp.path().join("out/flume_dp002")).unwrap();
     let r2 = load(&spec, tmp.path(), "cases/lines.yaml");
-    let m2 = r2.data.as_ref().unwrap_err();
+    let m2 = r2.data.as_ref().unwrap_err().to_string();
     assert!(
         m2.contains("no report") && m2.contains("post/report/report.json"),
         "{m2}"
@@ -244,7 +241,7 @@ fn old_reports_are_read_tolerantly() {
               {"id": "bed_u_monotonic", "pass": true, "items": [{"label": "crest1-trough2", "value": 1.0}]},
               {"id": "v_zero_bed", "pass": true, "items": [{"label": "crest1-trough2", "value": 0.008}]},
               {"id": "p_min_surface", "pass": false, "items": []}]}"#;
-    let d = RunReport::parse(json).unwrap();
+    let d = ReportJson::parse(json).unwrap();
     assert!(d.mean_spacing.is_nan() && d.surface.is_none() && d.sph_lines.is_none());
     let c = compare(&[run("old", Ok(d))], &Reference::default());
     let r = &c.rows[0];
@@ -268,7 +265,7 @@ fn old_reports_are_read_tolerantly() {
         "{:?}",
         c.notes
     );
-    assert!(RunReport::parse("[1, 2]").is_err());
+    assert!(ReportJson::parse("[1, 2]").is_err());
 }
 
 #[test]

@@ -110,7 +110,7 @@ pub(super) fn build_report(
         Some(pa) => match phase_samples(pa, r, all_frames, case, lf, src, depth, needs)? {
             Ok(ps) => Some(ps),
             Err(why) => {
-                skipped.push(report::Skipped::new("phase_average", why));
+                skipped.push(report::Skipped::new("phase_average", why.to_string()));
                 None
             }
         },
@@ -144,7 +144,7 @@ pub(super) fn phase_samples(
     src: &Source,
     depth: f64,
     needs: &sample::Needs,
-) -> Result<Result<report::PhaseSamples, String>, PostError> {
+) -> Result<Result<report::PhaseSamples, TooFewFrames>, PostError> {
     use rayon::prelude::*;
     let dom = case.domain;
     if pa.x < dom.min[0] || pa.x > dom.max[0] {
@@ -180,18 +180,14 @@ pub(super) fn phase_samples(
         .collect();
     let span = window[1] - window[0];
     if frames.len() < 8 || span.is_nan() || span < 2.0 * wave.period {
-        return Ok(Err(format!(
-            "the window {} to {} s at x = {} m ({}) holds {} output frame(s) over {} s; the phase average needs two periods (2 T = {} s) and at least 8 frames (the frames run from {} to {} s)",
-            fmt_num(window[0]),
-            fmt_num(window[1]),
-            fmt_num(pa.x),
-            pa.window.map_or("steady".into(), |w| w.describe()),
-            frames.len(),
-            fmt_num((window[1] - window[0]).max(0.0)),
-            fmt_num(2.0 * wave.period),
-            fmt_num(t0),
-            fmt_num(t1)
-        )));
+        return Ok(Err(TooFewFrames {
+            window,
+            x: pa.x,
+            spec: pa.window.map_or("steady".into(), |w| w.describe()),
+            frames: frames.len(),
+            period: wave.period,
+            run: [t0, t1],
+        }));
     }
     let z = probes::spaced(
         r.height_h * case.derived.h,
@@ -238,6 +234,33 @@ pub(super) fn phase_samples(
     Ok(Ok(out))
 }
 
+/// A phase average's window with too few frames or under two periods: why it is skipped.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error(
+    "the window {} to {} s at x = {} m ({spec}) holds {frames} output frame(s) over {} s; the phase average needs two periods (2 T = {} s) and at least 8 frames (the frames run from {} to {} s)",
+    fmt_num(window[0]),
+    fmt_num(window[1]),
+    fmt_num(*x),
+    fmt_num((window[1] - window[0]).max(0.0)),
+    fmt_num(2.0 * period),
+    fmt_num(run[0]),
+    fmt_num(run[1])
+)]
+pub(super) struct TooFewFrames {
+    /// The window [s].
+    window: [f64; 2],
+    /// The phase average's x [m].
+    x: f64,
+    /// The window as the file gives it (`steady` without one).
+    spec: String,
+    /// Frames in the window.
+    frames: usize,
+    /// The wave's period [s].
+    period: f64,
+    /// The run's first and last output times [s].
+    run: [f64; 2],
+}
+
 /// The report (when the file asks for one): its inputs built, its resolved times listed and
 /// its skipped sections warned of.
 pub(super) fn report_stage(
@@ -262,10 +285,10 @@ pub(super) fn report_stage(
     )?;
     notes.resolved.push(format!(
         "report.time = {} -> frame t = {} s",
-        rd.time_spec,
-        fmt_coord(rd.time)
+        rd.json.time_spec,
+        fmt_coord(rd.json.time)
     ));
-    if let Some(pa) = &rd.phase_average {
+    if let Some(pa) = &rd.json.phase_average {
         notes.resolved.push(format!(
             "report.phase_average.window -> {} to {} s ({} frames)",
             fmt_coord(pa.window[0]),
@@ -273,7 +296,7 @@ pub(super) fn report_stage(
             pa.frames
         ));
     }
-    for sk in &rd.skipped {
+    for sk in &rd.json.skipped {
         notes
             .warnings
             .push(format!("report: {} skipped: {}", sk.section, sk.reason));
@@ -292,7 +315,7 @@ pub(super) fn add_comparison(
 ) {
     if spec.label.is_none() {
         if let Some(n) = dir.root.file_name() {
-            rd.label = n.to_string_lossy().into_owned();
+            rd.json.label = n.to_string_lossy().into_owned();
         }
     }
     if spec.compare.is_empty() {
@@ -300,18 +323,19 @@ pub(super) fn add_comparison(
     }
     let lines_arg = opts.lines.display().to_string();
     let mut runs = vec![compare::Run {
-        label: rd.label.clone(),
+        label: rd.json.label.clone(),
         dir: Some(dir.root.clone()),
         report: out_dir.join("report").join("report.json"),
         data: Ok(rd.as_run()),
-        info: Some(rd.run_info.clone()),
+        info: rd.json.run_info.clone(),
     }];
     runs.extend(
         spec.compare
             .iter()
             .map(|c| compare::load(c, &opts.cwd, &lines_arg)),
     );
-    rd.comparison = Some(compare::compare(&runs, &rd.reference()));
+    let c = compare::compare(&runs, &rd.reference());
+    rd.set_comparison(c);
 }
 
 /// Warns (stderr, summary and report.md) of a report whose plots compare a wave still ramping
@@ -328,7 +352,7 @@ pub(super) fn warn_unsteady(
     let steady = |x: f64| {
         report::steady_at(
             case,
-            rd.wave.period,
+            rd.wave().period,
             x,
             spec.reflection_x,
             f64::NEG_INFINITY,
@@ -336,13 +360,17 @@ pub(super) fn warn_unsteady(
         )[0]
     };
     let phase = rd
+        .json
         .phase_average
         .as_ref()
         .map(|pa| (pa.x, pa.window, steady(pa.x)));
-    if let Some(w) =
-        solver_gauges::unsteady_warning(rd.time, spec.x_range[1], steady(spec.x_range[1]), phase)
-    {
-        rd.notes.push(format!("warning: {w}"));
+    if let Some(w) = solver_gauges::unsteady_warning(
+        rd.json.time,
+        spec.x_range[1],
+        steady(spec.x_range[1]),
+        phase,
+    ) {
+        rd.json.notes.push(format!("warning: {w}"));
         notes.warnings.push(w);
     }
 }
