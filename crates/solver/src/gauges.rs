@@ -12,37 +12,48 @@
 use crate::step::backend::HostParticles;
 use crate::SolverError;
 use flume_core::case::{BoxSpec, GaugeSpec};
-use flume_core::csv_style::CsvSettings;
+use flume_core::csv_style::{Cell, Column, CsvFormat, CsvSettings, NumFormat};
 use flume_core::interp::Sampler;
 use flume_core::layout::CaseDir;
 use std::fs::File;
-use std::io::BufWriter;
+use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 
-/// One CSV being written.
+/// One CSV being written: its columns, in the case's style.
 struct GaugeFile {
     path: PathBuf,
     partial: PathBuf,
-    csv: csv::Writer<BufWriter<File>>,
+    out: BufWriter<File>,
+    columns: Vec<Column>,
+    format: CsvFormat,
 }
 
 impl GaugeFile {
-    fn create(path: PathBuf, header: &[String], delimiter: u8) -> Result<Self, SolverError> {
+    fn create(path: PathBuf, columns: Vec<Column>, format: CsvFormat) -> Result<Self, SolverError> {
         let mut partial = path.clone().into_os_string();
         partial.push(".partial");
         let partial = PathBuf::from(partial);
         let f = File::create(&partial).map_err(|e| SolverError::io(&partial, e))?;
-        let mut csv = csv::WriterBuilder::new()
-            .delimiter(delimiter)
-            .from_writer(BufWriter::new(f));
-        csv.write_record(header)
-            .map_err(|e| SolverError::csv(&partial, e))?;
-        Ok(Self { path, partial, csv })
+        let mut out = BufWriter::new(f);
+        out.write_all(format.header(&columns).as_bytes())
+            .map_err(|e| SolverError::io(&partial, e))?;
+        Ok(Self {
+            path,
+            partial,
+            out,
+            columns,
+            format,
+        })
     }
 
     /// Reopens a file of an interrupted run for appending, cut back to `len` bytes (what the
     /// checkpoint recorded); the file may be under its partial or (a finished run) final name.
-    fn reopen(path: PathBuf, len: u64, delimiter: u8) -> Result<Self, SolverError> {
+    fn reopen(
+        path: PathBuf,
+        len: u64,
+        columns: Vec<Column>,
+        format: CsvFormat,
+    ) -> Result<Self, SolverError> {
         let mut partial = path.clone().into_os_string();
         partial.push(".partial");
         let partial = PathBuf::from(partial);
@@ -72,11 +83,13 @@ impl GaugeFile {
             .append(true)
             .open(&partial)
             .map_err(|e| SolverError::io(&partial, e))?;
-        let csv = csv::WriterBuilder::new()
-            .has_headers(false)
-            .delimiter(delimiter)
-            .from_writer(BufWriter::new(f));
-        Ok(Self { path, partial, csv })
+        Ok(Self {
+            path,
+            partial,
+            out: BufWriter::new(f),
+            columns,
+            format,
+        })
     }
 
     /// Bytes written so far (after a flush).
@@ -87,14 +100,15 @@ impl GaugeFile {
             .map_err(|e| SolverError::io(&self.partial, e))
     }
 
-    fn row(&mut self, cells: &[String]) -> Result<(), SolverError> {
-        self.csv
-            .write_record(cells)
-            .map_err(|e| SolverError::csv(&self.partial, e))
+    fn row(&mut self, cells: &[Cell]) -> Result<(), SolverError> {
+        let line = self.format.row(&self.columns, cells);
+        self.out
+            .write_all(line.as_bytes())
+            .map_err(|e| SolverError::io(&self.partial, e))
     }
 
     fn flush(&mut self) -> Result<(), SolverError> {
-        self.csv
+        self.out
             .flush()
             .map_err(|e| SolverError::io(&self.partial, e))
     }
@@ -102,10 +116,7 @@ impl GaugeFile {
     fn finish(mut self) -> Result<(), SolverError> {
         self.flush()?;
         let f = self
-            .csv
-            .into_inner()
-            .map_err(|e| SolverError::io(&self.partial, e.into_error()))?;
-        let f = f
+            .out
             .into_inner()
             .map_err(|e| SolverError::io(&self.partial, e.into_error()))?;
         f.sync_data()
@@ -134,16 +145,34 @@ pub struct Gauges {
     next: f64,
     elevation: Option<GaugeFile>,
     points: Option<GaugeFile>,
-    row: Vec<String>,
-    /// The case's `run.csv` style.
-    csv: CsvSettings,
+    row: Vec<Cell<'static>>,
 }
 
-fn num(v: Option<f64>, decimals: usize) -> String {
-    match v {
-        Some(v) if v.is_finite() => format!("{v:.decimals$}"),
-        _ => String::new(),
+/// The columns of `elevation.csv`: time, then the surface (eta with a still-water level) at
+/// each x, 6 decimals.
+fn elevation_columns(xs: &[f64], still_water: Option<f64>) -> Vec<Column> {
+    let mut c = vec![Column::new("time [s]", NumFormat::Fixed(6))];
+    for x in xs {
+        let name = match still_water {
+            Some(_) => format!("eta at x={x} m [m]"),
+            None => format!("surface z at x={x} m [m]"),
+        };
+        c.push(Column::new(name, NumFormat::Fixed(6)));
     }
+    c
+}
+
+/// The columns of `points.csv`: time, then u, w (6 decimals) and p (2 decimals) at each point,
+/// post's header style too: `u at (x=1 z=0.5) m [m/s]`, no comma in a cell.
+fn points_columns(points: &[[f64; 2]]) -> Vec<Column> {
+    let mut c = vec![Column::new("time [s]", NumFormat::Fixed(6))];
+    for p in points {
+        let at = format!("at (x={} z={}) m", p[0], p[1]);
+        c.push(Column::new(format!("u {at} [m/s]"), NumFormat::Fixed(6)));
+        c.push(Column::new(format!("w {at} [m/s]"), NumFormat::Fixed(6)));
+        c.push(Column::new(format!("p {at} [Pa]"), NumFormat::Fixed(2)));
+    }
+    c
 }
 
 impl Gauges {
@@ -167,34 +196,19 @@ impl Gauges {
         let elevation = if spec.elevation.is_empty() {
             None
         } else {
-            let mut h = vec!["time [s]".to_string()];
-            for x in &spec.elevation {
-                h.push(match still_water {
-                    Some(_) => format!("eta at x={x} m [m]"),
-                    None => format!("surface z at x={x} m [m]"),
-                });
-            }
             Some(GaugeFile::create(
                 gdir.join("elevation.csv"),
-                &h,
-                csv.delimiter(),
+                elevation_columns(&spec.elevation, still_water),
+                csv.format(),
             )?)
         };
         let points = if spec.points.is_empty() {
             None
         } else {
-            let mut h = vec!["time [s]".to_string()];
-            for p in &spec.points {
-                // post's header style too: `u at (x=1 z=0.5) m [m/s]`, no comma in a cell
-                let at = format!("at (x={} z={}) m", p[0], p[1]);
-                h.push(format!("u {at} [m/s]"));
-                h.push(format!("w {at} [m/s]"));
-                h.push(format!("p {at} [Pa]"));
-            }
             Some(GaugeFile::create(
                 gdir.join("points.csv"),
-                &h,
-                csv.delimiter(),
+                points_columns(&spec.points),
+                csv.format(),
             )?)
         };
         Ok(Self {
@@ -206,7 +220,6 @@ impl Gauges {
             elevation,
             points,
             row: Vec::new(),
-            csv: csv.clone(),
         })
     }
 
@@ -224,19 +237,33 @@ impl Gauges {
         csv: &CsvSettings,
     ) -> Result<Self, SolverError> {
         let gdir = dir.gauges_dir();
-        let open = |want: bool, name: &str, len: u64| -> Result<Option<GaugeFile>, SolverError> {
+        let open = |want: bool,
+                    name: &str,
+                    len: u64,
+                    columns: Vec<Column>|
+         -> Result<Option<GaugeFile>, SolverError> {
             match (want, len) {
                 (false, u64::MAX) => Ok(None),
                 (true, l) if l != u64::MAX => {
-                    GaugeFile::reopen(gdir.join(name), l, csv.delimiter()).map(Some)
+                    GaugeFile::reopen(gdir.join(name), l, columns, csv.format()).map(Some)
                 }
                 _ => Err(SolverError::BadOption(format!(
                     "the case's gauges ({name}) changed since the checkpoint was written: run without --restart"
                 ))),
             }
         };
-        let elevation = open(!spec.elevation.is_empty(), "elevation.csv", lens[0])?;
-        let points = open(!spec.points.is_empty(), "points.csv", lens[1])?;
+        let elevation = open(
+            !spec.elevation.is_empty(),
+            "elevation.csv",
+            lens[0],
+            elevation_columns(&spec.elevation, still_water),
+        )?;
+        let points = open(
+            !spec.points.is_empty(),
+            "points.csv",
+            lens[1],
+            points_columns(&spec.points),
+        )?;
         Ok(Self {
             spec: spec.clone(),
             sp,
@@ -246,7 +273,6 @@ impl Gauges {
             elevation,
             points,
             row: Vec::new(),
-            csv: csv.clone(),
         })
     }
 
@@ -294,24 +320,22 @@ impl Gauges {
         );
         if let Some(f) = &mut self.elevation {
             self.row.clear();
-            self.row.push(self.csv.number(format!("{t:.6}")));
+            self.row.push(Cell::Num(t));
             for &x in &self.spec.elevation {
                 let z = sampler.elevation(x, self.z_range.0, self.z_range.1);
                 let v = z.map(|z| z - self.still_water.unwrap_or(0.0));
-                self.row.push(self.csv.number(num(v, 6)));
+                self.row.push(Cell::finite(v));
             }
             f.row(&self.row)?;
         }
         if let Some(f) = &mut self.points {
             self.row.clear();
-            self.row.push(self.csv.number(format!("{t:.6}")));
+            self.row.push(Cell::Num(t));
             for p in &self.spec.points {
                 let smp = sampler.sample(*p);
-                self.row
-                    .push(self.csv.number(num(smp.vel.map(|v| v[0]), 6)));
-                self.row
-                    .push(self.csv.number(num(smp.vel.map(|v| v[1]), 6)));
-                self.row.push(self.csv.number(num(smp.press, 2)));
+                self.row.push(Cell::finite(smp.vel.map(|v| v[0])));
+                self.row.push(Cell::finite(smp.vel.map(|v| v[1])));
+                self.row.push(Cell::finite(smp.press));
             }
             f.row(&self.row)?;
         }

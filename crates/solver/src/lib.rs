@@ -167,22 +167,6 @@ impl SolverError {
             source,
         }
     }
-
-    /// A CSV error on `path`; an I/O failure keeps its kind (a full disk stays one).
-    pub fn csv(path: &Path, e: csv::Error) -> Self {
-        let source = if e.is_io_error() {
-            match e.into_kind() {
-                csv::ErrorKind::Io(io) => io,
-                _ => std::io::Error::other("CSV write failed"),
-            }
-        } else {
-            std::io::Error::other(e.to_string())
-        };
-        Self::Io {
-            path: path.to_path_buf(),
-            source,
-        }
-    }
 }
 
 /// What the user asked for.

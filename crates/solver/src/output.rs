@@ -10,18 +10,38 @@
 use crate::step::backend::{HostParticles, Removed};
 use crate::SolverError;
 use flume_core::case::OutputTypes;
-use flume_core::csv_style::CsvSettings;
+use flume_core::csv_style::{Cell, Column, CsvFormat, CsvSettings, NumFormat};
 use flume_core::layout::CaseDir;
 use flume_core::particles::{Kind, ParticleSet};
 use flume_core::vtk::{write_frame, write_series, FrameOptions, SeriesEntry};
-use std::fmt::Write as _;
 use std::path::Path;
 
-/// Header of the run log.
-pub const RUN_LOG_HEADER: &str =
-    "time [s],dt [s],steps,fluid particles,removed particles,dt_min hits,wall time [s]";
-/// Header of the removal log.
-pub const REMOVED_HEADER: &str = "time [s],id,x [m],z [m],rho [kg/m^3],reason";
+/// The run log's columns.
+pub fn run_log_columns() -> Vec<Column> {
+    use NumFormat::*;
+    vec![
+        Column::new("time [s]", Fixed(9)),
+        Column::new("dt [s]", Exp(6)),
+        Column::new("steps", Fixed(0)),
+        Column::new("fluid particles", Fixed(0)),
+        Column::new("removed particles", Fixed(0)),
+        Column::new("dt_min hits", Fixed(0)),
+        Column::new("wall time [s]", Fixed(3)),
+    ]
+}
+
+/// The removal log's columns.
+pub fn removed_columns() -> Vec<Column> {
+    use NumFormat::*;
+    vec![
+        Column::new("time [s]", Fixed(9)),
+        Column::new("id", Fixed(0)),
+        Column::new("x [m]", Fixed(6)),
+        Column::new("z [m]", Fixed(6)),
+        Column::new("rho [kg/m^3]", Fixed(3)),
+        Column::new("reason", Fixed(0)),
+    ]
+}
 
 /// One row of the run log.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -54,7 +74,11 @@ pub struct Outputs {
     press: Vec<f32>,
     order: Vec<u32>,
     /// The case's `run.csv` style.
-    csv: CsvSettings,
+    csv: CsvFormat,
+    /// The run log's columns.
+    run_cols: Vec<Column>,
+    /// The removal log's columns.
+    removed_cols: Vec<Column>,
 }
 
 impl Outputs {
@@ -81,8 +105,9 @@ impl Outputs {
                 std::fs::remove_file(ent.path()).map_err(|e| SolverError::io(&ent.path(), e))?;
             }
         }
-        let run_log = format!("{}\n", csv.header(RUN_LOG_HEADER));
-        let removed_log = format!("{}\n", csv.header(REMOVED_HEADER));
+        let f = csv.format();
+        let run_log = f.header(&run_log_columns());
+        let removed_log = f.header(&removed_columns());
         Ok(Self::with(
             dir,
             types,
@@ -162,7 +187,9 @@ impl Outputs {
             buf: ParticleSet::default(),
             press: Vec::new(),
             order: Vec::new(),
-            csv: csv.clone(),
+            csv: csv.format(),
+            run_cols: run_log_columns(),
+            removed_cols: removed_columns(),
         }
     }
 
@@ -243,25 +270,26 @@ impl Outputs {
     pub fn log(&mut self, row: &LogRow, removed: &[(f64, Removed)]) -> Result<(), SolverError> {
         let c = &self.csv;
         let cells = [
-            c.number(format!("{:.9}", row.time)),
-            c.number(format!("{:.6e}", row.dt)),
-            row.steps.to_string(),
-            row.fluid.to_string(),
-            row.removed.to_string(),
-            row.dt_floored.to_string(),
-            c.number(format!("{:.3}", row.wall)),
+            Cell::Num(row.time),
+            Cell::Num(row.dt),
+            Cell::Int(row.steps),
+            Cell::Int(row.fluid as u64),
+            Cell::Int(row.removed as u64),
+            Cell::Int(row.dt_floored),
+            Cell::Num(row.wall),
         ];
-        let _ = writeln!(self.run_log, "{}", cells.join(c.sep()));
+        self.run_log.push_str(&c.row(&self.run_cols, &cells));
         for (t, r) in removed {
             let cells = [
-                c.number(format!("{t:.9}")),
-                r.id.to_string(),
-                c.number(format!("{:.6}", r.pos[0])),
-                c.number(format!("{:.6}", r.pos[1])),
-                c.number(format!("{:.3}", r.rho)),
-                r.reason.as_str().to_string(),
+                Cell::Num(*t),
+                Cell::Int(r.id as u64),
+                Cell::Num(r.pos[0]),
+                Cell::Num(r.pos[1]),
+                Cell::Num(r.rho),
+                Cell::Text(r.reason.as_str()),
             ];
-            let _ = writeln!(self.removed_log, "{}", cells.join(c.sep()));
+            self.removed_log
+                .push_str(&c.row(&self.removed_cols, &cells));
         }
         write_text(&self.dir.run_log(), &self.run_log)?;
         write_text(&self.dir.removed_log(), &self.removed_log)
