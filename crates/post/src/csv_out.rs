@@ -9,31 +9,19 @@ pub use crate::probes::parse_separator;
 
 use crate::probes::{ProbeKind, ProbeSet};
 use crate::PostError;
+use flume_core::csv_style::{CsvFormat, NumFormat};
 use flume_core::fsio::write_atomic;
 use std::path::Path;
 
 /// A number for a CSV cell: empty for NaN (no fluid), else the shortest text that reads back
 /// as the same f32 (values come from f32 particle data).
 pub fn fmt_value(v: f64) -> String {
-    if v.is_nan() {
-        String::new()
-    } else {
-        format!("{}", v as f32)
-    }
+    NumFormat::ShortestF32.format(v)
 }
 
 /// A time or coordinate: up to 9 decimals, trailing zeros removed.
 pub fn fmt_coord(v: f64) -> String {
-    if v.is_nan() {
-        return String::new();
-    }
-    let s = format!("{v:.9}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" {
-        "0".into()
-    } else {
-        s.to_string()
-    }
+    NumFormat::Trimmed9.format(v)
 }
 
 /// The most columns a spreadsheet opens (LibreOffice Calc and Excel: 16,384); a wide file that
@@ -101,16 +89,14 @@ impl CsvStyle {
         Ok(())
     }
 
-    /// A data cell as written: empty becomes the dry text; a number gets a decimal comma when
-    /// asked.
-    pub fn cell(&self, s: &str) -> String {
-        if s.is_empty() {
-            return self.dry.clone();
+    /// The core writer's style: this separator and decimal mark, the dry text for a cell
+    /// without a value.
+    pub fn format(&self) -> CsvFormat {
+        CsvFormat {
+            separator: self.separator,
+            decimal_comma: self.decimal_comma,
+            missing: self.dry.clone(),
         }
-        if self.decimal_comma && s.contains('.') && s.parse::<f64>().is_ok() {
-            return s.replace('.', ",");
-        }
-        s.to_string()
     }
 
     /// The separator's name for messages (`,`, `;` or `tab`).
@@ -156,23 +142,21 @@ pub fn fmt_num(v: f64) -> String {
     }
 }
 
-/// Writes a table to `path` atomically in `style`: the header as given, every data cell
-/// through [`CsvStyle::cell`].
+/// Writes a table to `path` atomically in `style`, by core's CSV writer: the header as given
+/// (names with their units), every data cell already formatted ([`fmt_value`], [`fmt_coord`]):
+/// an empty one becomes the dry text, a number gets the decimal comma when asked.
 pub fn write_table(
     path: &Path,
     style: &CsvStyle,
     header: &[String],
     rows: &[Vec<String>],
 ) -> Result<(), PostError> {
+    let f = style.format();
     write_atomic(path, |w| {
-        let mut cw = csv::WriterBuilder::new()
-            .delimiter(style.separator)
-            .from_writer(w);
-        cw.write_record(header)?;
+        w.write_all(f.header_of(header).as_bytes())?;
         for r in rows {
-            cw.write_record(r.iter().map(|c| style.cell(c)))?;
+            w.write_all(f.formatted_row(r).as_bytes())?;
         }
-        cw.flush()?;
         Ok(())
     })
     .map_err(|source| PostError::Io {
@@ -543,6 +527,37 @@ mod tests {
         );
         let wet = vec![vec![vec![0.1, 1.0, 0.2, 2.0]]];
         assert!(dry_notes(std::slice::from_ref(&s), &wet).is_empty());
+    }
+
+    #[test]
+    fn core_writes_what_the_csv_crate_wrote() {
+        // the cells post's tables can hold: labels with separators, quotes, line breaks, empty
+        let rows: Vec<Vec<String>> = vec![
+            vec![
+                "a,b".into(),
+                "say \"x\"".into(),
+                "two\nlines".into(),
+                "".into(),
+            ],
+            vec!["c;d".into(), "1.5".into(), "p1.5".into(), "cr\r".into()],
+            vec!["".into()],
+            vec!["".into(), "".into()],
+        ];
+        for sep in [b',', b';', b'\t'] {
+            let st = CsvStyle::with_separator(sep);
+            let f = st.format();
+            let mut want = csv::WriterBuilder::new()
+                .delimiter(sep)
+                .flexible(true)
+                .from_writer(Vec::new());
+            let mut got = String::new();
+            for r in &rows {
+                want.write_record(r).unwrap();
+                got.push_str(&f.formatted_row(r));
+            }
+            let want = String::from_utf8(want.into_inner().unwrap()).unwrap();
+            assert_eq!(got, want, "separator {}", sep as char);
+        }
     }
 
     #[test]
