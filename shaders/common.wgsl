@@ -241,3 +241,11 @@ fn invocation_index(inv: Invocation) -> u32 {
 fn sorted_count(s: Step, g: Stage) -> u32 {
     return select(s.n_alive, s.n_slots, g.stage == 0u);
 }
+
+// Whether a position (cell, offset) lies inside the domain [0, max] on both axes, exact to the
+// offset's f32 rounding (the removal and shifting passes).
+fn inside_domain(c: vec2<i32>, o: vec2<f32>) -> bool {
+    let x = c.x >= 0 && (c.x < K.max_cell_x || (c.x == K.max_cell_x && o.x <= K.max_off_x));
+    let z = c.y >= 0 && (c.y < K.max_cell_z || (c.y == K.max_cell_z && o.y <= K.max_off_z));
+    return x && z;
+}

@@ -17,10 +17,6 @@ struct Record {
 @group(0) @binding(3) var<storage, read_write> stats: array<atomic<u32>>;
 @group(0) @binding(4) var<storage, read_write> records: array<Record>;
 
-fn inside_axis(c: i32, o: f32, max_c: i32, max_o: f32) -> bool {
-    return c >= 0 && (c < max_c || (c == max_c && o <= max_o));
-}
-
 @compute @workgroup_size(256)
 fn main(inv: Invocation) {
     let i = invocation_index(inv);
@@ -32,8 +28,7 @@ fn main(inv: Invocation) {
         return;
     }
     let finite = finite_bits(p.off.x) && finite_bits(p.off.y);
-    let inside = finite && inside_axis(p.cell.x, p.off.x, K.max_cell_x, K.max_off_x)
-        && inside_axis(p.cell.y, p.off.y, K.max_cell_z, K.max_off_z);
+    let inside = finite && inside_domain(p.cell, p.off);
     let dens_ok = finite_bits(p.rho) && p.rho >= K.drho_min && p.rho <= K.drho_max;
     var reason = 0u;
     if (!inside) {

@@ -8,12 +8,6 @@
 @group(0) @binding(2) var<storage, read_write> parts: array<Particle>;
 @group(0) @binding(3) var<storage, read> sums: array<vec4<f32>>;
 
-fn inside_domain(c: vec2<i32>, o: vec2<f32>) -> bool {
-    let x = c.x >= 0 && (c.x < K.max_cell_x || (c.x == K.max_cell_x && o.x <= K.max_off_x));
-    let z = c.y >= 0 && (c.y < K.max_cell_z || (c.y == K.max_cell_z && o.y <= K.max_off_z));
-    return x && z;
-}
-
 @compute @workgroup_size(256)
 fn main(inv: Invocation) {
     let i = invocation_index(inv);

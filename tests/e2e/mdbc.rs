@@ -3,7 +3,7 @@
 //! dam break with `boundary: mdbc`.
 
 use crate::harness::run_ok;
-use crate::solver::{assert_front_follows_martin_moyce, frames, generate, mean};
+use crate::solver::{frames, generate, mean};
 use flume_core::particles::Kind;
 use flume_core::resolve::ResolvedCase;
 use std::path::Path;
@@ -232,27 +232,12 @@ fn mdbc_closes_the_gap_in_a_still_tank() {
 /// Martin & Moyce.
 #[test]
 fn mdbc_dam_break_follows_martin_moyce() {
-    let tmp = tempfile::tempdir().unwrap();
-    let a = 0.1;
-    let yaml = "
-name: dam_mdbc
-dp: 0.0025
-constants: {coefsound: 20, cfl: 0.2, boundary: mdbc}
-run: {tmax: 0.32, tout: 0.01}
-geometry:
-  fluid:
-    - box: {min: [0, 0], max: [0.1, 0.1]}
-  walls:
-    - polyline: [[0, 0.3], [0, 0], [0.8, 0], [0.8, 0.3]]
-";
-    let dir = generate(tmp.path(), "dam_mdbc", yaml);
-    let rc = ResolvedCase::load(&dir.case_file()).unwrap();
-    run_ok(
-        "solver",
-        &[dir.root.to_str().unwrap(), "--quiet", "--device", "cpu"],
-        tmp.path(),
+    crate::solver::dam_break_follows_martin_moyce(
+        "dam_mdbc",
+        ", boundary: mdbc",
+        &["--device", "cpu"],
+        "mdbc dam break",
     );
-    assert_front_follows_martin_moyce(&dir, &rc, a, "mdbc dam break");
 }
 
 /// mDBC on the GPU backend end to end (lavapipe in CI, where CI=true fails the test without

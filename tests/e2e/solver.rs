@@ -269,27 +269,39 @@ pub(crate) fn interp(table: &[(f64, f64)], x: f64) -> f64 {
 /// within 15 % of the experiment's.
 #[test]
 fn dam_break_front_follows_martin_moyce() {
+    dam_break_follows_martin_moyce("dam", "", &[], "dam break");
+}
+
+/// The dam break of a square column a = 0.1 m in a tank 0.8 m long (dp = a/40, coefsound 20,
+/// CFL 0.2, frames every 0.01 s to 0.32 s) as case `name` with `constants` added to the
+/// `constants:` mapping (e.g. `", boundary: mdbc"`), run by the solver with `solver_args`;
+/// its front against Martin & Moyce ([`assert_front_follows_martin_moyce`], under `label`).
+pub(crate) fn dam_break_follows_martin_moyce(
+    name: &str,
+    constants: &str,
+    solver_args: &[&str],
+    label: &str,
+) {
     let tmp = tempfile::tempdir().unwrap();
-    let a = 0.1;
-    let yaml = "
-name: dam
+    let yaml = format!(
+        "
+name: {name}
 dp: 0.0025
-constants: {coefsound: 20, cfl: 0.2}
-run: {tmax: 0.32, tout: 0.01}
+constants: {{coefsound: 20, cfl: 0.2{constants}}}
+run: {{tmax: 0.32, tout: 0.01}}
 geometry:
   fluid:
-    - box: {min: [0, 0], max: [0.1, 0.1]}
+    - box: {{min: [0, 0], max: [0.1, 0.1]}}
   walls:
     - polyline: [[0, 0.3], [0, 0], [0.8, 0], [0.8, 0.3]]
-";
-    let dir = generate(tmp.path(), "dam", yaml);
-    let rc = ResolvedCase::load(&dir.case_file()).unwrap();
-    run_ok(
-        "solver",
-        &[dir.root.to_str().unwrap(), "--quiet"],
-        tmp.path(),
+"
     );
-    assert_front_follows_martin_moyce(&dir, &rc, a, "dam break");
+    let dir = generate(tmp.path(), name, &yaml);
+    let rc = ResolvedCase::load(&dir.case_file()).unwrap();
+    let mut args = vec![dir.root.to_str().unwrap(), "--quiet"];
+    args.extend_from_slice(solver_args);
+    run_ok("solver", &args, tmp.path());
+    assert_front_follows_martin_moyce(&dir, &rc, 0.1, label);
 }
 
 const REDUCED_FLUME: &str = "

@@ -4,9 +4,7 @@
 //! and the dam break keeps its front with the laminar viscosity.
 
 use crate::harness::run_ok;
-use crate::solver::{assert_front_follows_martin_moyce, generate};
 use flume_core::layout::CaseDir;
-use flume_core::resolve::ResolvedCase;
 use std::path::Path;
 
 /// The basin's length, depth and the wave's wavenumber (the first mode: half a wavelength).
@@ -184,25 +182,10 @@ fn laminar_standing_wave_decays_at_two_nu_k_squared() {
 /// front 16.9 % ahead: docs/results/README.md.)
 #[test]
 fn dam_break_with_laminar_viscosity_follows_martin_moyce() {
-    let tmp = tempfile::tempdir().unwrap();
-    let yaml = "
-name: dam_laminar
-dp: 0.0025
-constants: {coefsound: 20, cfl: 0.2, viscosity: laminar, nu: 1.0e-6, alpha: 0.0,
-  density_diffusion: fourtakas}
-run: {tmax: 0.32, tout: 0.01}
-geometry:
-  fluid:
-    - box: {min: [0, 0], max: [0.1, 0.1]}
-  walls:
-    - polyline: [[0, 0.3], [0, 0], [0.8, 0], [0.8, 0.3]]
-";
-    let dir = generate(tmp.path(), "dam_laminar", yaml);
-    let rc = ResolvedCase::load(&dir.case_file()).unwrap();
-    run_ok(
-        "solver",
-        &[dir.root.to_str().unwrap(), "--quiet", "--device", "cpu"],
-        tmp.path(),
+    crate::solver::dam_break_follows_martin_moyce(
+        "dam_laminar",
+        ", viscosity: laminar, nu: 1.0e-6, alpha: 0.0, density_diffusion: fourtakas",
+        &["--device", "cpu"],
+        "dam break, laminar",
     );
-    assert_front_follows_martin_moyce(&dir, &rc, 0.1, "dam break, laminar");
 }

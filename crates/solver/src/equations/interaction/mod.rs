@@ -618,6 +618,24 @@ mod tests {
         Rates { ace, drho, shift }
     }
 
+    /// The pass without AVX2 (SSE2 only) on `hot`'s filled lanes: maxima, accelerations and
+    /// density rates.
+    #[allow(clippy::type_complexity)]
+    fn sse2_rates(cells: &CellList, hot: &Hot, k: &Consts) -> (PassStats, Vec<[f32; 2]>, Vec<f32>) {
+        let n = hot.key.len();
+        let (mut a, mut d, mut sh) = (vec![[0.0; 2]; n], vec![0.0; n], vec![[0.0; 3]; n]);
+        let st = run_with(
+            cells,
+            &hot.lanes,
+            n,
+            k,
+            out(&mut a, &mut d, &mut sh),
+            true,
+            false,
+        );
+        (st, a, d)
+    }
+
     /// A jittered lattice with random densities and velocities, a bed of boundary particles
     /// (the bottom 3 rows, some moving), sorted; returns the cell list, the hot data (sorted)
     /// and the positions, densities and velocities in sorted order (f64).
@@ -753,16 +771,7 @@ mod tests {
             );
             #[cfg(target_arch = "x86_64")]
             if std::arch::is_x86_feature_detected!("avx2") {
-                let (mut a2, mut d2) = (vec![[0.0; 2]; n], vec![0.0; n]);
-                run_with(
-                    &cells,
-                    &hot.lanes,
-                    n,
-                    &k,
-                    out(&mut a2, &mut d2, &mut sh),
-                    true,
-                    false,
-                );
+                let (_, a2, d2) = sse2_rates(&cells, &hot, &k);
                 assert!(a2 == ace && d2 == drho, "SSE2 and AVX2 differ");
             }
             (ace, reference(p, &parts))
@@ -865,16 +874,7 @@ mod tests {
             }
             #[cfg(target_arch = "x86_64")]
             if std::arch::is_x86_feature_detected!("avx2") {
-                let (mut a2, mut d2) = (vec![[0.0; 2]; n], vec![0.0; n]);
-                let st2 = run_with(
-                    &cells,
-                    &hot.lanes,
-                    n,
-                    &k,
-                    out(&mut a2, &mut d2, &mut sh),
-                    true,
-                    false,
-                );
+                let (st2, a2, d2) = sse2_rates(&cells, &hot, &k);
                 assert_eq!(st, st2);
                 assert!(
                     a2 == ace && d2 == drho,
