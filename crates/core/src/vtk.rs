@@ -305,7 +305,7 @@ pub fn read_frame(path: &Path) -> Result<Frame, VtkError> {
             "not a legacy VTK file (no '# vtk DataFile' header)",
         ));
     }
-    check_counts(&bytes).map_err(|m| format_err(path, m))?;
+    check_counts(&bytes).map_err(|e| format_err(path, e.to_string()))?;
     let vtk = Vtk::parse_legacy_be(&bytes[..]).map_err(|e| {
         format_err(
             path,
@@ -436,17 +436,30 @@ fn header_count(bytes: &[u8], tag: &[u8]) -> Option<(u64, String)> {
     Some((n, words.collect::<Vec<_>>().join(" ")))
 }
 
+/// A header count that the file cannot hold (see [`check_counts`]).
+#[derive(Debug, thiserror::Error)]
+enum CountError {
+    #[error("no POINTS section in the header")]
+    NoPoints,
+    #[error("the header claims {n} points, more than the file's {len} bytes can hold (truncated or corrupt)")]
+    Points { n: u64, len: u64 },
+    #[error("the VERTICES section claims {total} values, more than the file holds")]
+    Vertices { total: u64 },
+    #[error("POINT_DATA {m} does not match POINTS {n}")]
+    PointData { m: u64, n: u64 },
+}
+
 /// Rejects counts in the header that the file's size cannot hold, before the parser sizes
 /// buffers from them (a hostile or corrupt header must not make us allocate absurd memory).
-fn check_counts(bytes: &[u8]) -> Result<(), String> {
+fn check_counts(bytes: &[u8]) -> Result<(), CountError> {
     let len = bytes.len() as u64;
     let head = &bytes[..bytes.len().min(4096)];
     let Some((n, ty)) = header_count(head, b"POINTS ") else {
-        return Err("no POINTS section in the header".into());
+        return Err(CountError::NoPoints);
     };
     let size = if ty.starts_with("double") { 8 } else { 4 };
     if n.saturating_mul(3 * size) > len {
-        return Err(format!("the header claims {n} points, more than the file's {len} bytes can hold (truncated or corrupt)"));
+        return Err(CountError::Points { n, len });
     }
     if let Some((_, rest)) = header_count(bytes, b"VERTICES ") {
         let total: u64 = rest
@@ -455,14 +468,12 @@ fn check_counts(bytes: &[u8]) -> Result<(), String> {
             .and_then(|w| w.parse().ok())
             .unwrap_or(u64::MAX);
         if total.saturating_mul(4) > len {
-            return Err(format!(
-                "the VERTICES section claims {total} values, more than the file holds"
-            ));
+            return Err(CountError::Vertices { total });
         }
     }
     if let Some((m, _)) = header_count(bytes, b"POINT_DATA ") {
         if m != n {
-            return Err(format!("POINT_DATA {m} does not match POINTS {n}"));
+            return Err(CountError::PointData { m, n });
         }
     }
     Ok(())
