@@ -35,6 +35,7 @@ mod validate {
             ("paddle", super::integration::gpu::PADDLE_SOURCE),
             ("remove", super::integration::gpu::REMOVE_SOURCE),
             ("mdbc", super::mdbc::gpu::SOURCE),
+            ("shift", crate::equations::shifting::gpu::SOURCE),
             ("eos probe", super::EOS_PROBE),
         ] {
             check(name, src);
