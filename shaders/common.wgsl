@@ -76,8 +76,12 @@ struct Consts {
     shift_a: f32,      // shifting: A h (0: no shifting)
     shift_surface: f32, // shifting: the free surface's threshold on div r
     lam_form: u32,     // LAM_MCG or LAM_LO_SHAO
-    _c2: u32,
-    _c3: u32,
+    damp_start: f32,   // damping zone: its start, from the grid's origin [m]
+    damp_inv_len: f32, // damping zone: 1 / (end - start) [1/m]
+    damp_rate: f32,    // damping zone: sigma_max [1/s] (0: no zone)
+    _c4: u32,
+    _c5: u32,
+    _c6: u32,
 }
 
 // What changes per step (Rust: device::layout::StepUniform).

@@ -8,6 +8,7 @@ mod harness;
 
 mod cli_edges;
 
+mod damping;
 mod gencase;
 mod mdbc;
 mod paraview;

@@ -26,7 +26,7 @@ pub(crate) fn generate(cwd: &Path, name: &str, yaml: &str) -> CaseDir {
 }
 
 /// A gauge CSV: header and rows (empty cells as NaN).
-fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+pub fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
     let mut r = csv::Reader::from_path(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let header = r.headers().unwrap().iter().map(String::from).collect();
     let rows = r

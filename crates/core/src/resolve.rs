@@ -169,6 +169,9 @@ pub struct ResolvedCase {
     pub paddle: Option<PaddleMotion>,
     /// Still-water level for elevation gauges and theory (the flume's depth) [m].
     pub still_water_level: Option<f64>,
+    /// The passive damping zone, if any (absent from the file when there is none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damping: Option<crate::case::DampingZone>,
     /// Particle counts.
     pub counts: Counts,
     /// Resource estimates.

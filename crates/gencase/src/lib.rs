@@ -194,6 +194,14 @@ pub fn generate_with(
         None => default_domain(&particles, extent, h),
     };
     case.gauges.check_in_domain(file, text, &domain)?;
+    if let Some(z) = &case.damping {
+        match extent {
+            Some((_, hi)) if case.flume.is_some() => {
+                z.check_within(file, text, 0.0, hi[0], "the flume")?
+            }
+            _ => z.check_within(file, text, domain.min[0], domain.max[0], "the domain")?,
+        }
+    }
     let resolved = ResolvedCase {
         format: RESOLVED_FORMAT.into(),
         version: RESOLVED_VERSION,
@@ -207,6 +215,7 @@ pub fn generate_with(
         domain,
         paddle,
         still_water_level: still,
+        damping: case.damping,
         counts,
         estimates: Estimates::compute(counts.total, &case.run),
         particles: CaseDir::initial_particles_rel().to_path_buf(),
@@ -773,6 +782,25 @@ mod tests {
         assert!(e.message.contains("leaves the tank"), "{e}");
         let e = err_of(&FLUME.replace("dp: 0.02", "dp: 0"));
         assert_eq!((e.field.as_str(), e.line), ("dp", Some(5)));
+    }
+
+    /// The shipped damping case resolves its zone into case.yaml; a zone past the end wall, or
+    /// outside a box case's domain, is refused at `damping.x`.
+    #[test]
+    fn damping_zones_inside_the_flume_only() {
+        const DAMPING: &str = include_str!("../../../cases/damping.yaml");
+        let coarse = DAMPING.replace("dp: 0.02", "dp: 0.05");
+        let g = gen(&coarse).unwrap();
+        let z = g.resolved.damping.expect("the zone is resolved");
+        assert_eq!(z.x, [2.6, 4.6]);
+        let e = err_of(&coarse.replace("x: [2.6, 4.6]", "x: [2.6, 5.6]"));
+        assert_eq!(e.field, "damping.x");
+        assert!(e.message.contains("not inside the flume"), "{e}");
+        let e = err_of(&coarse.replace("x: [2.6, 4.6]", "x: [2.6, 2.6]"));
+        assert!(e.message.contains("two different"), "{e}");
+        let boxed = "name: t\ndp: 0.05\ngeometry:\n  fluid:\n    - box: {min: [0, 0], max: [1, 0.5]}\n  walls:\n    - polyline: [[0, 0.8], [0, 0], [1, 0], [1, 0.8]]\ndamping: {x: [0.5, 3.0]}\n";
+        let e = err_of(boxed);
+        assert!(e.message.contains("not inside the domain"), "{e}");
     }
 
     #[test]

@@ -25,6 +25,7 @@ pub mod plot;
 pub mod probe_vtk;
 pub mod probes;
 pub mod reflection;
+pub mod reflection_irregular;
 pub mod report;
 pub mod report_json;
 pub mod sample;

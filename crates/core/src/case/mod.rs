@@ -6,6 +6,7 @@
 
 mod checks;
 mod constants;
+mod damping;
 mod geometry;
 mod preset;
 mod run;
@@ -16,6 +17,7 @@ pub use crate::error::CaseError;
 pub use crate::yaml_input::{parse_yaml, read_yaml};
 pub use checks::*;
 pub use constants::*;
+pub use damping::{DampingZone, DEFAULT_STRENGTH as DEFAULT_DAMPING_STRENGTH};
 pub use geometry::*;
 pub use preset::Preset;
 pub use run::*;
@@ -70,6 +72,9 @@ pub struct CaseFile {
     /// plus a margin.
     #[serde(default)]
     pub domain: Option<BoxSpec>,
+    /// A passive damping zone (absorbs the waves that reach it).
+    #[serde(default)]
+    pub damping: Option<DampingZone>,
 }
 
 impl CaseFile {
@@ -190,6 +195,9 @@ impl CaseFile {
         }
         if let Some(d) = &self.domain {
             check_box(file, text, "domain", 0, d)?;
+        }
+        if let Some(z) = &self.damping {
+            z.validate(file, text)?;
         }
         Ok(())
     }

@@ -27,6 +27,7 @@ pub fn case(dp: f64, depth: f64, domain: BoxSpec) -> ResolvedCase {
         flume: None,
         geometry: None,
         domain: Some(domain),
+        damping: None,
     };
     let derived = Derived::compute(&cf, 1.2, depth);
     constants.hdp = Some(derived.hdp);
@@ -43,6 +44,7 @@ pub fn case(dp: f64, depth: f64, domain: BoxSpec) -> ResolvedCase {
         domain,
         paddle: None,
         still_water_level: Some(depth),
+        damping: None,
         counts: Counts {
             fluid: 1,
             fixed: 0,

@@ -393,6 +393,9 @@ impl Backend for CpuBackend {
         if shifting {
             crate::equations::shifting::shift(&mut self.parts, &self.shift, &self.consts, &p, dt);
         }
+        if p.damping.is_some() {
+            crate::equations::damping::damp(&mut self.parts, &self.consts, p.domain.min[0], dt);
+        }
         self.restore_mdbc_rho();
         if let Some(m) = self.mdbc.as_mut() {
             m.paddle = paddle.full;

@@ -82,8 +82,12 @@ pub struct ConstsUniform {
     pub shift_a: f32,
     pub shift_surface: f32,
     pub lam_form: u32,
-    pub _c2: u32,
-    pub _c3: u32,
+    pub damp_start: f32,
+    pub damp_inv_len: f32,
+    pub damp_rate: f32,
+    pub _c4: u32,
+    pub _c5: u32,
+    pub _c6: u32,
 }
 
 impl ConstsUniform {
@@ -145,8 +149,12 @@ impl ConstsUniform {
             shift_a: c.shift_a,
             shift_surface: c.shift_surface,
             lam_form: c.lam_form as u32,
-            _c2: 0,
-            _c3: 0,
+            damp_start: c.damp_start,
+            damp_inv_len: c.damp_inv_len,
+            damp_rate: c.damp_rate,
+            _c4: 0,
+            _c5: 0,
+            _c6: 0,
         }
     }
 }
@@ -276,7 +284,7 @@ mod tests {
                     visc, cell, ddt, rho0, kg, inv_gamma, b, gamma7, gamma, diffusion, nx, nz,
                     max_cell_x, max_cell_z, max_off_x, max_off_z, drho_min, drho_max, g,
                     removed_key, boundary, slip, mdbc_clone, dp, lam, shift_a, shift_surface,
-                    lam_form),
+                    lam_form, damp_start, damp_inv_len, damp_rate),
                 std::mem::size_of::<ConstsUniform>(),
             ),
             (
@@ -315,7 +323,7 @@ mod tests {
     /// The sizes the buffers are allocated with (`gpu::setup`) and the WGSL strides.
     #[test]
     fn struct_sizes_match_wgsl() {
-        assert_eq!(std::mem::size_of::<ConstsUniform>(), 144);
+        assert_eq!(std::mem::size_of::<ConstsUniform>(), 160);
         assert_eq!(std::mem::size_of::<StepUniform>(), 64);
         assert_eq!(std::mem::size_of::<StageUniform>(), 16);
         assert_eq!(std::mem::size_of::<Particle>(), 80);

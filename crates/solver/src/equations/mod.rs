@@ -10,6 +10,7 @@
 //! | [`interaction`] | momentum, viscosity, continuity, density diffusion | `shaders/interact.wgsl` | §4 |
 //! | [`integration`] | predictor, corrector, DBC, paddle, removal | `shaders/predictor.wgsl`, `corrector.wgsl`, `paddle.wgsl`, `remove.wgsl` | §5.1, §6.1, §7.1 |
 //! | [`shifting`] | Fickian particle shifting (its sums come from the interaction pass) | `shaders/shift.wgsl` | §5.3 |
+//! | [`damping`] | the passive damping zone (velocities relaxed towards zero) | `shaders/damping.wgsl` | §8.7 |
 //!
 //! A change to an equation touches its folder and its `.wgsl` file together; its parity test
 //! in the folder fails if one side moves without the other. The backends (`crate::cpu`,
@@ -17,6 +18,7 @@
 //! from `crate::step` (parameters, f32 constants, the cell grid) and, for the GPU side,
 //! `crate::device` (device helpers, WGSL struct mirrors).
 
+pub mod damping;
 pub mod integration;
 pub mod interaction;
 pub mod mdbc;

@@ -233,7 +233,13 @@ pub(super) fn build(
                 stats: &stats,
                 records: &records,
             },
-            shifting.then(|| crate::equations::shifting::gpu::Shift::new(gpu, &u, a, &shift)),
+            integration::gpu::AfterCorrector {
+                shift: shifting
+                    .then(|| crate::equations::shifting::gpu::Shift::new(gpu, &u, a, &shift)),
+                damping: params
+                    .damping
+                    .map(|_| crate::equations::damping::gpu::Damping::new(gpu, &u, a)),
+            },
         ),
     };
     let [s0, s1] = stage;

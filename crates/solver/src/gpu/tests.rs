@@ -36,6 +36,7 @@ mod validate {
             ("remove", super::integration::gpu::REMOVE_SOURCE),
             ("mdbc", super::mdbc::gpu::SOURCE),
             ("shift", crate::equations::shifting::gpu::SOURCE),
+            ("damping", crate::equations::damping::gpu::SOURCE),
             ("eos probe", super::EOS_PROBE),
         ] {
             check(name, src);
@@ -209,6 +210,24 @@ fn common_wgsl_matches_core_eos_and_kernel() {
         "EOS worst relative error {worst:.2e} ({:.2} eps)",
         worst / f32::EPSILON as f64
     );
+}
+
+/// One value per particle id (`None` but for fluid particles), from a download of `b`'s
+/// particles: `f(set, i)` of the downloaded particle `i`.
+pub(crate) fn fluid_by_id<T: Clone>(
+    b: &mut dyn crate::step::backend::Backend,
+    n: usize,
+    f: impl Fn(&ParticleSet, usize) -> T,
+) -> Vec<Option<T>> {
+    let mut host = crate::step::backend::HostParticles::default();
+    b.download(crate::step::backend::Selection::All, &mut host);
+    let mut at = vec![None; n];
+    for i in 0..host.set.len() {
+        if host.set.kind[i] == Kind::Fluid {
+            at[host.set.id[i] as usize] = Some(f(&host.set, i));
+        }
+    }
+    at
 }
 
 pub(crate) fn read_vec<T: bytemuck::Pod>(gpu: &Gpu, b: &wgpu::Buffer, n: usize) -> Vec<T> {

@@ -53,6 +53,12 @@ pub struct Consts {
     pub shift_a: f32,
     /// Shifting: the position divergence below which a particle is at the free surface.
     pub shift_surface: f32,
+    /// Damping zone: its start, measured from the grid's origin (docs/physics.md §8.7).
+    pub damp_start: f32,
+    /// Damping zone: 1 / (end - start).
+    pub damp_inv_len: f32,
+    /// Damping zone: the relaxation rate sigma_max at full weight (0 without a zone).
+    pub damp_rate: f32,
 }
 
 impl Consts {
@@ -85,6 +91,9 @@ impl Consts {
                 Shifting::Fickian => (p.shifting_coef * p.h) as f32,
             },
             shift_surface: p.shifting_surface as f32,
+            damp_start: p.damping.map_or(0.0, |z| (z.x[0] - grid.origin[0]) as f32),
+            damp_inv_len: p.damping.map_or(0.0, |z| (1.0 / (z.x[1] - z.x[0])) as f32),
+            damp_rate: p.damping.map_or(0.0, |z| z.strength as f32),
         }
     }
 }

@@ -62,6 +62,8 @@ pub struct SimParams {
     pub slip: Slip,
     /// mDBC: how the ghost's value reaches the boundary particle.
     pub mdbc_form: flume_core::case::MdbcForm,
+    /// The passive damping zone, if any.
+    pub damping: Option<flume_core::case::DampingZone>,
 }
 
 impl SimParams {
@@ -97,6 +99,7 @@ impl SimParams {
             boundary: c.boundary,
             slip: c.slip,
             mdbc_form: c.mdbc_form,
+            damping: case.damping,
         }
     }
 
@@ -145,6 +148,7 @@ impl SimParams {
             boundary: BoundaryCondition::Dbc,
             slip: Slip::Wall,
             mdbc_form: Default::default(),
+            damping: None,
         }
     }
 }

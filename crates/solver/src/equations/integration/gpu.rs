@@ -54,18 +54,23 @@ pub struct Integration {
     predictor_bind: wgpu::BindGroup,
     corrector_bind: wgpu::BindGroup,
     remove_bind: wgpu::BindGroup,
-    /// Particle shifting after the corrector (where the case shifts).
-    shift: Option<crate::equations::shifting::gpu::Shift>,
+    /// The passes between the corrector and the paddle (where the case has them).
+    after: AfterCorrector,
+}
+
+/// The optional passes that follow the corrector, in this order: particle shifting, the
+/// damping zone.
+#[derive(Debug, Default)]
+pub struct AfterCorrector {
+    /// Particle shifting (where the case shifts).
+    pub shift: Option<crate::equations::shifting::gpu::Shift>,
+    /// The damping zone (where the case has one).
+    pub damping: Option<crate::equations::damping::gpu::Damping>,
 }
 
 impl Integration {
-    /// Builds the pipelines and bind groups; with `shift`, the corrector is followed by it.
-    pub fn new(
-        gpu: &Gpu,
-        u: &Uniforms<'_>,
-        b: &Buffers<'_>,
-        shift: Option<crate::equations::shifting::gpu::Shift>,
-    ) -> Self {
+    /// Builds the pipelines and bind groups; the corrector is followed by the passes of `after`.
+    pub fn new(gpu: &Gpu, u: &Uniforms<'_>, b: &Buffers<'_>, after: AfterCorrector) -> Self {
         let predictor = Pass::new(gpu, "predictor", PREDICTOR_SOURCE, "main", &STEP_SLOTS);
         let corrector = Pass::new(gpu, "corrector", CORRECTOR_SOURCE, "main", &STEP_SLOTS);
         let remove = Pass::new(gpu, "remove", REMOVE_SOURCE, "main", &REMOVE_SLOTS);
@@ -81,7 +86,7 @@ impl Integration {
             corrector,
             paddle,
             remove,
-            shift,
+            after,
         }
     }
 
@@ -93,14 +98,17 @@ impl Integration {
         self.paddle.dispatch(gpu, &mut p, 0, n);
     }
 
-    /// The corrector, the shifting (if any), the paddle and the removal on buffer A, over `n`
-    /// particles.
+    /// The corrector, the shifting and the damping (if any), the paddle and the removal on
+    /// buffer A, over `n` particles.
     pub fn encode_corrector(&self, gpu: &Gpu, enc: &mut wgpu::CommandEncoder, n: u32) {
         let mut p = compute_pass(enc, "corrector");
         self.corrector
             .dispatch(gpu, &mut p, &self.corrector_bind, n);
-        if let Some(s) = &self.shift {
+        if let Some(s) = &self.after.shift {
             s.dispatch(gpu, &mut p, n);
+        }
+        if let Some(d) = &self.after.damping {
+            d.dispatch(gpu, &mut p, n);
         }
         self.paddle.dispatch(gpu, &mut p, 1, n);
         self.remove.dispatch(gpu, &mut p, &self.remove_bind, n);

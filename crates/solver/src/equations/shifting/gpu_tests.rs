@@ -2,26 +2,13 @@
 //! shifting minus the same step without) on a jittered tank with a free surface.
 
 use crate::cpu::CpuBackend;
-use crate::gpu::tests::{gpu_or_skip, jittered_tank};
+use crate::gpu::tests::{fluid_by_id, gpu_or_skip, jittered_tank};
 use crate::gpu::GpuBackend;
 use crate::motion::{PaddleKinematics, PaddleState};
-use crate::step::backend::{Backend, HostParticles, Selection};
+use crate::step::backend::Backend;
 use crate::step::SimParams;
 use flume_core::case::Shifting;
-use flume_core::particles::{Kind, ParticleSet};
-
-/// Fluid positions by id after one step of `backend`.
-fn positions(b: &mut dyn Backend, n: usize) -> Vec<Option<[f64; 2]>> {
-    let mut host = HostParticles::default();
-    b.download(Selection::All, &mut host);
-    let mut at = vec![None; n];
-    for i in 0..host.set.len() {
-        if host.set.kind[i] == Kind::Fluid {
-            at[host.set.id[i] as usize] = Some(host.set.pos[i]);
-        }
-    }
-    at
-}
+use flume_core::particles::ParticleSet;
 
 /// Each backend's shift of one step: positions with shifting minus positions without.
 fn shifts(set: &ParticleSet, p: SimParams, gpu: Option<&crate::device::Gpu>) -> Vec<[f64; 2]> {
@@ -36,7 +23,7 @@ fn shifts(set: &ParticleSet, p: SimParams, gpu: Option<&crate::device::Gpu>) -> 
         };
         let st = b.step(dt, &PaddleState::default());
         assert!(!st.blow_up && st.removed == 0);
-        positions(b.as_mut(), set.len())
+        fluid_by_id(b.as_mut(), set.len(), |s, i| s.pos[i])
     };
     let (with, without) = (run(Shifting::Fickian), run(Shifting::None));
     with.iter()
