@@ -16,6 +16,9 @@ waves:
   probes: gauges
   window: [8, end]
   crossing: down
+  # Mansard & Funke's three-gauge split (for irregular waves; for this regular wave it agrees
+  # with the report's two-gauge Kr at the wave's frequency)
+  reflection: {x: [1.0, 1.35, 2.0], band: [0.5, 1.5]}
 report:
   time: end
   x_range: [0.2, 2.6]

@@ -3,7 +3,8 @@
 //! `reflection::two_gauge`) of the solver's elevation gauges in front of it finds a reflection
 //! coefficient below 0.05. Without the zone the wall reflects about half of the wave's height
 //! at these gauges (Kr 0.46 over the same window, measured; docs/results/README.md), so the
-//! test fails if the zone does not absorb.
+//! test fails if the zone does not absorb. post's three-gauge split (Mansard & Funke,
+//! `waves.reflection` of `cases/damping_lines.yaml`) of the frames agrees.
 
 use crate::harness::{repo, run_ok};
 use crate::solver::read_csv;
@@ -19,7 +20,9 @@ fn the_damping_zone_absorbs_the_waves() {
     let out = tmp.path().join("damping");
     let case = repo().join("cases/damping.yaml");
     let o = out.to_str().unwrap();
-    let sets = ["run.tmax=12", "run.tout=2"].map(|s| ["--set", s]).concat();
+    let sets = ["run.tmax=12", "run.tout=0.1"]
+        .map(|s| ["--set", s])
+        .concat();
     let mut args = vec![case.to_str().unwrap(), "--out", o];
     args.extend(sets);
     run_ok("gencase", &args, tmp.path());
@@ -47,4 +50,13 @@ fn the_damping_zone_absorbs_the_waves() {
         "incident H {}",
         2.0 * r.incident
     );
+
+    // post with the shipped probes file: the three-gauge split of the frames
+    // (waves.reflection) agrees that the zone absorbs
+    let lines = repo().join("cases/damping_lines.yaml");
+    run_ok("post", &[lines.to_str().unwrap(), "--case", o], tmp.path());
+    let (h, rows) = read_csv(&out.join("post/waves_reflection.csv"));
+    let kr3 = rows[0][h.iter().position(|c| c == "Kr [-]").unwrap()];
+    println!("damping zone, post's three-gauge split of the frames: Kr {kr3:.3}");
+    assert!(kr3 < 0.05, "three-gauge Kr {kr3}");
 }

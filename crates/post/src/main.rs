@@ -37,7 +37,7 @@ use std::process::ExitCode;
 /// `probes` (a list of {name, kind: points|line|vertical|elevation|bed|grid, variables: [u, w,
 /// p, density, eta, kernel_sum], and the kind's keys: points; start, end, count|spacing; x, z_range;
 /// x_range; height_h; min, max, spacing|counts}), `waves` ({probes, window: [FROM, TO]|steady,
-/// crossing: down|up}) and `crests` (a list of {time, x_range, spacing, profile_count, bed_count,
+/// crossing: down|up, reflection: {x: [X1, X2, X3], band: [F_LO, F_HI]}}) and `crests` (a list of {time, x_range, spacing, profile_count, bed_count,
 /// height_h}) and `report` (the paper-reproduction report under <out>/report/: report.md with
 /// its plots, report.json, checks.csv, extrema.csv, gauges.csv; keys time, x_range, spacing,
 /// gauges, wave, current, modes, reflection_x, window, paper, profile_count, bed_count,
@@ -72,7 +72,9 @@ use std::process::ExitCode;
 /// waves_spectrum.csv and plots/waves_spectrum.png, and Hm0, Tp, Tm01, Tm02 with the
 /// zero-crossing H1/3, Hmax, Tz, Hrms and the number of waves in waves_spectra.csv and
 /// summary.txt; a gauge whose window is shorter than about 5 peak periods (a segment under 2)
-/// or that runs dry there gets none, with one warning.
+/// or that runs dry there gets none, with one warning. `waves.reflection` splits three of the
+/// gauges into incident and reflected irregular waves (Mansard & Funke 1980): Hm0 of each and
+/// Kr in waves_reflection.csv and summary.txt.
 ///
 /// Any key can be overridden on the command line: `--set report.time=10 --set
 /// crests.0.time=10` (dotted keys, a number indexes a list; YAML values; `--set

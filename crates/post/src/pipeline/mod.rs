@@ -192,7 +192,11 @@ fn run_lines(opts: &Options, lines_path: &Path) -> Result<Summary, PostError> {
     let mut notes = Notes::default();
     let crests = crests_at_times(&inp, &src, &mut notes)?;
     let mut report_data = report_stage(&inp, &src, &mut notes)?;
-    let (waves, spectra) = wave_stats(&inp, &src, &mut notes)?;
+    let WaveResults {
+        waves,
+        spectra,
+        reflection,
+    } = wave_stats(&inp, &src, &mut notes)?;
     let out_dir = output_dir(opts, &lines_path, &inp);
     if let (Some(spec), Some(rd)) = (&inp.lf.report, report_data.as_mut()) {
         add_comparison(opts, &inp.dir, spec, rd, &out_dir);
@@ -203,6 +207,9 @@ fn run_lines(opts: &Options, lines_path: &Path) -> Result<Summary, PostError> {
     files.extend(write_analyses(
         &inp, &out_dir, sep, &waves, &spectra, &crests,
     )?);
+    if let Some(r) = &reflection {
+        files.push(write_irregular_reflection(&out_dir, r, sep)?);
+    }
     if inp.lf.paraview {
         files.push(write_paraview(&inp, &out_dir, &overlays)?);
     }
@@ -217,7 +224,7 @@ fn run_lines(opts: &Options, lines_path: &Path) -> Result<Summary, PostError> {
             sep,
         )?);
     }
-    let report = summary_report(
+    let mut report = summary_report(
         &inp,
         &waves,
         &spectra,
@@ -226,6 +233,9 @@ fn run_lines(opts: &Options, lines_path: &Path) -> Result<Summary, PostError> {
         report_data.as_ref(),
         &out_dir,
     );
+    if let Some(r) = &reflection {
+        report.push_str(&irregular_reflection_summary(r));
+    }
     let p = out_dir.join("summary.txt");
     flume_core::fsio::write_string_atomic(&p, &report).map_err(|source| PostError::Io {
         path: p.clone(),

@@ -1,6 +1,7 @@
 //! The waves file and plots, and each gauge's zero-crossing window.
 
 use super::*;
+use crate::reflection_irregular::IrregularReflection;
 
 pub(super) fn write_waves(
     out: &Path,
@@ -138,9 +139,10 @@ pub(super) fn wave_stats(
     inp: &Inputs,
     src: &Source,
     notes: &mut Notes,
-) -> Result<(Vec<GaugeWaves>, Vec<spectrum::GaugeSpectrum>), PostError> {
+) -> Result<WaveResults, PostError> {
     let mut waves = Vec::new();
     let mut spectra: GaugeSpectra = Vec::new();
+    let mut reflection = None;
     if let Some(w) = &inp.lf.waves {
         let windows;
         (waves, windows, spectra) = analyse_gauges(inp, src, w)?;
@@ -150,6 +152,14 @@ pub(super) fn wave_stats(
                 .push(window_resolved(win, inp.run_end, &windows));
         }
         check_whole_waves(w, &mut waves, inp.run_end, &mut notes.warnings);
+        if let Some(r) = &w.reflection {
+            match irregular_reflection(inp, w, r, &windows, &spectra) {
+                Ok(r) => reflection = Some(r),
+                Err(why) => notes
+                    .warnings
+                    .push(format!("waves.reflection skipped: {why}")),
+            }
+        }
     }
     // Gauges without a spectrum (too short a window, dry samples): one warning.
     if waves.is_empty() {
@@ -165,7 +175,22 @@ pub(super) fn wave_stats(
                 .map(|analysis| spectrum::GaugeSpectrum { set, x, analysis })
         })
         .collect();
-    Ok((waves, spectra))
+    Ok(WaveResults {
+        waves,
+        spectra,
+        reflection,
+    })
+}
+
+/// What the `waves:` section gives: the gauges' statistics, their spectra and the three-gauge
+/// reflection.
+pub(super) struct WaveResults {
+    /// Zero-crossing statistics per gauge.
+    pub waves: Vec<GaugeWaves>,
+    /// Spectra of the gauges that have one.
+    pub spectra: Vec<spectrum::GaugeSpectrum>,
+    /// `waves.reflection`, where it could be made.
+    pub reflection: Option<IrregularReflection>,
 }
 
 /// Each gauge's statistics, window (x, [from, to]; where it has one) and spectrum.
@@ -284,4 +309,126 @@ fn no_spectrum_warning(spectra: &GaugeSpectra) -> Option<String> {
             why.to_string()
         }
     ))
+}
+
+/// `waves.reflection`: Mansard & Funke's split of the three gauges' records over their common
+/// window (the intersection of their windows), resampled to a uniform step; `Err` is the
+/// warning when it cannot be made (a gauge missing from the set, dry samples, no band).
+pub(super) fn irregular_reflection(
+    inp: &Inputs,
+    w: &probes::WavesSpec,
+    r: &probes::ThreeGaugeSpec,
+    windows: &[(f64, [f64; 2])],
+    spectra: &GaugeSpectra,
+) -> Result<IrregularReflection, String> {
+    let times = &inp.sampled.times;
+    let near = |a: f64, b: f64| (a - b).abs() <= 1e-6 * (1.0 + a.abs());
+    let mut series: Vec<Vec<f64>> = Vec::new();
+    for &x in &r.x {
+        let found = inp
+            .sets
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| {
+                s.kind == ProbeKind::Elevation && w.probes.as_ref().is_none_or(|n| n == &s.name)
+            })
+            .find_map(|(k, s)| {
+                let i = s.points.iter().position(|p| near(p.x, x))?;
+                Some(inp.sampled.values[k].iter().map(|v| v[i]).collect())
+            });
+        series.push(found.ok_or_else(|| {
+            format!(
+                "no elevation gauge at x = {} m in the analysed set (waves.reflection.x names points of `waves.probes`)",
+                fmt_coord(x)
+            )
+        })?);
+    }
+    let mut window = [f64::NEG_INFINITY, f64::INFINITY];
+    for (x, win) in windows {
+        if r.x.iter().any(|&g| near(g, *x)) {
+            window = [window[0].max(win[0]), window[1].min(win[1])];
+        }
+    }
+    let window = (window[0].is_finite() || window[1].is_finite()).then_some(window);
+    let uniform: Vec<spectrum::Uniform> = series
+        .iter()
+        .map(|eta| spectrum::resample(times, eta, window))
+        .collect::<Result<_, _>>()
+        .map_err(|e| format!("at the three gauges: {e}"))?;
+    let band = match r.band {
+        Some(b) => b,
+        None => {
+            let tp = spectra
+                .iter()
+                .find(|(_, x, _)| near(*x, r.x[0]))
+                .and_then(|(_, _, a)| a.as_ref().ok())
+                .map(|a| a.params.tp)
+                .ok_or("no spectrum at the first gauge to take the peak frequency from: give waves.reflection.band")?;
+            [0.5 / tp, 1.5 / tp]
+        }
+    };
+    let u = &uniform;
+    crate::reflection_irregular::three_gauge(
+        r.x,
+        [&u[0].values, &u[1].values, &u[2].values],
+        u[0].dt,
+        inp.depth,
+        inp.case.constants.g,
+        band,
+    )
+    .map_err(|e| e.to_string())
+}
+
+/// The summary's lines on the three-gauge reflection.
+pub(super) fn irregular_reflection_summary(r: &IrregularReflection) -> String {
+    format!(
+        "reflection of irregular waves (Mansard & Funke 1980; gauges at x = {}, {}, {} m, band {} to {} Hz, {} frequencies fitted, {} left out as ill-conditioned):\n  Hm0 incident {} m, Hm0 reflected {} m, Kr {}\n",
+        fmt_coord(r.x[0]),
+        fmt_coord(r.x[1]),
+        fmt_coord(r.x[2]),
+        fmt_value(r.band[0]),
+        fmt_value(r.band[1]),
+        r.bins.0,
+        r.bins.1,
+        fmt_value(r.hm0_incident),
+        fmt_value(r.hm0_reflected),
+        fmt_value(r.kr)
+    )
+}
+
+/// `waves_reflection.csv`: the three-gauge reflection in one row.
+pub(super) fn write_irregular_reflection(
+    out: &Path,
+    r: &IrregularReflection,
+    sep: &CsvStyle,
+) -> Result<PathBuf, PostError> {
+    let header: Vec<String> = [
+        "x1 [m]",
+        "x2 [m]",
+        "x3 [m]",
+        "f_lo [Hz]",
+        "f_hi [Hz]",
+        "Hm0 incident [m]",
+        "Hm0 reflected [m]",
+        "Kr [-]",
+        "frequencies fitted",
+        "frequencies left out",
+    ]
+    .map(String::from)
+    .to_vec();
+    let row = vec![
+        fmt_coord(r.x[0]),
+        fmt_coord(r.x[1]),
+        fmt_coord(r.x[2]),
+        fmt_value(r.band[0]),
+        fmt_value(r.band[1]),
+        fmt_value(r.hm0_incident),
+        fmt_value(r.hm0_reflected),
+        fmt_value(r.kr),
+        r.bins.0.to_string(),
+        r.bins.1.to_string(),
+    ];
+    let p = out.join("waves_reflection.csv");
+    write_table(&p, sep, &header, &[row])?;
+    Ok(p)
 }

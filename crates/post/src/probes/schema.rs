@@ -507,6 +507,23 @@ pub struct WavesSpec {
     /// `down` (zero down-crossing, default) or `up`.
     #[serde(default)]
     pub crossing: ZeroCrossing,
+    /// Incident and reflected irregular waves from three of the set's gauges (Mansard & Funke
+    /// 1980, [`crate::reflection_irregular`]).
+    #[serde(default)]
+    pub reflection: Option<ThreeGaugeSpec>,
+}
+
+/// `waves.reflection`: three gauges of the analysed elevation set and the frequency band.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ThreeGaugeSpec {
+    /// The gauges' x [m], each a point of the analysed set.
+    pub x: [f64; 3],
+    /// `[f_lo, f_hi]` [Hz]; default 0.5 to 1.5 times the peak frequency of the first gauge's
+    /// spectrum (short of 2 f_p, where the second-order bound waves, which do not follow the
+    /// linear dispersion relation the split assumes, would count as reflected).
+    #[serde(default)]
+    pub band: Option<[f64; 2]>,
 }
 
 /// Crests and troughs along the flume at one time, and the profiles under them.

@@ -489,6 +489,18 @@ report:
             "report.time",
             "after the run's end",
         ),
+        (
+            "waves:\n  probes: g\n  reflection: {x: [1, 1, 2]}\n",
+            5,
+            "waves.reflection.x",
+            "three different",
+        ),
+        (
+            "waves:\n  probes: g\n  reflection:\n    x: [1, 1.2, 2]\n    band: [1, 0.5]\n",
+            7,
+            "waves.reflection.band",
+            "0 < f_lo < f_hi",
+        ),
     ] {
         let e = parse(&format!("{base}{extra}")).unwrap_err();
         assert_eq!(e.field, field, "{e}");

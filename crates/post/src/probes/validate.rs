@@ -163,6 +163,24 @@ fn check_waves(w: &WavesSpec, probes: &[ProbeSpec], src: &Source) -> Result<(), 
         win.check()
             .map_err(|m| src.err("waves.window", m.to_string()))?;
     }
+    if let Some(r) = &w.reflection {
+        let [a, b, c] = r.x;
+        if !r.x.iter().all(|v| v.is_finite()) || a == b || b == c || a == c {
+            return Err(src.err(
+                "waves.reflection.x",
+                format!("needs three different finite gauge positions, got [{a}, {b}, {c}]"),
+            ));
+        }
+        if let Some([lo, hi]) = r.band {
+            // `!(lo > 0)` also rejects NaN
+            if !(lo > 0.0 && hi > lo && hi.is_finite()) {
+                return Err(src.err(
+                    "waves.reflection.band",
+                    format!("needs 0 < f_lo < f_hi [Hz], got [{lo}, {hi}]"),
+                ));
+            }
+        }
+    }
     Ok(())
 }
 
