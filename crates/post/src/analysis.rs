@@ -206,28 +206,11 @@ pub fn zero_crossing(
     st
 }
 
-/// Least-squares line through (x, y), NaN y skipped: (slope, intercept), NaN with fewer than
-/// two points.
+/// Least-squares line through (x, y), non-finite samples skipped: (slope, intercept), NaN with
+/// fewer than two points ([`crate::checks::fit_line`]).
 pub fn linear_fit(x: &[f64], y: &[f64]) -> (f64, f64) {
-    let pts: Vec<(f64, f64)> = x
-        .iter()
-        .zip(y)
-        .filter(|(_, y)| y.is_finite())
-        .map(|(a, b)| (*a, *b))
-        .collect();
-    if pts.len() < 2 {
-        return (f64::NAN, f64::NAN);
-    }
-    let n = pts.len() as f64;
-    let mx = pts.iter().map(|p| p.0).sum::<f64>() / n;
-    let my = pts.iter().map(|p| p.1).sum::<f64>() / n;
-    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
-    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
-    if sxx == 0.0 {
-        return (f64::NAN, f64::NAN);
-    }
-    let s = sxy / sxx;
-    (s, my - s * mx)
+    let f = crate::checks::fit_line(x, y);
+    (f.slope, f.intercept)
 }
 
 /// A crest or a trough.

@@ -152,8 +152,8 @@ pub fn normalised(x: &[f64]) -> Vec<f64> {
 /// A bed line's numbers: the fraction of consecutive samples (thinned to `min_spacing`) in
 /// which u decreases from the crest, and RMS(v) / `vel_scale`.
 pub fn bed_stats(b: &BedLine, min_spacing: f64, vel_scale: f64) -> (f64, f64) {
-    let t = checks::trend(&b.distance(), &b.u, min_spacing, false);
-    (t.fraction, checks::rms(&b.v) / vel_scale)
+    let t = checks::trend(&b.distance(), &b.flow.u, min_spacing, false);
+    (t.fraction, checks::rms(&b.flow.v) / vel_scale)
 }
 
 /// One run's curves for the plots.
@@ -233,7 +233,7 @@ pub fn compare(runs: &[Run], reference: &Reference) -> Comparison {
         bed_numbers(&mut row, &mut c, d, &run.label, &mut notes);
         if let Some(f) = &d.sph_lines {
             match f.crests.first() {
-                Some(p) => c.crest_u = p.u.iter().copied().zip(p.z.iter().copied()).collect(),
+                Some(p) => c.crest_u = p.flow.u.iter().copied().zip(p.z.iter().copied()).collect(),
                 None => notes.push(format!("`{}`: no crest found", run.label)),
             }
         }
@@ -382,8 +382,8 @@ fn bed_numbers(
         row.bed_v_rms = finite(vr);
         row.bed_from = Some("samples".into());
         let s = normalised(&b.x);
-        c.bed_u = s.iter().copied().zip(b.u.iter().copied()).collect();
-        c.bed_v = s.iter().copied().zip(b.v.iter().copied()).collect();
+        c.bed_u = s.iter().copied().zip(b.flow.u.iter().copied()).collect();
+        c.bed_v = s.iter().copied().zip(b.flow.v.iter().copied()).collect();
         return;
     }
     if d.sph_lines.is_some() {

@@ -1,6 +1,6 @@
 use super::write::table;
 use super::*;
-use crate::checks::Field;
+use crate::checks::{Field, Flow};
 use crate::probes::WaveSpec;
 
 fn bed(label: &str, x: &[f64], u: &[f64], v: &[f64]) -> BedLine {
@@ -8,9 +8,11 @@ fn bed(label: &str, x: &[f64], u: &[f64], v: &[f64]) -> BedLine {
         label: label.into(),
         z: 0.07,
         x: x.to_vec(),
-        u: u.to_vec(),
-        v: v.to_vec(),
-        p: vec![0.0; x.len()],
+        flow: Flow {
+            u: u.to_vec(),
+            v: v.to_vec(),
+            p: vec![0.0; x.len()],
+        },
     }
 }
 
@@ -40,7 +42,10 @@ fn report(beds: Vec<BedLine>) -> ReportJson {
                 label: "crest1".into(),
                 x: 2.4,
                 z: vec![0.1, 0.5, 1.0],
-                u: vec![0.3, 0.4, 0.6],
+                flow: Flow {
+                    u: vec![0.3, 0.4, 0.6],
+                    ..Default::default()
+                },
                 ..Default::default()
             }],
             beds,
@@ -99,15 +104,13 @@ fn known_bed_fractions_and_rms_come_out_in_the_table() {
     assert_eq!(r1.bed_line.as_deref(), Some("crest1-trough2"));
     assert_eq!(r1.bed_from.as_deref(), Some("samples"));
     let t = table(&c);
-    assert!(t.contains("| dp 0.03 | dp 0.04 |"), "{t}");
-    assert!(
-        t.contains("| 1.0000 (crest1-trough1) | 0.7500 (crest1-trough2) |"),
-        "{t}"
-    );
-    assert!(
-        t.contains("| bed line: RMS(w) / ((H/2) omega) | 0.1000 | 0.2000 |"),
-        "{t}"
-    );
+    for want in [
+        "| dp 0.03 | dp 0.04 |",
+        "| 1.0000 (crest1-trough1) | 0.7500 (crest1-trough2) |",
+        "| bed line: RMS(w) / ((H/2) omega) | 0.1000 | 0.2000 |",
+    ] {
+        assert!(t.contains(want), "{want}: {t}");
+    }
     // the curves are on the crest-to-trough coordinate
     assert_eq!(c.curves[1].bed_u[2], (0.5, 0.35));
     assert!(c.notes.is_empty(), "{:?}", c.notes);

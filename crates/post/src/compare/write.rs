@@ -166,7 +166,7 @@ fn write_plots(
             "u along the bed line, crest 1 to the next trough",
             "u [m/s]",
             |k| &k.bed_u,
-            |b| &b.u,
+            |b| &b.flow.u,
         ),
         bed_figure(
             c,
@@ -174,7 +174,7 @@ fn write_plots(
             "w along the bed line, crest 1 to the next trough",
             "w [m/s]",
             |k| &k.bed_v,
-            |b| &b.v,
+            |b| &b.flow.v,
         ),
         crest_u_figure(c),
     ];
@@ -311,7 +311,7 @@ fn crest_u_figure(c: &Comparison) -> Figure {
     if let (false, Some(p)) = (curves.is_empty(), &c.reference.crest_profile) {
         curves.push(Curve {
             label: "exact (stream function)".into(),
-            points: p.u.iter().copied().zip(p.z.iter().copied()).collect(),
+            points: p.flow.u.iter().copied().zip(p.z.iter().copied()).collect(),
         });
     }
     Figure {

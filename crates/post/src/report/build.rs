@@ -460,10 +460,17 @@ fn sph_profile(th: &Theory, c: &CrestResult, gi: usize) -> Profile {
         label: analysis::crest_label(&c.extrema, gi),
         x: e.x,
         z: pts.iter().map(|q| q.z).collect(),
+        flow: flow_at(&pts),
+        surface: th.depth + e.eta,
+    }
+}
+
+/// The flow at the sampled points `pts`.
+fn flow_at(pts: &[&analysis::ProfilePoint]) -> Flow {
+    Flow {
         u: pts.iter().map(|q| q.u).collect(),
         v: pts.iter().map(|q| q.v).collect(),
         p: pts.iter().map(|q| q.p).collect(),
-        surface: th.depth + e.eta,
     }
 }
 
@@ -479,9 +486,9 @@ fn stokes_profile(th: &Theory, label: &str, e: &analysis::Extremum, z: &[f64]) -
     };
     for &z in z {
         let (u, v) = stokes2_velocity(th.hh, &th.lin, theta, z);
-        st.u.push(u);
-        st.v.push(v);
-        st.p.push(f64::NAN);
+        st.flow.u.push(u);
+        st.flow.v.push(v);
+        st.flow.p.push(f64::NAN);
     }
     st
 }
@@ -497,16 +504,16 @@ fn profile_row(
     x_phase: f64,
 ) -> ProfileRow {
     let support = th.case.derived.support;
-    let top = (0..pr.z.len()).rev().find(|&i| pr.u[i].is_finite());
+    let top = (0..pr.z.len()).rev().find(|&i| pr.flow.u[i].is_finite());
     ProfileRow {
         label: pr.label.clone(),
         x: pr.x,
         local_height: lh,
-        u_rms_nominal: rms_diff(&pr.u, &nom.u, &pr.z, pr.surface, support),
-        u_rms_local: rms_diff(&pr.u, &loc.u, &pr.z, pr.surface, support),
-        p_rms_nominal: rms_diff(&pr.p, &nom.p, &pr.z, pr.surface, support),
-        p_rms_local: rms_diff(&pr.p, &loc.p, &pr.z, pr.surface, support),
-        u_top: top.map_or(f64::NAN, |i| pr.u[i]),
+        u_rms_nominal: rms_diff(&pr.flow.u, &nom.flow.u, &pr.z, pr.surface, support),
+        u_rms_local: rms_diff(&pr.flow.u, &loc.flow.u, &pr.z, pr.surface, support),
+        p_rms_nominal: rms_diff(&pr.flow.p, &nom.flow.p, &pr.z, pr.surface, support),
+        p_rms_local: rms_diff(&pr.flow.p, &loc.flow.p, &pr.z, pr.surface, support),
+        u_top: top.map_or(f64::NAN, |i| pr.flow.u[i]),
         // the exact u at that height, or at the exact surface when the SPH surface is higher
         u_top_exact: top.map_or(f64::NAN, |i| {
             th.exact.velocity(x_phase, pr.z[i].min(nom.surface)).0
@@ -585,9 +592,7 @@ fn bed_lines(
             label: label.clone(),
             z: c.bed_z,
             x: pts.iter().map(|q| q.x).collect(),
-            u: pts.iter().map(|q| q.u).collect(),
-            v: pts.iter().map(|q| q.v).collect(),
-            p: pts.iter().map(|q| q.p).collect(),
+            flow: flow_at(&pts),
         };
         // the exact wave with its crest on this crest, its trough half its wavelength on
         let xc = ex[gi].x;

@@ -22,13 +22,13 @@ pub(super) fn exact_profile(
     for &zz in z {
         if zz <= zs + 1e-12 {
             let (u, v) = w.velocity(x_phase, zz);
-            p.u.push(u);
-            p.v.push(v);
-            p.p.push(w.pressure(x_phase, zz, rho));
+            p.flow.u.push(u);
+            p.flow.v.push(v);
+            p.flow.p.push(w.pressure(x_phase, zz, rho));
         } else {
-            p.u.push(f64::NAN);
-            p.v.push(f64::NAN);
-            p.p.push(f64::NAN);
+            p.flow.u.push(f64::NAN);
+            p.flow.v.push(f64::NAN);
+            p.flow.p.push(f64::NAN);
         }
     }
     p
@@ -50,9 +50,9 @@ pub(super) fn exact_bed(
     };
     for &xx in x {
         let (u, v) = w.velocity(xx - x_crest, z);
-        b.u.push(u);
-        b.v.push(v);
-        b.p.push(w.pressure(xx - x_crest, z, rho));
+        b.flow.u.push(u);
+        b.flow.v.push(v);
+        b.flow.p.push(w.pressure(xx - x_crest, z, rho));
     }
     b
 }

@@ -49,7 +49,7 @@ pub use crate::report_json::{
 };
 
 use crate::analysis::{self, CrestResult, ZeroCrossing};
-use crate::checks::{self, BedLine, Check, Field, Profile, Settings};
+use crate::checks::{self, BedLine, Check, Field, Flow, Profile, Settings};
 use crate::csv_out::{fmt_coord, fmt_num, fmt_value, write_table};
 use crate::plot::{self, Chart, Curve};
 use crate::reflection::{self, Reflection};

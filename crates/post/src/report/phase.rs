@@ -157,9 +157,9 @@ impl<'a> PhaseFit<'a> {
             ..Default::default()
         };
         for zi in 0..ps.z.len() {
-            p.u.push(self.at(&ps.u, zi, phase));
-            p.v.push(self.at(&ps.v, zi, phase));
-            p.p.push(self.at(&ps.p, zi, phase));
+            p.flow.u.push(self.at(&ps.u, zi, phase));
+            p.flow.v.push(self.at(&ps.v, zi, phase));
+            p.flow.p.push(self.at(&ps.p, zi, phase));
         }
         p
     }
@@ -207,9 +207,11 @@ fn averaged_bed(
         label: "crest-trough (phase-averaged)".into(),
         z: ps.z[0],
         x: phases.iter().map(|w| ps.x - (w - wc) / k).collect(),
-        u: eval(&cu),
-        v: eval(&cv),
-        p: eval(&cp),
+        flow: Flow {
+            u: eval(&cu),
+            v: eval(&cv),
+            p: eval(&cp),
+        },
     })
 }
 
@@ -250,17 +252,17 @@ fn compare_profile(w: &Compared, p: &Profile, crest: bool) -> (Profile, Profile,
     };
     let n = exact_profile(exact, &p.label, phe, w.x, &p.z, w.rho);
     let l = exact_profile(lw, &p.label, phl, w.x, &p.z, w.rho);
-    let top = (0..p.z.len()).rev().find(|&i| p.u[i].is_finite());
+    let top = (0..p.z.len()).rev().find(|&i| p.flow.u[i].is_finite());
     let support = w.settings.support;
     let row = ProfileRow {
         label: p.label.clone(),
         x: w.x,
         local_height: w.local_height,
-        u_rms_nominal: rms_diff(&p.u, &n.u, &p.z, p.surface, support),
-        u_rms_local: rms_diff(&p.u, &l.u, &p.z, p.surface, support),
-        p_rms_nominal: rms_diff(&p.p, &n.p, &p.z, p.surface, support),
-        p_rms_local: rms_diff(&p.p, &l.p, &p.z, p.surface, support),
-        u_top: top.map_or(f64::NAN, |i| p.u[i]),
+        u_rms_nominal: rms_diff(&p.flow.u, &n.flow.u, &p.z, p.surface, support),
+        u_rms_local: rms_diff(&p.flow.u, &l.flow.u, &p.z, p.surface, support),
+        p_rms_nominal: rms_diff(&p.flow.p, &n.flow.p, &p.z, p.surface, support),
+        p_rms_local: rms_diff(&p.flow.p, &l.flow.p, &p.z, p.surface, support),
+        u_top: top.map_or(f64::NAN, |i| p.flow.u[i]),
         u_top_exact: top.map_or(f64::NAN, |i| exact.velocity(phe, p.z[i].min(n.surface)).0),
         z_top: top.map_or(f64::NAN, |i| p.z[i]),
     };

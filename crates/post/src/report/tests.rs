@@ -66,8 +66,8 @@ fn constantin_holds_for_the_exact_wave() {
     }
     // a field that breaks the trends fails them: u reversed under the crest
     let mut bad = f.clone();
-    bad.crests[0].u.reverse();
-    bad.beds[0].p.reverse();
+    bad.crests[0].flow.u.reverse();
+    bad.beds[0].flow.p.reverse();
     let cs = checks::constantin(&bad, &s);
     let get = |id: &str| cs.iter().find(|c| c.id == id).unwrap();
     assert!(!get("crest_u_depth").pass && !get("p_horizontal").pass);

@@ -82,12 +82,7 @@ impl Periodic {
 /// its crest at 0 (so crests lie at x0 + n L): a scan at L/400 refined by golden section.
 /// Returns (x0, RMS residual); None without at least 3 finite samples.
 pub fn fit_shift(xs: &[f64], eta: &[f64], l: f64, f: impl Fn(f64) -> f64) -> Option<(f64, f64)> {
-    let pts: Vec<(f64, f64)> = xs
-        .iter()
-        .zip(eta)
-        .filter(|(x, e)| x.is_finite() && e.is_finite())
-        .map(|(x, e)| (*x, *e))
-        .collect();
+    let pts = crate::checks::finite_pairs(xs, eta);
     if pts.len() < 3 {
         return None;
     }

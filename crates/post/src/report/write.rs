@@ -17,7 +17,7 @@ pub(super) fn bed_curves(
             points: bl
                 .x
                 .iter()
-                .zip([&bl.u, &bl.v, &bl.p][k])
+                .zip([&bl.flow.u, &bl.flow.v, &bl.flow.p][k])
                 .map(|(x, a)| (x_of(*x), *a))
                 .collect(),
         })
@@ -30,7 +30,7 @@ const QUANTITIES: [(&str, &str); 3] = [("u", "m/s"), ("w", "m/s"), ("p", "Pa")];
 
 /// Quantity `k` (0: u, 1: v, 2: pressure) of profile `p` as points (value, z).
 fn profile_points(p: &Profile, k: usize) -> Vec<(f64, f64)> {
-    let v = [&p.u, &p.v, &p.p][k];
+    let v = [&p.flow.u, &p.flow.v, &p.flow.p][k];
     v.iter().zip(&p.z).map(|(a, z)| (*a, *z)).collect()
 }
 
@@ -116,21 +116,24 @@ pub fn write(
     flume_core::fsio::write_string_atomic(&p, &json).map_err(io(&p))?;
     files.push(p);
 
-    let header = strs(&[
-        "check",
-        "data",
-        "item",
-        "value",
-        "slope",
-        "slope s.e.",
-        "pass",
-        "detail",
-    ]);
-    let mut rows = Vec::new();
+    for (name, header, rows) in tables(r) {
+        let p = dir.join(name);
+        write_table(&p, style, &strs(header), &rows)?;
+        files.push(p);
+    }
+    Ok(files)
+}
+
+/// A CSV table: its file name, header and rows.
+type Table = (&'static str, &'static [&'static str], Vec<Vec<String>>);
+
+/// The report's tables: the checks, the crests and troughs, the gauges' waves.
+fn tables(r: &Report) -> [Table; 3] {
+    let mut checks = Vec::new();
     for (src, cs) in [("sph", &r.json.checks), ("exact", &r.json.checks_exact)] {
         for c in cs {
             for it in &c.items {
-                rows.push(vec![
+                checks.push(vec![
                     c.id.to_string(),
                     src.into(),
                     it.label.clone(),
@@ -143,19 +146,7 @@ pub fn write(
             }
         }
     }
-    let p = dir.join("checks.csv");
-    write_table(&p, style, &header, &rows)?;
-    files.push(p);
-    let header = strs(&[
-        "name",
-        "kind",
-        "x [m]",
-        "eta [m]",
-        "paper x [m]",
-        "fitted exact x [m]",
-        "local H [m]",
-    ]);
-    let rows: Vec<Vec<String>> = r
+    let extrema = r
         .json
         .extrema
         .iter()
@@ -171,20 +162,7 @@ pub fn write(
             ]
         })
         .collect();
-    let p = dir.join("extrema.csv");
-    write_table(&p, style, &header, &rows)?;
-    files.push(p);
-    let header = strs(&[
-        "x [m]",
-        "window from [s]",
-        "window to [s]",
-        "waves",
-        "H [m]",
-        "H / H_target [-]",
-        "T [s]",
-        "T / T_target [-]",
-    ]);
-    let rows: Vec<Vec<String>> = r
+    let gauges = r
         .json
         .gauges
         .iter()
@@ -201,11 +179,45 @@ pub fn write(
             ]
         })
         .collect();
-    let p = dir.join("gauges.csv");
-    write_table(&p, style, &header, &rows)?;
-    files.push(p);
-    Ok(files)
+    [
+        ("checks.csv", &CHECKS_HEADER, checks),
+        ("extrema.csv", &EXTREMA_HEADER, extrema),
+        ("gauges.csv", &GAUGES_HEADER, gauges),
+    ]
 }
+
+/// checks.csv's columns.
+const CHECKS_HEADER: [&str; 8] = [
+    "check",
+    "data",
+    "item",
+    "value",
+    "slope",
+    "slope s.e.",
+    "pass",
+    "detail",
+];
+/// extrema.csv's columns.
+const EXTREMA_HEADER: [&str; 7] = [
+    "name",
+    "kind",
+    "x [m]",
+    "eta [m]",
+    "paper x [m]",
+    "fitted exact x [m]",
+    "local H [m]",
+];
+/// gauges.csv's columns.
+const GAUGES_HEADER: [&str; 8] = [
+    "x [m]",
+    "window from [s]",
+    "window to [s]",
+    "waves",
+    "H [m]",
+    "H / H_target [-]",
+    "T [s]",
+    "T / T_target [-]",
+];
 
 /// Why a section was skipped, where it was.
 fn skip_note(m: &mut String, r: &Report, section: &str) {
