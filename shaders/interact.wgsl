@@ -34,18 +34,27 @@ struct Acc {
     div: f32,
 }
 
+// The offset of a, at (sx, sz) in the frame of neighbour b's cell, from b (`h0`: b's hot0
+// entry): (dx, dz, dx^2 + dz^2).
+fn pair_offset(h0: vec4<f32>, sx: f32, sz: f32) -> vec3<f32> {
+    let dx = sx - h0.x;
+    let dz = sz - h0.y;
+    return vec3<f32>(dx, dz, dx * dx + dz * dz);
+}
+
 // Fluid particle a against the neighbours b in [b0, b1) (fluid ones if fb), (sx, sz) being a's
 // offset shifted into their cell's frame; with sums, the shifting sums too.
 fn pairs(acc: ptr<function, Acc>, b0: u32, b1: u32, fb: bool, sx: f32, sz: f32, va: vec2<f32>,
          ra: f32, pa: f32, ira: f32, sums: bool) {
     for (var b = b0; b < b1; b++) {
         let h0 = hot0[b];
-        let dx = sx - h0.x;
-        let dz = sz - h0.y;
-        let r2 = dx * dx + dz * dz;
-        if (r2 >= K.support2) {
+        let d = pair_offset(h0, sx, sz);
+        if (d.z >= K.support2) {
             continue;
         }
+        let dx = d.x;
+        let dz = d.y;
+        let r2 = d.z;
         if (!fb) {
             (*acc).near_wall = true;
         }
@@ -156,16 +165,14 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec
                     let b1 = starts[2u * cc + 2u];
                     for (var b = starts[2u * cc + 1u]; b < b1; b++) {
                         let h0 = hot0[b];
-                        let dx = sx - h0.x;
-                        let dz = sz - h0.y;
-                        let r2 = dx * dx + dz * dz;
-                        if (r2 >= K.support2) {
+                        let d = pair_offset(h0, sx, sz);
+                        if (d.z >= K.support2) {
                             continue;
                         }
-                        let fac = grad_factor(sqrt(r2));
+                        let fac = grad_factor(sqrt(d.z));
                         let dvx = va.x - h0.z;
                         let dvz = va.y - h0.w;
-                        ar += (dvx * dx + dvz * dz) * fac / hot1[b].x;
+                        ar += (dvx * d.x + dvz * d.y) * fac / hot1[b].x;
                     }
                 }
             }

@@ -379,6 +379,22 @@ pub enum Slot {
     ReadWrite,
 }
 
+/// The bindings of a pass whose first `uniforms` bindings are uniforms, the next `read` read-only
+/// storage and the rest (to `N`) read-write storage: most passes' layout.
+pub const fn slots<const N: usize>(uniforms: usize, read: usize) -> [Slot; N] {
+    let mut out = [Slot::ReadWrite; N];
+    let mut i = 0;
+    while i < N && i < uniforms + read {
+        out[i] = if i < uniforms {
+            Slot::Uniform
+        } else {
+            Slot::Read
+        };
+        i += 1;
+    }
+    out
+}
+
 /// A compute pass: one pipeline and the bind group layout it owns.
 #[derive(Debug)]
 pub struct Pass {
@@ -459,4 +475,20 @@ pub fn compute_pass<'e>(enc: &'e mut wgpu::CommandEncoder, label: &str) -> wgpu:
         label: Some(label),
         timestamp_writes: None,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{slots, Slot};
+
+    #[test]
+    fn slots_are_uniforms_then_read_then_read_write() {
+        use Slot::{Read, ReadWrite, Uniform};
+        assert_eq!(
+            slots::<6>(2, 3),
+            [Uniform, Uniform, Read, Read, Read, ReadWrite]
+        );
+        assert_eq!(slots::<3>(3, 0), [Uniform; 3]);
+        assert_eq!(slots::<2>(0, 0), [ReadWrite; 2]);
+    }
 }

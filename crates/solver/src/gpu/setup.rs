@@ -181,6 +181,12 @@ pub(super) fn build(
         stage: [&stage[0], &stage[1]],
     };
     let [a, b] = &parts;
+    let sorted = neighbours::gpu::Sorted {
+        starts: &starts,
+        hot0: &hot0,
+        hot1: &hot1,
+        skey: &skey,
+    };
     let passes = Passes {
         sort: neighbours::gpu::Sort::new(
             gpu,
@@ -190,10 +196,7 @@ pub(super) fn build(
                 keys: &keys,
                 ranks: &ranks,
                 counts: &counts,
-                starts: &starts,
-                hot0: &hot0,
-                hot1: &hot1,
-                skey: &skey,
+                sorted,
             },
             nb as u32,
         ),
@@ -202,12 +205,9 @@ pub(super) fn build(
                 gpu,
                 &u,
                 &mdbc::gpu::Buffers {
-                    skey: &skey,
-                    starts: &starts,
+                    sorted,
                     normals: nv,
                     parts: [b, a],
-                    hot0: &hot0,
-                    hot1: &hot1,
                 },
             )
         }),
@@ -215,10 +215,7 @@ pub(super) fn build(
             gpu,
             &u,
             &interaction::gpu::Buffers {
-                hot0: &hot0,
-                hot1: &hot1,
-                skey: &skey,
-                starts: &starts,
+                sorted,
                 rates: &rates,
                 stats: &stats,
                 shift: &shift,

@@ -166,11 +166,7 @@ fn common_wgsl_matches_core_eos_and_kernel() {
         "eos probe",
         EOS_PROBE,
         "main",
-        &[
-            device::Slot::Uniform,
-            device::Slot::Read,
-            device::Slot::ReadWrite,
-        ],
+        &device::slots::<3>(1, 1),
     );
     let bg = pass.bind(&gpu, "eos probe", &[&consts, &inb, &out]);
     let mut enc = gpu.device.create_command_encoder(&Default::default());

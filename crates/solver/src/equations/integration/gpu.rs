@@ -4,7 +4,7 @@
 //! (`shaders/paddle.wgsl`) and the removal of fluid particles out of the domain or the density
 //! bounds, tagged, counted and recorded (`shaders/remove.wgsl`).
 
-use crate::device::{compute_pass, Gpu, Pass, Slot, StagedPass, Uniforms};
+use crate::device::{compute_pass, slots, Gpu, Pass, Slot, StagedPass, Uniforms};
 
 /// The predictor's WGSL.
 pub const PREDICTOR_SOURCE: &str = shader!("predictor.wgsl");
@@ -19,16 +19,10 @@ pub const REMOVE_SOURCE: &str = shader!("remove.wgsl");
 pub const STEP_SLOTS: [Slot; 4] = [Slot::Uniform, Slot::Uniform, Slot::ReadWrite, Slot::Read];
 
 /// Paddle bindings: consts, step, stage, particles (read-write).
-pub const PADDLE_SLOTS: [Slot; 4] = [Slot::Uniform, Slot::Uniform, Slot::Uniform, Slot::ReadWrite];
+pub const PADDLE_SLOTS: [Slot; 4] = slots(3, 0);
 
 /// Removal bindings: consts, step, particles, stats, records (read-write).
-pub const REMOVE_SLOTS: [Slot; 5] = [
-    Slot::Uniform,
-    Slot::Uniform,
-    Slot::ReadWrite,
-    Slot::ReadWrite,
-    Slot::ReadWrite,
-];
+pub const REMOVE_SLOTS: [Slot; 5] = slots(2, 0);
 
 /// The buffers the passes read and write (beside the uniforms).
 #[derive(Debug, Clone, Copy)]

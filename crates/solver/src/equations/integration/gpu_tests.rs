@@ -105,6 +105,12 @@ fn integrator_matches_cpu() {
         }
     };
 
+    let update = |paddle| Update {
+        dt,
+        g: p.g,
+        rho0: p.rho0,
+        paddle,
+    };
     // predictor (on buffer B) against the CPU's
     let (ace, drho, packed) = rates(false);
     gpu.queue
@@ -113,17 +119,7 @@ fn integrator_matches_cpu() {
     enc.copy_buffer_to_buffer(&g.bufs.parts[0], 0, &g.bufs.parts[1], 0, n as u64 * 80);
     g.encode_predictor(&mut enc);
     gpu.queue.submit([enc.finish()]);
-    predictor(
-        &mut cp,
-        &ace,
-        &drho,
-        &Update {
-            dt,
-            g: p.g,
-            rho0: p.rho0,
-            paddle: step.half,
-        },
-    );
+    predictor(&mut cp, &ace, &drho, &update(step.half));
     let gp: Vec<Particle> = read_vec(&gpu, &g.bufs.parts[1], n);
     compare(&gp, &cp, "predictor");
 
@@ -140,12 +136,7 @@ fn integrator_matches_cpu() {
         &mut cp,
         &ace,
         &drho,
-        &Update {
-            dt,
-            g: p.g,
-            rho0: p.rho0,
-            paddle: step.full,
-        },
+        &update(step.full),
         &p.domain,
         (p.rho_min, p.rho_max),
     );

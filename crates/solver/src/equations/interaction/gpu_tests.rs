@@ -103,27 +103,21 @@ fn interaction_matches_cpu() {
             let s = at[q.id as usize];
             let (ga, gr) = rates[s];
             let (ba, br) = bounds[c];
-            for k in 0..2 {
-                let e = (ga[k] as f64 - ace[c][k] as f64).abs();
-                worst_a = worst_a.max(e / (eps * ba));
+            // the GPU's value against the CPU's within K eps `bound`; the worst ratio in `worst`
+            let within = |what: &str, got: f32, want: f32, bound: f64, worst: &mut f64| {
+                let e = (got as f64 - want as f64).abs();
+                *worst = worst.max(e / (eps * bound));
                 assert!(
-                    e <= K * eps * ba + 1e-30,
-                    "{diffusion:?} {viscosity:?}: a[{k}] of {}: {} vs {} (bound {})",
+                    e <= K * eps * bound + 1e-30,
+                    "{diffusion:?} {viscosity:?}: {what} of {}: {got} vs {want} (bound {})",
                     q.id,
-                    ga[k],
-                    ace[c][k],
-                    K * eps * ba
+                    K * eps * bound
                 );
+            };
+            for k in 0..2 {
+                within(&format!("a[{k}]"), ga[k], ace[c][k], ba, &mut worst_a);
             }
-            let e = (gr as f64 - drho[c] as f64).abs();
-            worst_r = worst_r.max(e / (eps * br));
-            assert!(
-                e <= K * eps * br + 1e-30,
-                "{diffusion:?} {viscosity:?}: drho of {}: {gr} vs {} (bound {})",
-                q.id,
-                drho[c],
-                K * eps * br
-            );
+            within("drho", gr, drho[c], br, &mut worst_r);
         }
         let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1e-12);
         assert!(rel(gs.ace_max, cs.ace_max) < 1e-5, "{gs:?} vs {cs:?}");

@@ -2,7 +2,8 @@
 //! ghost nodes, mirroring [`super::cpu_pass`] (see [`super`] for the method). Run after each
 //! sort, before the interaction pass, on the sorted buffer; only with `boundary: mdbc`.
 
-use crate::device::{Gpu, Slot, StagedPass, Uniforms};
+use crate::device::{slots, Gpu, Slot, StagedPass, Uniforms};
+use crate::equations::neighbours::gpu::Sorted;
 
 /// The pass's WGSL.
 pub const SOURCE: &str = shader!("mdbc.wgsl");
@@ -10,17 +11,7 @@ pub const SOURCE: &str = shader!("mdbc.wgsl");
 /// Bindings: consts, step, stage, sorted keys, starts, normals by id (read); particles, hot0
 /// (offset, velocity), hot1 (density, pressure) (read-write: fluid entries are read, boundary
 /// ones written).
-pub const SLOTS: [Slot; 9] = [
-    Slot::Uniform,
-    Slot::Uniform,
-    Slot::Uniform,
-    Slot::Read,
-    Slot::Read,
-    Slot::Read,
-    Slot::ReadWrite,
-    Slot::ReadWrite,
-    Slot::ReadWrite,
-];
+pub const SLOTS: [Slot; 9] = slots(3, 3);
 
 /// The interface vectors of `normals` (in the order of `ids`) rearranged by particle id, zero
 /// for ids without one (the layout of the shader's `normals` binding and of the CPU backend's
@@ -37,25 +28,20 @@ pub fn normals_by_id(ids: &[u32], normals: &[[f32; 2]]) -> Vec<[f32; 2]> {
 /// The buffers the pass reads and writes (beside the uniforms).
 #[derive(Debug, Clone, Copy)]
 pub struct Buffers<'a> {
-    /// Sorted bucket keys (read).
-    pub skey: &'a wgpu::Buffer,
-    /// Bucket starts (read).
-    pub starts: &'a wgpu::Buffer,
+    /// The sort's output (keys and starts read, hot0 and hot1 read-write).
+    pub sorted: Sorted<'a>,
     /// Interface vectors by id ([`normals_by_id`], read).
     pub normals: &'a wgpu::Buffer,
     /// The sorted particles of each half step ([0] buffer B, [1] buffer A).
     pub parts: [&'a wgpu::Buffer; 2],
-    /// Offsets and velocities in sorted order.
-    pub hot0: &'a wgpu::Buffer,
-    /// Densities and pressures in sorted order.
-    pub hot1: &'a wgpu::Buffer,
 }
 
 /// Builds the pipeline and its bind groups for both half steps.
 pub fn build(gpu: &Gpu, u: &Uniforms<'_>, b: &Buffers<'_>) -> StagedPass {
+    let t = b.sorted;
     StagedPass::new(gpu, "mdbc", SOURCE, &SLOTS, |s| {
         vec![
-            u.consts, u.step, u.stage[s], b.skey, b.starts, b.normals, b.parts[s], b.hot0, b.hot1,
+            u.consts, u.step, u.stage[s], t.skey, t.starts, b.normals, b.parts[s], t.hot0, t.hot1,
         ]
     })
 }

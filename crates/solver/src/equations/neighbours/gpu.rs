@@ -7,7 +7,7 @@
 //! order is whatever the atomics gave: tests compare by particle id.
 
 use super::scan::Scan;
-use crate::device::{compute_pass, Gpu, Slot, StagedPass, Uniforms};
+use crate::device::{compute_pass, slots, Gpu, Slot, StagedPass, Uniforms};
 
 /// The cell index pass's WGSL.
 pub const CELL_INDEX_SOURCE: &str = shader!("cell_index.wgsl");
@@ -15,31 +15,11 @@ pub const CELL_INDEX_SOURCE: &str = shader!("cell_index.wgsl");
 pub const SORT_SOURCE: &str = shader!("sort.wgsl");
 
 /// Cell index bindings: consts, step, stage, particles (read), keys, ranks, counts (atomic).
-pub const CELL_INDEX_SLOTS: [Slot; 7] = [
-    Slot::Uniform,
-    Slot::Uniform,
-    Slot::Uniform,
-    Slot::Read,
-    Slot::ReadWrite,
-    Slot::ReadWrite,
-    Slot::ReadWrite,
-];
+pub const CELL_INDEX_SLOTS: [Slot; 7] = slots(3, 1);
 
 /// Sort bindings: consts, step, stage, src particles, keys, ranks, starts (read); dst
 /// particles, hot0 (offset, velocity), hot1 (density, pressure), sorted keys (write).
-pub const SORT_SLOTS: [Slot; 11] = [
-    Slot::Uniform,
-    Slot::Uniform,
-    Slot::Uniform,
-    Slot::Read,
-    Slot::Read,
-    Slot::Read,
-    Slot::Read,
-    Slot::ReadWrite,
-    Slot::ReadWrite,
-    Slot::ReadWrite,
-    Slot::ReadWrite,
-];
+pub const SORT_SLOTS: [Slot; 11] = slots(3, 4);
 
 /// The buffers the search reads and writes (beside the uniforms).
 #[derive(Debug, Clone, Copy)]
@@ -52,6 +32,14 @@ pub struct Buffers<'a> {
     pub ranks: &'a wgpu::Buffer,
     /// Bucket counts (cleared before each sort).
     pub counts: &'a wgpu::Buffer,
+    /// What the sort writes.
+    pub sorted: Sorted<'a>,
+}
+
+/// What the sort leaves for the passes after it: the buckets' starts, and in sorted order the
+/// particles' packed inputs and bucket keys.
+#[derive(Debug, Clone, Copy)]
+pub struct Sorted<'a> {
     /// Bucket starts (the scan of the counts).
     pub starts: &'a wgpu::Buffer,
     /// Offsets and velocities in sorted order.
@@ -90,14 +78,23 @@ impl Sort {
         );
         let sort = StagedPass::new(gpu, "sort", SORT_SOURCE, &SORT_SLOTS, |s| {
             vec![
-                u.consts, u.step, u.stage[s], src[s], b.keys, b.ranks, b.starts, dst[s], b.hot0,
-                b.hot1, b.skey,
+                u.consts,
+                u.step,
+                u.stage[s],
+                src[s],
+                b.keys,
+                b.ranks,
+                b.sorted.starts,
+                dst[s],
+                b.sorted.hot0,
+                b.sorted.hot1,
+                b.sorted.skey,
             ]
         });
         Self {
             cell_index,
             sort,
-            scan: Scan::new(gpu, u.consts, b.counts, b.starts, buckets),
+            scan: Scan::new(gpu, u.consts, b.counts, b.sorted.starts, buckets),
             counts: b.counts.clone(),
         }
     }

@@ -2,19 +2,13 @@
 //! reduced into block sums, those are scanned recursively (one workgroup at the top), then each
 //! block is scanned with its block's offset. Bind groups and level buffers are built once.
 
-use crate::device::{Gpu, Pass, Slot, WG};
+use crate::device::{slots, Gpu, Pass, Slot, WG};
 
 /// The pass's WGSL.
 pub const SOURCE: &str = shader!("scan.wgsl");
 
 /// Bindings: consts, params, input (read), output, block sums (read-write).
-pub const SLOTS: [Slot; 5] = [
-    Slot::Uniform,
-    Slot::Uniform,
-    Slot::Read,
-    Slot::ReadWrite,
-    Slot::ReadWrite,
-];
+pub const SLOTS: [Slot; 5] = slots(2, 1);
 
 #[repr(C)]
 #[derive(Debug, Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
