@@ -62,6 +62,68 @@ pub struct LogRow {
     pub wall: f64,
 }
 
+/// What the outputs of an interrupted run had written, as its checkpoint keeps it: the frames
+/// of the series index and the logs' texts. Frames in `series` are kept, later ones (written
+/// after the checkpoint) deleted, and the logs continue from these texts.
+#[derive(Debug, Clone)]
+pub struct Written {
+    /// The series index's frames.
+    pub series: Vec<SeriesEntry>,
+    /// The run log's text.
+    pub run_log: String,
+    /// The removal log's text.
+    pub removed_log: String,
+}
+
+/// A new run's outputs: frames of an earlier run deleted, the logs' headers.
+fn fresh(dir: &CaseDir, csv: &CsvSettings) -> Result<Written, SolverError> {
+    let frames = dir.frames_dir();
+    let rd = std::fs::read_dir(&frames).map_err(|e| SolverError::io(&frames, e))?;
+    for ent in rd.flatten() {
+        let name = ent.file_name();
+        let name = name.to_string_lossy();
+        let stale = name.len() == "part_0000.vtk".len()
+            && name.starts_with("part_")
+            && name.ends_with(".vtk")
+            && name[5..9].bytes().all(|b| b.is_ascii_digit());
+        if stale {
+            std::fs::remove_file(ent.path()).map_err(|e| SolverError::io(&ent.path(), e))?;
+        }
+    }
+    let f = csv.format();
+    Ok(Written {
+        series: Vec::new(),
+        run_log: f.header(&run_log_columns()),
+        removed_log: f.header(&removed_columns()),
+    })
+}
+
+/// An interrupted run's outputs: its frames checked, later ones deleted, the series index and
+/// the logs rewritten as `w` holds them.
+fn continued(dir: &CaseDir, w: Written) -> Result<Written, SolverError> {
+    for (i, e) in w.series.iter().enumerate() {
+        let p = dir.frame(i);
+        if e.name != CaseDir::frame_name(i) || !p.is_file() {
+            return Err(SolverError::io(
+                &p,
+                std::io::Error::other(
+                    "a frame the checkpoint records is missing: cannot continue this run's series; run without --restart",
+                ),
+            ));
+        }
+    }
+    let mut k = w.series.len();
+    while dir.frame(k).exists() {
+        let p = dir.frame(k);
+        std::fs::remove_file(&p).map_err(|e| SolverError::io(&p, e))?;
+        k += 1;
+    }
+    write_series(&dir.series(), &w.series)?;
+    write_text(&dir.run_log(), &w.run_log)?;
+    write_text(&dir.removed_log(), &w.removed_log)?;
+    Ok(w)
+}
+
 /// The writer of frames, the series index and the logs of one run.
 pub struct Outputs {
     dir: CaseDir,
@@ -82,99 +144,28 @@ pub struct Outputs {
 }
 
 impl Outputs {
-    /// Prepares the case directory's outputs, deleting frames of an earlier run (files named
-    /// `part_NNNN.vtk` in the frames directory).
-    pub fn new(
+    /// Prepares the case directory's outputs: for a new run (`resume` `None`), deleting frames
+    /// of an earlier run (files named `part_NNNN.vtk` in the frames directory); for an
+    /// interrupted one, with what it had written (see [`Written`]).
+    pub fn open(
         dir: &CaseDir,
         types: OutputTypes,
         arrays: &[String],
         csv: &CsvSettings,
+        resume: Option<Written>,
     ) -> Result<Self, SolverError> {
         let frames = dir.frames_dir();
         std::fs::create_dir_all(&frames).map_err(|e| SolverError::io(&frames, e))?;
         record_outputs(dir)?;
-        let rd = std::fs::read_dir(&frames).map_err(|e| SolverError::io(&frames, e))?;
-        for ent in rd.flatten() {
-            let name = ent.file_name();
-            let name = name.to_string_lossy();
-            let stale = name.len() == "part_0000.vtk".len()
-                && name.starts_with("part_")
-                && name.ends_with(".vtk")
-                && name[5..9].bytes().all(|b| b.is_ascii_digit());
-            if stale {
-                std::fs::remove_file(ent.path()).map_err(|e| SolverError::io(&ent.path(), e))?;
-            }
-        }
-        let f = csv.format();
-        let run_log = f.header(&run_log_columns());
-        let removed_log = f.header(&removed_columns());
-        Ok(Self::with(
-            dir,
-            types,
-            arrays,
-            Vec::new(),
-            run_log,
-            removed_log,
-            csv,
-        ))
-    }
-
-    /// The outputs of an interrupted run: the frames in `series` are kept, later ones (written
-    /// after the checkpoint) deleted, and the logs continue from the checkpoint's text.
-    pub fn resume(
-        dir: &CaseDir,
-        types: OutputTypes,
-        arrays: &[String],
-        series: Vec<SeriesEntry>,
-        run_log: String,
-        removed_log: String,
-        csv: &CsvSettings,
-    ) -> Result<Self, SolverError> {
-        let frames = dir.frames_dir();
-        std::fs::create_dir_all(&frames).map_err(|e| SolverError::io(&frames, e))?;
-        record_outputs(dir)?;
-        for (i, e) in series.iter().enumerate() {
-            let p = dir.frame(i);
-            if e.name != CaseDir::frame_name(i) || !p.is_file() {
-                return Err(SolverError::io(
-                    &p,
-                    std::io::Error::other(
-                        "a frame the checkpoint records is missing: cannot continue this run's series; run without --restart",
-                    ),
-                ));
-            }
-        }
-        let mut k = series.len();
-        while dir.frame(k).exists() {
-            let p = dir.frame(k);
-            std::fs::remove_file(&p).map_err(|e| SolverError::io(&p, e))?;
-            k += 1;
-        }
-        write_series(&dir.series(), &series)?;
-        write_text(&dir.run_log(), &run_log)?;
-        write_text(&dir.removed_log(), &removed_log)?;
-        Ok(Self::with(
-            dir,
-            types,
-            arrays,
+        let Written {
             series,
             run_log,
             removed_log,
-            csv,
-        ))
-    }
-
-    /// The outputs with these frames and log texts so far.
-    fn with(
-        dir: &CaseDir,
-        types: OutputTypes,
-        arrays: &[String],
-        series: Vec<SeriesEntry>,
-        run_log: String,
-        removed_log: String,
-        csv: &CsvSettings,
-    ) -> Self {
-        Self {
+        } = match resume {
+            None => fresh(dir, csv)?,
+            Some(w) => continued(dir, w)?,
+        };
+        Ok(Self {
             dir: dir.clone(),
             opts: FrameOptions {
                 arrays: arrays.to_vec(),
@@ -190,7 +181,7 @@ impl Outputs {
             csv: csv.format(),
             run_cols: run_log_columns(),
             removed_cols: removed_columns(),
-        }
+        })
     }
 
     /// The frames written, the run log and the removal log (for a checkpoint).

@@ -7,6 +7,18 @@ use crate::testutil::{lcg, push_hydrostatic_block};
 use crate::timestep::TimeStep;
 use flume_core::case::BoxSpec;
 
+/// Test parameters (dp 0.02, depth 1, coefsound 10) without gravity, in the domain from the
+/// origin to `max`.
+fn weightless(max: [f64; 2]) -> SimParams {
+    let domain = BoxSpec {
+        min: [0.0, 0.0],
+        max,
+    };
+    let mut p = SimParams::for_test(0.02, 1.0, 10.0, domain);
+    p.g = 0.0;
+    p
+}
+
 fn single(pos: [f64; 2], vel: [f32; 2]) -> ParticleSet {
     let mut s = ParticleSet::default();
     s.push(pos, 1000.0, Kind::Fluid);
@@ -62,12 +74,7 @@ fn single_particle_free_fall_is_exact() {
 /// x = 27 m (no gravity) ends within 1e-6 x of 27.00916 m.
 #[test]
 fn backend_positions_are_f64() {
-    let domain = BoxSpec {
-        min: [0.0, 0.0],
-        max: [30.0, 1.0],
-    };
-    let mut p = SimParams::for_test(0.02, 1.0, 10.0, domain);
-    p.g = 0.0;
+    let p = weightless([30.0, 1.0]);
     let mut b = CpuBackend::new(&single([27.0, 0.5], [0.01, 0.0]), p, Default::default()).unwrap();
     for _ in 0..10_000 {
         b.step(9.16e-5, &PaddleState::default());
@@ -232,12 +239,7 @@ fn boundary_particles_see_only_fluid() {
 /// Removal: a fluid particle leaving the domain is removed and recorded, never kept.
 #[test]
 fn particles_leaving_the_domain_are_removed() {
-    let domain = BoxSpec {
-        min: [0.0, 0.0],
-        max: [1.0, 1.0],
-    };
-    let mut p = SimParams::for_test(0.02, 1.0, 10.0, domain);
-    p.g = 0.0;
+    let p = weightless([1.0, 1.0]);
     let mut s = single([0.999, 0.5], [10.0, 0.0]);
     s.push([0.5, 0.5], 1000.0, Kind::Fluid);
     s.push([0.2, 0.5], 1400.0, Kind::Fluid); // already out of density bounds

@@ -17,7 +17,7 @@ use crate::checkpoint::{self, CaseStamp, Checkpoint};
 use crate::console::RunLog;
 use crate::gauges::{Gauges, SamplerParams};
 use crate::motion::Paddle;
-use crate::output::{LogRow, Outputs};
+use crate::output::{LogRow, Outputs, Written};
 use crate::step::backend::{Backend, HostParticles, PhaseTimes, Removed, Selection};
 use crate::step::params::SimParams;
 use crate::timestep::TimeStep;
@@ -240,60 +240,48 @@ struct RunOutputs {
 }
 
 impl RunOutputs {
-    /// New outputs in `dir` (a run from t = 0).
-    fn open(dir: &CaseDir, case: &ResolvedCase, params: &SimParams) -> Result<Self, SolverError> {
-        let outputs = Outputs::new(
-            dir,
-            case.run.output_types,
-            &case.run.output_arrays,
-            &case.run.csv,
-        )?;
-        let gauges = Gauges::new(
-            dir,
-            &case.gauges,
-            sampler(params),
-            &params.domain,
-            case.still_water_level,
-            &case.run.csv,
-        )?;
-        Ok(Self {
-            outputs,
-            gauges,
-            pending: Vec::new(),
-            host: HostParticles::default(),
-        })
-    }
-
-    /// The outputs as checkpoint `c` left them.
-    fn resume(
+    /// The outputs in `dir`: new ones (a run from t = 0), or as checkpoint `resume` left them.
+    fn open(
         dir: &CaseDir,
         case: &ResolvedCase,
         params: &SimParams,
-        c: &Checkpoint,
+        resume: Option<&Checkpoint>,
     ) -> Result<Self, SolverError> {
-        let outputs = Outputs::resume(
+        let written = resume.map(|c| Written {
+            series: c.series.clone(),
+            run_log: c.run_log.clone(),
+            removed_log: c.removed_log.clone(),
+        });
+        let outputs = Outputs::open(
             dir,
             case.run.output_types,
             &case.run.output_arrays,
-            c.series.clone(),
-            c.run_log.clone(),
-            c.removed_log.clone(),
             &case.run.csv,
+            written,
         )?;
-        let gauges = Gauges::resume(
-            dir,
-            &case.gauges,
+        let (sample, domain, swl, csv) = (
             sampler(params),
             &params.domain,
             case.still_water_level,
-            c.gauge_len,
-            c.gauge_next,
             &case.run.csv,
-        )?;
+        );
+        let gauges = match resume {
+            None => Gauges::new(dir, &case.gauges, sample, domain, swl, csv)?,
+            Some(c) => Gauges::resume(
+                dir,
+                &case.gauges,
+                sample,
+                domain,
+                swl,
+                c.gauge_len,
+                c.gauge_next,
+                csv,
+            )?,
+        };
         Ok(Self {
             outputs,
             gauges,
-            pending: c.pending.clone(),
+            pending: resume.map_or_else(Vec::new, |c| c.pending.clone()),
             host: HostParticles::default(),
         })
     }
@@ -392,11 +380,11 @@ impl<'a> Run<'a> {
         let (io, st) = match resume {
             None => {
                 checkpoint::clear(&ck.dir).map_err(|e| SolverError::io(&ck.dir, e))?;
-                let io = RunOutputs::open(dir, case, params)?;
+                let io = RunOutputs::open(dir, case, params, None)?;
                 (io, LoopState::fresh(backend.fluid_count(), cfg))
             }
             Some(c) => {
-                let io = RunOutputs::resume(dir, case, params, c)?;
+                let io = RunOutputs::open(dir, case, params, Some(c))?;
                 ts.dt = c.dt;
                 ts.floored = c.dt_floored;
                 ck.last_steps = Some(c.steps);

@@ -31,6 +31,7 @@ use crate::step::LamForm;
 use flume_core::case::DensityDiffusion;
 use flume_core::eos::hydrostatic_ratio_minus_one;
 use rayon::prelude::*;
+use std::ops::Range;
 
 /// The per-particle data the pass reads, in sorted order, single precision.
 #[derive(Debug, Clone, Default)]
@@ -227,14 +228,23 @@ fn run_with(
         (true, LamForm::Mcg) => LAM_MCG,
         (true, LamForm::LoShao) => LAM_LO_SHAO,
     };
+    let inp = Input { cells, hot, k };
     match (lam, sums) {
-        (LAM_MCG, false) => with_diffusion::<LAM_MCG, false>(cells, hot, k, out, avx2),
-        (LAM_LO_SHAO, false) => with_diffusion::<LAM_LO_SHAO, false>(cells, hot, k, out, avx2),
-        (_, false) => with_diffusion::<LAM_NONE, false>(cells, hot, k, out, avx2),
-        (LAM_MCG, true) => with_diffusion::<LAM_MCG, true>(cells, hot, k, out, avx2),
-        (LAM_LO_SHAO, true) => with_diffusion::<LAM_LO_SHAO, true>(cells, hot, k, out, avx2),
-        (_, true) => with_diffusion::<LAM_NONE, true>(cells, hot, k, out, avx2),
+        (LAM_MCG, false) => with_diffusion::<LAM_MCG, false>(inp, out, avx2),
+        (LAM_LO_SHAO, false) => with_diffusion::<LAM_LO_SHAO, false>(inp, out, avx2),
+        (_, false) => with_diffusion::<LAM_NONE, false>(inp, out, avx2),
+        (LAM_MCG, true) => with_diffusion::<LAM_MCG, true>(inp, out, avx2),
+        (LAM_LO_SHAO, true) => with_diffusion::<LAM_LO_SHAO, true>(inp, out, avx2),
+        (_, true) => with_diffusion::<LAM_NONE, true>(inp, out, avx2),
     }
+}
+
+/// What a pass reads: the cell list, the filled lanes and the constants.
+#[derive(Clone, Copy)]
+struct Input<'a> {
+    cells: &'a CellList,
+    hot: &'a Lanes,
+    k: &'a Consts,
 }
 
 /// The laminar term of a pass: none, Monaghan-Cleary-Gingold's, Lo & Shao's.
@@ -245,26 +255,22 @@ const LAM_LO_SHAO: u8 = 2;
 /// [`run`] for the case's diffusion term, with or without the laminar term (`LAM`) and the
 /// shifting sums (`SH`).
 fn with_diffusion<const LAM: u8, const SH: bool>(
-    cells: &CellList,
-    hot: &Lanes,
-    k: &Consts,
+    inp: Input<'_>,
     out: Rates<'_>,
     avx2: bool,
 ) -> PassStats {
-    match k.diffusion {
-        DensityDiffusion::None => run::<NONE, LAM, SH>(cells, hot, k, out, avx2),
-        DensityDiffusion::Molteni => run::<MOLTENI, LAM, SH>(cells, hot, k, out, avx2),
-        DensityDiffusion::Fourtakas => run::<FOURTAKAS, LAM, SH>(cells, hot, k, out, avx2),
-        DensityDiffusion::FourtakasFull => run::<FOURTAKAS_FULL, LAM, SH>(cells, hot, k, out, avx2),
+    match inp.k.diffusion {
+        DensityDiffusion::None => run::<NONE, LAM, SH>(inp, out, avx2),
+        DensityDiffusion::Molteni => run::<MOLTENI, LAM, SH>(inp, out, avx2),
+        DensityDiffusion::Fourtakas => run::<FOURTAKAS, LAM, SH>(inp, out, avx2),
+        DensityDiffusion::FourtakasFull => run::<FOURTAKAS_FULL, LAM, SH>(inp, out, avx2),
     }
 }
 
 const CHUNK: usize = 256;
 
 fn run<const D: u8, const LAM: u8, const SH: bool>(
-    cells: &CellList,
-    hot: &Lanes,
-    k: &Consts,
+    inp: Input<'_>,
     out: Rates<'_>,
     avx2: bool,
 ) -> PassStats {
@@ -278,10 +284,10 @@ fn run<const D: u8, const LAM: u8, const SH: bool>(
             #[cfg(target_arch = "x86_64")]
             if avx2 {
                 // SAFETY: `avx2` is true only where the CPU has AVX2 (checked by the caller).
-                return unsafe { chunk_avx2::<D, LAM, SH>(ci * CHUNK, cells, hot, k, out) };
+                return unsafe { chunk_avx2::<D, LAM, SH>(ci * CHUNK, inp, out) };
             }
             let _ = avx2;
-            chunk::<D, LAM, SH>(ci * CHUNK, cells, hot, k, out)
+            chunk::<D, LAM, SH>(ci * CHUNK, inp, out)
         })
         .reduce(PassStats::default, PassStats::merge)
 }
@@ -293,23 +299,20 @@ fn run<const D: u8, const LAM: u8, const SH: bool>(
 #[target_feature(enable = "avx2")]
 unsafe fn chunk_avx2<const D: u8, const LAM: u8, const SH: bool>(
     first: usize,
-    cells: &CellList,
-    hot: &Lanes,
-    k: &Consts,
+    inp: Input<'_>,
     out: Rates<'_>,
 ) -> PassStats {
-    chunk::<D, LAM, SH>(first, cells, hot, k, out)
+    chunk::<D, LAM, SH>(first, inp, out)
 }
 
 /// The rates of sorted particles `first..first + out.ace.len()`.
 #[inline(always)]
 fn chunk<const D: u8, const LAM: u8, const SH: bool>(
     first: usize,
-    cells: &CellList,
-    hot: &Lanes,
-    k: &Consts,
+    inp: Input<'_>,
     out: Rates<'_>,
 ) -> PassStats {
+    let Input { cells, hot, k } = inp;
     let Rates { ace, drho, shift } = out;
     let mut st = PassStats::default();
     for j in 0..ace.len() {
@@ -391,6 +394,20 @@ fn around(cells: &CellList, cx: usize, cz: usize) -> (usize, usize, usize, usize
     )
 }
 
+/// Row `z`, cell columns `x0..=x1`, of the cells around a particle at height `oz` in cell row `cz`:
+/// that height in the row's frame and the row's sorted particles.
+#[inline(always)]
+fn row(
+    cells: &CellList,
+    k: &Consts,
+    (oz, cz): (f32, usize),
+    z: usize,
+    (x0, x1): (usize, usize),
+) -> (f32, Range<usize>) {
+    let az = oz - (z as i32 - cz as i32) as f32 * k.cell;
+    (az, cells.row_range(z, x0, x1))
+}
+
 /// The lane numbers, for the valid-lane mask `IOTA[l] < rem` (an f32 compare vectorises where
 /// building a `[bool; L]` per chunk does not).
 const IOTA: [f32; L] = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0];
@@ -457,8 +474,7 @@ fn fluid<const D: u8, const LAM: u8, const SH: bool>(
     // Plain loops, no closures: a closure would be compiled without the caller's AVX2.
     let (z0, z1, x0, x1) = around(cells, cx, cz);
     for z in z0..=z1 {
-        let az = me.o[1] - (z as i32 - cz as i32) as f32 * k.cell;
-        let r = cells.row_range(z, x0, x1);
+        let (az, r) = row(cells, k, (me.o[1], cz), z, (x0, x1));
         let mut base = r.start;
         while base < r.end {
             pairs::<D, LAM, SH>(base, lanes_left(r.end - base), az, &me, hot, k, &mut acc);
@@ -583,8 +599,7 @@ fn boundary(i: usize, cx: usize, cz: usize, cells: &CellList, hot: &Lanes, k: &C
     let mut ar = [0.0f32; L];
     let (z0, z1, x0, x1) = around(cells, cx, cz);
     for z in z0..=z1 {
-        let az = me.o[1] - (z as i32 - cz as i32) as f32 * k.cell;
-        let r = cells.row_range(z, x0, x1);
+        let (az, r) = row(cells, k, (me.o[1], cz), z, (x0, x1));
         let mut base = r.start;
         while base < r.end {
             let rem = lanes_left(r.end - base);
