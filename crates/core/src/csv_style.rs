@@ -18,24 +18,18 @@ use std::path::Path;
 
 /// The CSV style of the solver's files.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct CsvSettings {
     /// Field separator: `,` (default), `;` or `tab`.
-    #[serde(default = "d_separator")]
     pub separator: String,
     /// Numbers with a decimal comma (needs `;` or `tab` as the separator).
-    #[serde(default)]
     pub decimal_comma: bool,
-}
-
-fn d_separator() -> String {
-    ",".into()
 }
 
 impl Default for CsvSettings {
     fn default() -> Self {
         Self {
-            separator: d_separator(),
+            separator: ",".into(),
             decimal_comma: false,
         }
     }

@@ -23,21 +23,17 @@ pub enum Crossing {
 
 /// Thresholds and steps of the interpolation.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct InterpSettings {
     /// A point whose Shepard sum `sum_b W V_b` is below this has no fluid (written empty).
-    #[serde(default = "d_threshold")]
     pub threshold: f64,
     /// Kernel-sum level that marks the free surface. With 0.5 the crossing lies on the true
     /// surface (top row + dp/2) on a perfect lattice; MeasureTool's 0.4 lies about 0.22 dp above.
-    #[serde(default = "d_threshold")]
     pub surface_threshold: f64,
     /// Vertical step of the elevation search as a fraction of dp (default 0.25; at least
     /// [`MIN_STEP_DP`]).
-    #[serde(default = "d_step")]
     pub step_dp: f64,
     /// Which crossing is the surface.
-    #[serde(default)]
     pub crossing: Crossing,
 }
 
@@ -52,16 +48,13 @@ pub const MIN_STEP_DP: f64 = 1e-3;
 fn d_threshold() -> f64 {
     0.5
 }
-fn d_step() -> f64 {
-    0.25
-}
 
 impl Default for InterpSettings {
     fn default() -> Self {
         Self {
             threshold: d_threshold(),
             surface_threshold: d_threshold(),
-            step_dp: d_step(),
+            step_dp: 0.25,
             crossing: Crossing::First,
         }
     }

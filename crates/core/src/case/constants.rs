@@ -52,71 +52,52 @@ pub enum Shifting {
 
 /// Physical and numerical constants, defaults in docs/physics.md §1.3.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct Constants {
     /// A named set of scheme constants for the keys this section does not give
     /// (docs/physics.md §1.4).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub preset: Option<super::preset::Preset>,
     /// Gravity magnitude [m/s^2], acting in -z.
-    #[serde(default = "d_g")]
     pub g: f64,
     /// Reference density [kg/m^3].
-    #[serde(default = "d_rho0")]
     pub rho0: f64,
     /// Tait exponent.
-    #[serde(default = "d_gamma")]
     pub gamma: f64,
     /// c0 = coefsound sqrt(g hswl).
-    #[serde(default = "d_coefsound")]
     pub coefsound: f64,
     /// h = coefh sqrt(2) dp (default 1.2 unless `hdp` is given).
-    #[serde(default)]
     pub coefh: Option<f64>,
     /// h = hdp dp (alternative to coefh).
-    #[serde(default)]
     pub hdp: Option<f64>,
     /// Courant number.
-    #[serde(default = "d_cfl")]
     pub cfl: f64,
     /// Artificial viscosity alpha (fluid-fluid and fluid-boundary pairs); it applies with either
     /// `viscosity` (set it to 0 for the laminar term alone).
-    #[serde(default = "d_alpha")]
     pub alpha: f64,
     /// The physical viscosity term: `artificial` (alpha alone, the paper's), `laminar` or
     /// `laminar_lo_shao`.
-    #[serde(default)]
     pub viscosity: Viscosity,
     /// Kinematic viscosity nu [m^2/s] of the laminar term (water's 1e-6 by default).
-    #[serde(default = "d_nu")]
     pub nu: f64,
     /// Particle shifting: none (the paper's) or fickian.
-    #[serde(default)]
     pub shifting: Shifting,
     /// Fickian shifting's coefficient A in D = A h |v| dt.
-    #[serde(default = "d_shifting_coef")]
     pub shifting_coef: f64,
     /// Fickian shifting: the position divergence below which a particle is at the free surface
     /// (and is shifted along the surface only).
-    #[serde(default = "d_shifting_surface")]
     pub shifting_surface: f64,
     /// Density diffusion: none, molteni, fourtakas, fourtakas_full.
-    #[serde(default)]
     pub density_diffusion: DensityDiffusion,
     /// Density diffusion coefficient delta.
-    #[serde(default = "d_delta")]
     pub delta: f64,
     /// Still-water depth for c0 [m]; default the flume's depth, or the fluid's height.
-    #[serde(default)]
     pub hswl: Option<f64>,
     /// Boundary condition: dynamic (dbc, the paper's) or modified dynamic (mdbc).
-    #[serde(default)]
     pub boundary: BoundaryCondition,
     /// mDBC: how boundary particles' velocity is set.
-    #[serde(default)]
     pub slip: Slip,
     /// mDBC: how the ghost node's density reaches the boundary particle.
-    #[serde(default)]
     pub mdbc_form: MdbcForm,
 }
 
@@ -160,56 +141,25 @@ pub enum Slip {
     FreeSlip,
 }
 
-fn d_g() -> f64 {
-    9.81
-}
-fn d_rho0() -> f64 {
-    1000.0
-}
-fn d_gamma() -> f64 {
-    7.0
-}
-fn d_coefsound() -> f64 {
-    10.0
-}
-fn d_cfl() -> f64 {
-    0.1
-}
-fn d_alpha() -> f64 {
-    0.01
-}
-fn d_shifting_coef() -> f64 {
-    2.0
-}
-fn d_shifting_surface() -> f64 {
-    1.5
-}
-fn d_nu() -> f64 {
-    1.0e-6
-}
-fn d_delta() -> f64 {
-    0.1
-}
-
 impl Default for Constants {
     fn default() -> Self {
         Self {
             preset: None,
-            g: d_g(),
-            rho0: d_rho0(),
-            gamma: d_gamma(),
-            coefsound: d_coefsound(),
+            g: 9.81,
+            rho0: 1000.0,
+            gamma: 7.0,
+            coefsound: 10.0,
             coefh: None,
             hdp: None,
-            cfl: d_cfl(),
-            alpha: d_alpha(),
+            cfl: 0.1,
+            alpha: 0.01,
             viscosity: Viscosity::Artificial,
-            nu: d_nu(),
+            nu: 1.0e-6,
             shifting: Shifting::None,
-            shifting_coef: d_shifting_coef(),
-            shifting_surface: d_shifting_surface(),
+            shifting_coef: 2.0,
+            shifting_surface: 1.5,
             density_diffusion: DensityDiffusion::None,
-            delta: d_delta(),
+            delta: 0.1,
             hswl: None,
             boundary: BoundaryCondition::Dbc,
             slip: Slip::Wall,

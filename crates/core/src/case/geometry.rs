@@ -86,32 +86,27 @@ fn d_ramp() -> f64 {
 
 /// Geometry primitives.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct Geometry {
     /// Fluid regions.
-    #[serde(default)]
     pub fluid: Vec<FluidShape>,
     /// Fixed walls.
-    #[serde(default)]
     pub walls: Vec<WallShape>,
 }
 
 /// A fluid region: exactly one of `box` or `polygon`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct FluidShape {
     /// An axis-aligned box.
-    #[serde(default, rename = "box")]
+    #[serde(rename = "box")]
     pub box_: Option<BoxSpec>,
     /// A closed polygon, vertices [x, z].
-    #[serde(default)]
     pub polygon: Option<Vec<[f64; 2]>>,
     /// Still surface for the hydrostatic initial density [m]; default the region's top.
-    #[serde(default)]
     pub surface: Option<f64>,
     /// Where the rows start: on the lattice (default, docs/physics.md §3.3) or compressed to
     /// hydrostatic equilibrium.
-    #[serde(default)]
     pub rows: Rows,
 }
 
@@ -146,19 +141,16 @@ pub enum Side {
 
 /// A fixed wall: exactly one of `box` (filled) or `polyline` (the wall's interface, with
 /// `layers` particle layers on `side`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct WallShape {
     /// A box filled with boundary particles.
-    #[serde(default, rename = "box")]
+    #[serde(rename = "box")]
     pub box_: Option<BoxSpec>,
     /// The wall's interface as a polyline [x, z].
-    #[serde(default)]
     pub polyline: Option<Vec<[f64; 2]>>,
     /// Layers behind a polyline (default ceil(2h/dp)).
-    #[serde(default)]
     pub layers: Option<u32>,
     /// Side of the polyline the wall lies on.
-    #[serde(default)]
     pub side: Side,
 }

@@ -23,107 +23,58 @@ pub enum OutputTypes {
 
 /// Run settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct RunSettings {
     /// Simulated time to run to [s].
-    #[serde(default = "d_tmax")]
     pub tmax: f64,
     /// Interval between VTK frames [s].
-    #[serde(default = "d_tout")]
     pub tout: f64,
     /// Fluid particles with density below this are removed [kg/m^3].
-    #[serde(default = "d_rho_min")]
     pub rho_min: f64,
     /// Fluid particles with density above this are removed [kg/m^3].
-    #[serde(default = "d_rho_max")]
     pub rho_max: f64,
     /// Time-step floor as a fraction of h / c0.
-    #[serde(default = "d_dt_min_factor")]
     pub dt_min_factor: f64,
     /// Which particle types the frames hold.
-    #[serde(default = "d_output_types")]
     pub output_types: OutputTypes,
     /// Which point arrays the frames hold (of Vel, Rhop, Press, Type, Idp).
-    #[serde(default = "d_output_arrays")]
     pub output_arrays: Vec<String>,
     /// Wall-clock interval between checkpoints [s] (0: none by wall clock).
-    #[serde(default = "d_checkpoint_wall")]
     pub checkpoint_wall: f64,
     /// Simulated-time interval between checkpoints [s] (0: none by simulated time).
-    #[serde(default)]
     pub checkpoint_every: f64,
     /// Blow-up: stop when dt has sat at the floor for this many consecutive steps (0: never).
-    #[serde(default = "d_blowup_dt_floor_steps")]
     pub blowup_dt_floor_steps: u64,
     /// Blow-up: stop when one step removes more than this fraction of the fluid (and at least
     /// 10 particles) (0: never).
-    #[serde(default = "d_blowup_removed_step")]
     pub blowup_removed_step: f64,
     /// Blow-up: stop when more than this fraction of the initial fluid has been removed
     /// (0: never).
-    #[serde(default = "d_blowup_removed_total")]
     pub blowup_removed_total: f64,
     /// How the solver writes its CSV files (separator, decimal comma); left out of `case.yaml`
     /// when it is the default.
-    #[serde(
-        default,
-        skip_serializing_if = "crate::csv_style::CsvSettings::is_default"
-    )]
+    #[serde(skip_serializing_if = "crate::csv_style::CsvSettings::is_default")]
     pub csv: crate::csv_style::CsvSettings,
 }
 
-fn d_checkpoint_wall() -> f64 {
-    1800.0
-}
-fn d_blowup_dt_floor_steps() -> u64 {
-    200
-}
-fn d_blowup_removed_step() -> f64 {
-    0.01
-}
-fn d_blowup_removed_total() -> f64 {
-    0.5
-}
-
-fn d_tmax() -> f64 {
-    1.0
-}
-fn d_tout() -> f64 {
-    0.1
-}
-fn d_rho_min() -> f64 {
-    700.0
-}
-fn d_rho_max() -> f64 {
-    1300.0
-}
-fn d_dt_min_factor() -> f64 {
-    0.05
-}
-fn d_output_types() -> OutputTypes {
-    OutputTypes::All
-}
 /// The point arrays a frame can hold.
 pub const FRAME_ARRAYS: [&str; 5] = ["Vel", "Rhop", "Press", "Type", "Idp"];
-fn d_output_arrays() -> Vec<String> {
-    FRAME_ARRAYS.iter().map(|s| s.to_string()).collect()
-}
 
 impl Default for RunSettings {
     fn default() -> Self {
         Self {
-            tmax: d_tmax(),
-            tout: d_tout(),
-            rho_min: d_rho_min(),
-            rho_max: d_rho_max(),
-            dt_min_factor: d_dt_min_factor(),
-            output_types: d_output_types(),
-            output_arrays: d_output_arrays(),
-            checkpoint_wall: d_checkpoint_wall(),
+            tmax: 1.0,
+            tout: 0.1,
+            rho_min: 700.0,
+            rho_max: 1300.0,
+            dt_min_factor: 0.05,
+            output_types: OutputTypes::All,
+            output_arrays: FRAME_ARRAYS.iter().map(|s| s.to_string()).collect(),
+            checkpoint_wall: 1800.0,
             checkpoint_every: 0.0,
-            blowup_dt_floor_steps: d_blowup_dt_floor_steps(),
-            blowup_removed_step: d_blowup_removed_step(),
-            blowup_removed_total: d_blowup_removed_total(),
+            blowup_dt_floor_steps: 200,
+            blowup_removed_step: 0.01,
+            blowup_removed_total: 0.5,
             csv: Default::default(),
         }
     }
@@ -131,30 +82,22 @@ impl Default for RunSettings {
 
 /// In-solver gauges, sampled at their own interval into CSV.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct GaugeSpec {
     /// Sampling interval [s].
-    #[serde(default = "d_gauge_interval")]
     pub interval: f64,
     /// Free-surface elevation gauges at these x [m].
-    #[serde(default)]
     pub elevation: Vec<f64>,
     /// Velocity and pressure gauges at these points [x, z] [m].
-    #[serde(default)]
     pub points: Vec<[f64; 2]>,
     /// Interpolation settings (thresholds, vertical step, crossing rule).
-    #[serde(default)]
     pub interp: InterpSettings,
-}
-
-fn d_gauge_interval() -> f64 {
-    0.005
 }
 
 impl Default for GaugeSpec {
     fn default() -> Self {
         Self {
-            interval: d_gauge_interval(),
+            interval: 0.005,
             elevation: Vec::new(),
             points: Vec::new(),
             interp: InterpSettings::default(),

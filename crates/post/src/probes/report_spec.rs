@@ -131,14 +131,12 @@ pub struct WaveSpec {
 }
 
 /// The paper's Table 1.
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq, Default, Deserialize, Serialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct PaperSpec {
     /// Crest positions [m].
-    #[serde(default)]
     pub crests: Vec<f64>,
     /// Trough positions [m].
-    #[serde(default)]
     pub troughs: Vec<f64>,
 }
 

@@ -113,22 +113,17 @@ fn yes() -> bool {
 
 /// Which output times to use. Without keys: every frame.
 #[derive(Debug, Clone, PartialEq, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct TimesSpec {
     /// First time of a range: seconds, `end` or `end - SECONDS` ([`TimeRef`]).
-    #[serde(default)]
     pub from: Option<TimeRef>,
     /// Last time of a range: seconds, `end` or `end - SECONDS`.
-    #[serde(default)]
     pub to: Option<TimeRef>,
     /// Every n-th frame of the range.
-    #[serde(default)]
     pub every: Option<usize>,
     /// Exactly these output times [s]; a time that is not an output time is an error.
-    #[serde(default)]
     pub list: Option<Vec<f64>>,
     /// The output time nearest to each of these [s].
-    #[serde(default)]
     pub nearest: Option<Vec<f64>>,
 }
 
@@ -338,24 +333,18 @@ impl<'de> Deserialize<'de> for WindowSpec {
 
 /// CSV layout.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct CsvSpec {
     /// Field separator: `,` (default) or `;` (as DualSPHysics writes).
-    #[serde(default = "d_sep")]
     pub separator: String,
     /// Long format: one row per time and point (time, point, x, z, variables...).
-    #[serde(default)]
     pub long: bool,
-}
-
-fn d_sep() -> String {
-    ",".into()
 }
 
 impl Default for CsvSpec {
     fn default() -> Self {
         Self {
-            separator: d_sep(),
+            separator: ",".into(),
             long: false,
         }
     }
@@ -494,18 +483,15 @@ pub struct ProbeSpec {
 }
 
 /// Wave height and period by zero crossing at elevation gauges.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct WavesSpec {
     /// The elevation set to analyse (default: every elevation set).
-    #[serde(default)]
     pub probes: Option<String>,
     /// `[t_from, t_to]` (seconds, `end` or `end - SECONDS`) or `steady` (each gauge's
     /// steady window, [`WindowSpec`]); default all selected times.
-    #[serde(default)]
     pub window: Option<WindowSpec>,
     /// `down` (zero down-crossing, default) or `up`.
-    #[serde(default)]
     pub crossing: ZeroCrossing,
 }
 
