@@ -264,20 +264,8 @@ pub(super) fn crests_at_times(
             .into_iter()
             .next()
             .ok_or_else(|| src.item_err("crests", i, Some("time"), "no output frame"))?;
-        let dom = case.domain;
-        if c.x_range[0] < dom.min[0] || c.x_range[1] > dom.max[0] {
-            return Err(src
-                .item_err(
-                    "crests",
-                    i,
-                    Some("x_range"),
-                    format!(
-                        "outside the case's domain (x {} to {} m)",
-                        fmt_num(dom.min[0]),
-                        fmt_num(dom.max[0])
-                    ),
-                )
-                .into());
+        if let Some(why) = outside_domain(case, c.x_range) {
+            return Err(src.item_err("crests", i, Some("x_range"), why).into());
         }
         let ff = sample::FluidFrame::read(&fr, case, lf.include_boundary, &inp.needs)?;
         let s = ff.sampler(case, lf.interp);

@@ -91,6 +91,19 @@ pub struct Summary {
 /// The CSV style of this run: the probes file's separator (or `--separator`), `--decimal-comma`
 /// (refused with an explicit `,`; with the default `,` the separator becomes `;`, with a note)
 /// and `--dry`.
+/// Why a section's x range `[lo, hi]` is refused: it leaves the case's domain (`None`: it
+/// does not).
+fn outside_domain(case: &ResolvedCase, [lo, hi]: [f64; 2]) -> Option<String> {
+    let dom = case.domain;
+    (lo < dom.min[0] || hi > dom.max[0]).then(|| {
+        format!(
+            "outside the case's domain (x {} to {} m)",
+            fmt_num(dom.min[0]),
+            fmt_num(dom.max[0])
+        )
+    })
+}
+
 fn csv_style(opts: &Options, lf: &probes::LinesFile) -> Result<CsvStyle, PostError> {
     let mut style = CsvStyle::with_separator(
         csv_out::parse_separator(&lf.csv.separator).map_err(|e| PostError::msg(e.to_string()))?,

@@ -32,18 +32,8 @@ pub(super) fn build_report(
         .into_iter()
         .next()
         .ok_or_else(|| src.err("report.time", "no output frame"))?;
-    let dom = case.domain;
-    if r.x_range[0] < dom.min[0] || r.x_range[1] > dom.max[0] {
-        return Err(src
-            .err(
-                "report.x_range",
-                format!(
-                    "outside the case's domain (x {} to {} m)",
-                    fmt_num(dom.min[0]),
-                    fmt_num(dom.max[0])
-                ),
-            )
-            .into());
+    if let Some(why) = outside_domain(case, r.x_range) {
+        return Err(src.err("report.x_range", why).into());
     }
     // the gauges: (x, eta series) of the named elevation set
     let mut gauges: Vec<(f64, Vec<f64>)> = Vec::new();
@@ -146,18 +136,8 @@ pub(super) fn phase_samples(
     needs: &sample::Needs,
 ) -> Result<Result<report::PhaseSamples, TooFewFrames>, PostError> {
     use rayon::prelude::*;
-    let dom = case.domain;
-    if pa.x < dom.min[0] || pa.x > dom.max[0] {
-        return Err(src
-            .err(
-                "report.phase_average.x",
-                format!(
-                    "outside the case's domain (x {} to {} m)",
-                    fmt_num(dom.min[0]),
-                    fmt_num(dom.max[0])
-                ),
-            )
-            .into());
+    if let Some(why) = outside_domain(case, [pa.x, pa.x]) {
+        return Err(src.err("report.phase_average.x", why).into());
     }
     let wave = report::wave_params(r, case)
         .ok_or_else(|| src.err("report", "the case has no paddle: give report.wave"))?;
@@ -202,7 +182,7 @@ pub(super) fn phase_samples(
             let ff = sample::FluidFrame::read(f, case, lf.include_boundary, needs)?;
             let s = ff.sampler(case, lf.interp);
             let eta = s
-                .elevation(pa.x, 0.0, dom.max[1])
+                .elevation(pa.x, 0.0, case.domain.max[1])
                 .map_or(f64::NAN, |zs| zs - depth);
             let (mut u, mut v, mut p) = (vec![], vec![], vec![]);
             for &zz in &z {

@@ -28,15 +28,7 @@ impl Figs {
         (name, unit): (&str, &str),
         curves: &[Curve],
     ) -> Result<Option<String>, PostError> {
-        let x_label = format!("{name} [{unit}]");
-        let chart = Chart {
-            title,
-            x_label: &x_label,
-            y_label: "z [m]",
-            curves,
-            markers: false,
-        };
-        self.fig(stem, chart)
+        self.lines(stem, title, &format!("{name} [{unit}]"), "z [m]", curves)
     }
 
     /// A bed-line figure: `x_label` across, quantity `(name, unit)` up, without markers.
@@ -48,11 +40,22 @@ impl Figs {
         (name, unit): (&str, &str),
         curves: &[Curve],
     ) -> Result<Option<String>, PostError> {
-        let y_label = format!("{name} [{unit}]");
+        self.lines(stem, title, x_label, &format!("{name} [{unit}]"), curves)
+    }
+
+    /// A figure of `curves` without markers.
+    fn lines(
+        &mut self,
+        stem: &str,
+        title: &str,
+        x_label: &str,
+        y_label: &str,
+        curves: &[Curve],
+    ) -> Result<Option<String>, PostError> {
         let chart = Chart {
             title,
             x_label,
-            y_label: &y_label,
+            y_label,
             curves,
             markers: false,
         };
