@@ -157,13 +157,7 @@ fn bad_input_gives_one_clear_message() {
     );
     // a missing file
     let tmp = tempfile::tempdir().unwrap();
-    let out = run("gencase", &["nope.yaml"], tmp.path());
-    assert_eq!(out.status.code(), Some(1));
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        err.contains("nope.yaml") && err.contains("cannot read"),
-        "{err}"
-    );
+    refused_with(&["nope.yaml"], tmp.path(), &["nope.yaml", "cannot read"]);
 }
 
 #[test]
@@ -325,27 +319,15 @@ fn overrides_are_blamed_on_their_flag() {
     let tmp = tempfile::tempdir().unwrap();
     let cwd = tmp.path();
     std::fs::write(cwd.join("c.yaml"), OK).unwrap();
-    refused_with(
-        &["c.yaml", "--dp", "0"],
-        cwd,
-        &["--dp: must be a positive number, got 0"],
-    );
-    // a negative value reaches the check (not clap's "unexpected argument")
-    refused_with(
-        &["c.yaml", "--dp", "-0.01"],
-        cwd,
-        &["--dp: must be a positive number"],
-    );
-    refused_with(
-        &["c.yaml", "--tmax", "-1"],
-        cwd,
-        &["--tmax: must be a positive number"],
-    );
-    refused_with(
-        &["c.yaml", "--dp", "NaN"],
-        cwd,
-        &["--dp: must be a positive number"],
-    );
+    for (flag, value, want) in [
+        ("--dp", "0", "--dp: must be a positive number, got 0"),
+        // a negative value reaches the check (not clap's "unexpected argument")
+        ("--dp", "-0.01", "--dp: must be a positive number"),
+        ("--tmax", "-1", "--tmax: must be a positive number"),
+        ("--dp", "NaN", "--dp: must be a positive number"),
+    ] {
+        refused_with(&["c.yaml", flag, value], cwd, &[want]);
+    }
     let e = refused_with(
         &["c.yaml", "--set", "run.tout=0"],
         cwd,

@@ -155,10 +155,14 @@ fn gpu_benchmark_refuses_cpu_adapters() {
             run_ok("solver", &[&base[..], extra].concat(), tmp.path())
         };
         let out = allowed(&[]);
-        assert!(out.contains("not a GPU figure"), "{out}");
-        assert!(out.contains("particle-steps"), "{out}");
-        // one wait per step: the phases are not told apart; --bench-phases times them
-        assert!(out.contains("neighbour lists 0.000 s (0 %)"), "{out}");
+        for want in [
+            "not a GPU figure",
+            "particle-steps",
+            // one wait per step: the phases are not told apart; --bench-phases times them
+            "neighbour lists 0.000 s (0 %)",
+        ] {
+            assert!(out.contains(want), "{want}: {out}");
+        }
         let phased = allowed(&["--bench-phases"]);
         assert!(
             phased.contains("neighbour lists") && !phased.contains("neighbour lists 0.000 s"),

@@ -71,12 +71,40 @@ pub fn run(name: &str, args: &[&str], cwd: &Path) -> Output {
 
 /// Runs program `name` and asserts success, returning stdout.
 pub fn run_ok(name: &str, args: &[&str], cwd: &Path) -> String {
-    let out = run(name, args, cwd);
+    succeeded(&run(name, args, cwd), &format!("{name} {args:?}"))
+}
+
+/// Asserts that `what` (a program run) succeeded, showing its output if not; returns stdout.
+pub fn succeeded(out: &Output, what: &str) -> String {
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
     assert!(
         out.status.success(),
-        "{name} {args:?} failed ({:?}):\nstdout:\n{}\nstderr:\n{}",
+        "{what} failed ({:?}):\nstdout:\n{stdout}\nstderr:\n{}",
         out.status,
-        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    stdout
+}
+
+/// Runs program `name` and asserts success, returning stderr (shown on failure).
+pub fn run_ok_stderr(name: &str, args: &[&str], cwd: &Path) -> String {
+    let out = run(name, args, cwd);
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(out.status.success(), "{err}");
+    err
+}
+
+/// The output of the Python `script` run on the file `path` (its `sys.argv[1]`), asserting
+/// that `what` (the reader the script uses) could read it.
+pub fn python_on(script: &str, path: &Path, what: &str) -> String {
+    let out = Command::new("/usr/bin/python3")
+        .args(["-c", script, path.to_str().unwrap()])
+        .output()
+        .expect("running /usr/bin/python3");
+    assert!(
+        out.status.success(),
+        "{what} could not read {}: {}",
+        path.display(),
         String::from_utf8_lossy(&out.stderr)
     );
     String::from_utf8_lossy(&out.stdout).into_owned()
@@ -115,17 +143,7 @@ pd = d.GetPointData()
 print(d.GetNumberOfPoints())
 print(",".join(pd.GetArrayName(i) for i in range(pd.GetNumberOfArrays())))
 "#;
-    let out = Command::new("/usr/bin/python3")
-        .args(["-c", script, path.to_str().unwrap()])
-        .output()
-        .expect("python3");
-    assert!(
-        out.status.success(),
-        "VTK could not read {}: {}",
-        path.display(),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text = String::from_utf8_lossy(&out.stdout);
+    let text = python_on(script, path, "VTK");
     let mut lines = text.lines();
     let n = lines.next().unwrap().trim().parse().unwrap();
     let names = lines

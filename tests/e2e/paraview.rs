@@ -5,7 +5,7 @@
 //! `xauth` for pictures without a display); fails loudly when they are missing unless
 //! OPENFLUME_SKIP_PARAVIEW=1.
 
-use crate::harness::run_ok;
+use crate::harness::{run_ok, succeeded};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
@@ -97,17 +97,6 @@ fn run_headless(prog: &Path, args: &[&str], cwd: &Path, limit: Duration) -> Outp
         stdout: std::fs::read(&out_file).unwrap_or_default(),
         stderr: std::fs::read(&err_file).unwrap_or_default(),
     }
-}
-
-fn ok(o: &Output, what: &str) -> String {
-    let stdout = String::from_utf8_lossy(&o.stdout).into_owned();
-    assert!(
-        o.status.success(),
-        "{what} failed ({:?}):\nstdout:\n{stdout}\nstderr:\n{}",
-        o.status,
-        String::from_utf8_lossy(&o.stderr)
-    );
-    stdout
 }
 
 fn copy_dir(from: &Path, to: &Path) {
@@ -241,13 +230,13 @@ fn open_run_py_saves_pictures_under_pvbatch_from_a_copied_case() {
 
     // headless, no picture asked for: loads, says how to save one, exits
     let o = run_headless(&pvpython, &[copied], d, limit);
-    let out = ok(&o, "pvpython open_run.py");
+    let out = succeeded(&o, "pvpython open_run.py");
     assert!(out.contains("no display"), "{out}");
     assert!(out.contains(&format!("{FRAMES} frames")), "{out}");
 
     // the last frame as a picture, the default size: 1600 wide
     let o = run_headless(&pvbatch, &[copied, "--png", "out.png"], d, limit);
-    let out = ok(&o, "pvbatch open_run.py --png out.png");
+    let out = succeeded(&o, "pvbatch open_run.py --png out.png");
     assert!(out.contains("wrote out.png"), "{out}");
     let pic = read_png(&d.join("out.png"));
     assert_eq!(pic.width, 1600);
@@ -273,7 +262,7 @@ fn open_run_py_saves_pictures_under_pvbatch_from_a_copied_case() {
         d,
         limit,
     );
-    let out = ok(&o, "pvbatch open_run.py --png press.png --color Press");
+    let out = succeeded(&o, "pvbatch open_run.py --png press.png --color Press");
     assert!(
         out.contains("Press [Pa]") && out.contains("t = 0.1"),
         "{out}"
@@ -289,7 +278,7 @@ fn open_run_py_saves_pictures_under_pvbatch_from_a_copied_case() {
         d,
         limit,
     );
-    ok(&o, "pvbatch open_run.py --animation anim");
+    succeeded(&o, "pvbatch open_run.py --animation anim");
     for i in 0..FRAMES {
         let p = d.join(format!("anim/frame_{i:04}.png"));
         let pic = read_png(&p);

@@ -5,7 +5,7 @@
 //! the solver writes), and case.yaml as JSON (YAML's subset), so these tests depend only on
 //! the files' formats, not on the other programs.
 
-use crate::harness::{run, run_ok};
+use crate::harness::{python_on, run, run_ok};
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
@@ -39,13 +39,11 @@ struct P {
     kind: u8,
 }
 
-/// Legacy binary VTK, big-endian, as the solver writes (points as (x, 0, z) doubles).
-fn write_vtk(path: &Path, t: f64, ps: &[P]) {
-    write_vtk_with(path, t, ps, &["Vel", "Rhop", "Press", "Type"]);
-}
+/// Every point array a frame may hold.
+const ALL_ARRAYS: [&str; 4] = ["Vel", "Rhop", "Press", "Type"];
 
-/// [`write_vtk`] with only the point `arrays` (of Vel, Rhop, Press, Type), as a run with
-/// `run.output_arrays` writes.
+/// Legacy binary VTK, big-endian, as the solver writes (points as (x, 0, z) doubles), with only
+/// the point `arrays` (of [`ALL_ARRAYS`]), as a run with `run.output_arrays` writes.
 fn write_vtk_with(path: &Path, t: f64, ps: &[P], arrays: &[&str]) {
     let n = ps.len();
     let mut b: Vec<u8> = Vec::new();
@@ -123,17 +121,44 @@ fn write_case_yaml(dir: &Path) {
 /// rows hang from the surface eta(x, t) (so the column's surface, top row + dp/2, is exactly
 /// on it), over three rows of bed particles, with linear u, v, p fields.
 fn synthetic_case(root: &Path) -> PathBuf {
-    synthetic_case_with(root, 60, &["Vel", "Rhop", "Press", "Type"])
+    synthetic_case_with(root, 60, &ALL_ARRAYS)
 }
 
 /// [`synthetic_case`] with frames 0 to `last` only, holding only the point `arrays`.
 fn synthetic_case_with(root: &Path, last: usize, arrays: &[&str]) -> PathBuf {
+    let times = (0..=last).map(|k| k as f64 * 0.05);
+    frames_case(root, times, arrays, |t, x, ps| {
+        let top = DEPTH + eta(x, t);
+        let mut z = top - 0.5 * DP;
+        while z > 0.25 * DP {
+            ps.push(P {
+                x,
+                z,
+                u: u_of(x, z) as f32,
+                v: v_of(x, z) as f32,
+                rho: 1000.0,
+                p: p_of(x, z) as f32,
+                kind: 0,
+            });
+            z -= DP;
+        }
+    })
+}
+
+/// A case directory `root/case` with frames at `times` holding the point `arrays`: in each, a
+/// column every DP along the flume of three bed particles and the fluid ones `fluid(t, x, ps)`
+/// pushes.
+fn frames_case(
+    root: &Path,
+    times: impl IntoIterator<Item = f64>,
+    arrays: &[&str],
+    mut fluid: impl FnMut(f64, f64, &mut Vec<P>),
+) -> PathBuf {
     let case = root.join("case");
     std::fs::create_dir_all(case.join("frames")).unwrap();
     write_case_yaml(&case);
     let mut series = Vec::new();
-    for k in 0..=last {
-        let t = k as f64 * 0.05;
+    for (k, t) in times.into_iter().enumerate() {
         let mut ps = Vec::new();
         let cols = (X_END / DP).round() as usize;
         for i in 0..cols {
@@ -149,20 +174,7 @@ fn synthetic_case_with(root: &Path, last: usize, arrays: &[&str]) -> PathBuf {
                     kind: 1,
                 });
             }
-            let top = DEPTH + eta(x, t);
-            let mut z = top - 0.5 * DP;
-            while z > 0.25 * DP {
-                ps.push(P {
-                    x,
-                    z,
-                    u: u_of(x, z) as f32,
-                    v: v_of(x, z) as f32,
-                    rho: 1000.0,
-                    p: p_of(x, z) as f32,
-                    kind: 0,
-                });
-                z -= DP;
-            }
+            fluid(t, x, &mut ps);
         }
         let name = format!("part_{k:04}.vtk");
         write_vtk_with(&case.join("frames").join(&name), t, &ps, arrays);
@@ -382,7 +394,7 @@ fn post_writes_the_spectra_of_the_wave_gauges() {
     // the wave on a bin. Hm0 = 2 sqrt(2) a within 5 %, Tp = T within 2 %, H1/3 = Hmax = 2 a and
     // Tz = T as the zero crossing gives them; the short default window elsewhere is skipped.
     let tmp = tempfile::tempdir().unwrap();
-    let case = synthetic_case_with(tmp.path(), 200, &["Vel", "Rhop", "Press", "Type"]);
+    let case = synthetic_case_with(tmp.path(), 200, &ALL_ARRAYS);
     std::fs::write(
         tmp.path().join("lines.yaml"),
         "case: case
@@ -455,7 +467,7 @@ output: short
 #[test]
 fn post_plots_every_gauge_with_rounded_times_and_the_solvers_gauges() {
     let tmp = tempfile::tempdir().unwrap();
-    let case = synthetic_case_with(tmp.path(), 20, &["Vel", "Rhop", "Press", "Type"]);
+    let case = synthetic_case_with(tmp.path(), 20, &ALL_ARRAYS);
     // the solver's own gauges, every 0.005 s, in its header style
     std::fs::create_dir_all(case.join("gauges")).unwrap();
     let mut g = String::from("time [s],eta at x=1 m [m],eta at x=2 m [m]\n");
@@ -560,6 +572,12 @@ fn fails(dir: &Path, lines: &str, args: &[&str]) -> String {
     err
 }
 
+/// [`fails`] without extra arguments, the message containing each of `wants`.
+fn fails_with(dir: &Path, lines: &str, wants: &[&str]) {
+    let e = fails(dir, lines, &[]);
+    assert!(wants.iter().all(|w| e.contains(w)), "{e}");
+}
+
 #[test]
 fn post_rejects_bad_input_with_one_clear_message() {
     let tmp = tempfile::tempdir().unwrap();
@@ -567,70 +585,51 @@ fn post_rejects_bad_input_with_one_clear_message() {
     let case = synthetic_case(d);
     let ok_probe = "probes:\n  - {name: g, kind: elevation, x: [1.0]}\n";
 
-    let e = fails(d, &format!("case: nowhere\n{ok_probe}"), &[]);
-    assert!(
-        e.contains("lines.yaml:1") && e.contains("nowhere") && e.contains("does not exist"),
-        "{e}"
-    );
-
-    let e = fails(
-        d,
-        "case: case\nprobes:\n  - name: g\n    kind: elevation\n    xx: [1.0]\n",
-        &[],
-    );
-    assert!(
-        e.contains("lines.yaml:5") && e.contains("did you mean `x`?"),
-        "{e}"
-    );
-
-    let e = fails(
-        d,
-        &format!("case: case\ntimes: {{list: [99]}}\n{ok_probe}"),
-        &[],
-    );
-    assert!(
-        e.contains("lines.yaml:2") && e.contains("t = 99 s is not an output time"),
-        "{e}"
-    );
-
-    let e = fails(
-        d,
-        "case: case\nprobes:\n  - name: g\n    kind: points\n    points: [[50, 0.2]]\n",
-        &[],
-    );
-    assert!(
-        e.contains("lines.yaml:5") && e.contains("outside the case's domain"),
-        "{e}"
-    );
-
-    let e = fails(d, "case: case\nprobes: [\n", &[]);
-    assert!(e.contains("lines.yaml:"), "{e}");
+    for (lines, wants) in [
+        (
+            format!("case: nowhere\n{ok_probe}"),
+            &["lines.yaml:1", "nowhere", "does not exist"][..],
+        ),
+        (
+            "case: case\nprobes:\n  - name: g\n    kind: elevation\n    xx: [1.0]\n".into(),
+            &["lines.yaml:5", "did you mean `x`?"],
+        ),
+        (
+            format!("case: case\ntimes: {{list: [99]}}\n{ok_probe}"),
+            &["lines.yaml:2", "t = 99 s is not an output time"],
+        ),
+        (
+            "case: case\nprobes:\n  - name: g\n    kind: points\n    points: [[50, 0.2]]\n".into(),
+            &["lines.yaml:5", "outside the case's domain"],
+        ),
+        ("case: case\nprobes: [\n".into(), &["lines.yaml:"]),
+    ] {
+        fails_with(d, &lines, wants);
+    }
 
     // a corrupt frame: the error names it, and nothing is written
     let f = case.join("frames/part_0030.vtk");
     let bytes = std::fs::read(&f).unwrap();
     std::fs::write(&f, &bytes[..bytes.len() / 3]).unwrap();
-    let e = fails(d, &format!("case: case\n{ok_probe}"), &[]);
-    assert!(e.contains("part_0030.vtk"), "{e}");
+    fails_with(d, &format!("case: case\n{ok_probe}"), &["part_0030.vtk"]);
 
     // no frames at all
     std::fs::remove_dir_all(case.join("frames")).unwrap();
-    let e = fails(d, &format!("case: case\n{ok_probe}"), &[]);
-    assert!(
-        e.contains("no output frames") && e.contains("solver"),
-        "{e}"
+    fails_with(
+        d,
+        &format!("case: case\n{ok_probe}"),
+        &["no output frames", "solver"],
     );
 
     // no case given and none recorded by gencase
-    let e = fails(d, ok_probe, &[]);
-    assert!(e.contains("gencase"), "{e}");
+    fails_with(d, ok_probe, &["gencase"]);
 }
 
 #[test]
 fn post_refuses_sizes_times_and_missing_arrays_before_writing() {
     let tmp = tempfile::tempdir().unwrap();
     let d = tmp.path();
-    synthetic_case_with(d, 4, &["Vel", "Rhop", "Press", "Type"]);
+    synthetic_case_with(d, 4, &ALL_ARRAYS);
     let probe = "probes:\n  - {name: g, kind: elevation, x: [1.0]}\n";
     // counts and spacings estimated before anything is built: refused at once
     for (set, field, want) in [
@@ -658,25 +657,17 @@ fn post_refuses_sizes_times_and_missing_arrays_before_writing() {
             "{e}"
         );
     }
-    let e = fails(
+    fails_with(
         d,
         &format!(
             "case: case\n{probe}crests:\n  - {{time: 0.1, x_range: [0.3, 3.7], profile_count: 1000000000000}}\n"
         ),
-        &[],
+        &["lines.yaml:5: field `crests[0].profile_count`", "too many"],
     );
-    assert!(
-        e.contains("lines.yaml:5: field `crests[0].profile_count`") && e.contains("too many"),
-        "{e}"
-    );
-    let e = fails(
+    fails_with(
         d,
         &format!("case: case\ninterp: {{step_dp: 1e-12}}\n{probe}"),
-        &[],
-    );
-    assert!(
-        e.contains("lines.yaml:2: field `interp.step_dp`") && e.contains("at least 0.001"),
-        "{e}"
+        &["lines.yaml:2: field `interp.step_dp`", "at least 0.001"],
     );
     // empty and non-finite times: a located message, not a panic after header-only files
     for (times, field, want) in [
@@ -697,20 +688,16 @@ fn post_refuses_sizes_times_and_missing_arrays_before_writing() {
             "item 0 is inf, not a time",
         ),
     ] {
-        let e = fails(d, &format!("case: case\ntimes: {times}\n{probe}"), &[]);
-        assert!(
-            e.contains(&format!("lines.yaml:2: field `{field}`")) && e.contains(want),
-            "{e}"
+        fails_with(
+            d,
+            &format!("case: case\ntimes: {times}\n{probe}"),
+            &[&format!("lines.yaml:2: field `{field}`"), want],
         );
     }
-    let e = fails(
+    fails_with(
         d,
         &format!("case: case\n{probe}crests:\n  - {{time: .nan, x_range: [0.3, 3.7]}}\n"),
-        &[],
-    );
-    assert!(
-        e.contains("field `crests[0].time`: NaN is not a time"),
-        "{e}"
+        &["field `crests[0].time`: NaN is not a time"],
     );
     // a long value is not echoed back whole
     let long = format!("{}!", "x".repeat(100_000));
@@ -725,16 +712,13 @@ fn post_refuses_sizes_times_and_missing_arrays_before_writing() {
     // never read as 0; the elevation (which needs no velocity) still works
     std::fs::remove_dir_all(d.join("case")).unwrap();
     synthetic_case_with(d, 4, &["Rhop", "Press", "Type"]);
-    let e = fails(
+    fails_with(
         d,
         "case: case\nprobes:\n  - {name: pts, kind: points, points: [[2.0, 0.2]], variables: [u, pressure]}\n",
-        &[],
-    );
-    assert!(
-        e.contains(
-            "part_0000.vtk: the frame has no `Vel` array, needed for u and v of probe set `pts`"
-        ) && e.contains("rerun the solver with `Vel` in run.output_arrays"),
-        "{e}"
+        &[
+            "part_0000.vtk: the frame has no `Vel` array, needed for u and v of probe set `pts`",
+            "rerun the solver with `Vel` in run.output_arrays",
+        ],
     );
     std::fs::write(d.join("lines.yaml"), format!("case: case\n{probe}")).unwrap();
     run_ok("post", &["lines.yaml", "--quiet", "--no-plots"], d);
@@ -750,11 +734,13 @@ fn post_refuses_sizes_times_and_missing_arrays_before_writing() {
     ] {
         std::fs::remove_dir_all(d.join("case")).unwrap();
         synthetic_case_with(d, 2, arrays);
-        let e = fails(d, &format!("case: case\n{probe}"), &[]);
-        assert!(
-            e.contains(&format!("the frame has no {missing} array"))
-                && e.contains("run.output_arrays"),
-            "{e}"
+        fails_with(
+            d,
+            &format!("case: case\n{probe}"),
+            &[
+                &format!("the frame has no {missing} array"),
+                "run.output_arrays",
+            ],
         );
     }
 }
@@ -763,7 +749,7 @@ fn post_refuses_sizes_times_and_missing_arrays_before_writing() {
 fn post_removes_stale_temporaries_and_reports_io_errors_once() {
     let tmp = tempfile::tempdir().unwrap();
     let d = tmp.path();
-    synthetic_case_with(d, 4, &["Vel", "Rhop", "Press", "Type"]);
+    synthetic_case_with(d, 4, &ALL_ARRAYS);
     let post = d.join("case/post");
     std::fs::create_dir_all(post.join("plots")).unwrap();
     std::fs::create_dir_all(post.join("report")).unwrap();
@@ -824,55 +810,28 @@ fn exact_wave() -> StreamWave {
 /// row half a spacing below the surface), each fluid particle carrying the exact u, v and p,
 /// over three rows of bed particles.
 fn exact_wave_case(root: &Path, w: &StreamWave) -> PathBuf {
-    let case = root.join("case");
-    std::fs::create_dir_all(case.join("frames")).unwrap();
-    write_case_yaml(&case);
     let c = w.celerity;
-    let mut series = Vec::new();
-    for k in 0..=100 {
-        let t = k as f64 * 0.04;
-        let phase = |x: f64| x - R_XC - c * (t - R_TA);
-        let mut ps = Vec::new();
-        let cols = (X_END / DP).round() as usize;
-        for i in 0..cols {
-            let x = (i as f64 + 0.5) * DP;
-            for j in 0..3 {
-                ps.push(P {
-                    x,
-                    z: -(j as f64 + 0.5) * DP,
-                    u: 0.0,
-                    v: 0.0,
-                    rho: 1000.0,
-                    p: 0.0,
-                    kind: 1,
-                });
-            }
-            let xp = phase(x);
-            let top = w.surface(xp);
-            let rows = (top / DP).round() as usize;
-            let dz = top / rows as f64;
-            for j in 0..rows {
-                let z = (j as f64 + 0.5) * dz;
-                let (u, v) = w.velocity(xp, z);
-                let p = w.pressure(xp, z, 1000.0);
-                ps.push(P {
-                    x,
-                    z,
-                    u: u as f32,
-                    v: v as f32,
-                    rho: 1000.0,
-                    p: p as f32,
-                    kind: 0,
-                });
-            }
+    let times = (0..=100).map(|k| k as f64 * 0.04);
+    frames_case(root, times, &ALL_ARRAYS, |t, x, ps| {
+        let xp = x - R_XC - c * (t - R_TA);
+        let top = w.surface(xp);
+        let rows = (top / DP).round() as usize;
+        let dz = top / rows as f64;
+        for j in 0..rows {
+            let z = (j as f64 + 0.5) * dz;
+            let (u, v) = w.velocity(xp, z);
+            let p = w.pressure(xp, z, 1000.0);
+            ps.push(P {
+                x,
+                z,
+                u: u as f32,
+                v: v as f32,
+                rho: 1000.0,
+                p: p as f32,
+                kind: 0,
+            });
         }
-        let name = format!("part_{k:04}.vtk");
-        write_vtk(&case.join("frames").join(&name), t, &ps);
-        series.push(serde_json::json!({"name": name, "time": t}));
-    }
-    let idx = serde_json::json!({"file-series-version": "1.0", "files": series});
-    std::fs::write(case.join("frames/parts.vtk.series"), idx.to_string()).unwrap();
-    case
+    })
 }
 
 const REPORT_LINES: &str = "case: case
@@ -891,17 +850,8 @@ report:
 /// Reads a CSV with the real Python csv module: (header, rows, columns of each row).
 fn python_csv(path: &Path) -> (Vec<String>, usize, Vec<usize>) {
     let script = "import csv, sys, json\nrows = list(csv.reader(open(sys.argv[1], newline='')))\nprint(json.dumps([rows[0], len(rows) - 1, [len(r) for r in rows[1:]]]))\n";
-    let out = std::process::Command::new("/usr/bin/python3")
-        .args(["-c", script, path.to_str().unwrap()])
-        .output()
-        .expect("running /usr/bin/python3");
-    assert!(
-        out.status.success(),
-        "python csv could not read {}: {}",
-        path.display(),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let out = python_on(script, path, "python csv");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     let header = v[0]
         .as_array()
         .unwrap()
@@ -1104,17 +1054,8 @@ fn post_report_on_the_exact_nonlinear_wave() {
     // The CSVs, read by Python's csv module: headers, row and column counts.
     let (h, n, cols) = python_csv(&dir.join("checks.csv"));
     assert_eq!(
-        h,
-        [
-            "check",
-            "data",
-            "item",
-            "value",
-            "slope",
-            "slope s.e.",
-            "pass",
-            "detail"
-        ]
+        h.join(","),
+        "check,data,item,value,slope,slope s.e.,pass,detail"
     );
     assert!(
         n >= 20 && cols.iter().all(|c| *c == 8),
@@ -1219,32 +1160,21 @@ fn post_report_rejects_a_bad_section() {
     let d = tmp.path();
     synthetic_case(d);
     let base = "case: case\nprobes:\n  - {name: g, kind: elevation, x: [1.0]}\n  - {name: p, kind: points, points: [[1, 0.2]]}\n";
-    // no paddle in the case and no wave given
-    let e = fails(
-        d,
-        &format!("{base}report: {{time: 1, x_range: [0.5, 3]}}\n"),
-        &[],
-    );
-    assert!(e.contains("report.wave"), "{e}");
-    // gauges naming a set that is not an elevation set
-    let e = fails(d, &format!("{base}report: {{time: 1, x_range: [0.5, 3], gauges: p, wave: {{height: 0.06, period: 1}}}}\n"), &[]);
-    assert!(
-        e.contains("lines.yaml:5")
-            && e.contains("report.gauges")
-            && e.contains("not an elevation set"),
-        "{e}"
-    );
-    let e = fails(
-        d,
-        &format!(
-            "{base}report: {{time: 1, x_range: [0.5, 30], wave: {{height: 0.06, period: 1}}}}\n"
+    for (report, wants) in [
+        // no paddle in the case and no wave given
+        ("{time: 1, x_range: [0.5, 3]}", &["report.wave"][..]),
+        // gauges naming a set that is not an elevation set
+        (
+            "{time: 1, x_range: [0.5, 3], gauges: p, wave: {height: 0.06, period: 1}}",
+            &["lines.yaml:5", "report.gauges", "not an elevation set"],
         ),
-        &[],
-    );
-    assert!(
-        e.contains("report.x_range") && e.contains("outside the case's domain"),
-        "{e}"
-    );
+        (
+            "{time: 1, x_range: [0.5, 30], wave: {height: 0.06, period: 1}}",
+            &["report.x_range", "outside the case's domain"],
+        ),
+    ] {
+        fails_with(d, &format!("{base}report: {report}\n"), wants);
+    }
     // a phase-average window holding too few frames (frames every 0.05 s): not an error
     // (a short run's file stays usable) but the section skipped with one warning, and said so
     // in report.json
@@ -1342,12 +1272,13 @@ fn post_compares_runs_and_takes_set_overrides() {
     assert!(shift.min(l - shift) < DP, "crest moved {dx} m");
     assert_eq!(rows[2]["found"], false);
     let md = std::fs::read_to_string(tmp.path().join("second/report/report.md")).unwrap();
-    assert!(md.contains("## 5. Runs compared"), "{md}");
-    assert!(md.contains("| | at 2 s | at 1.6 s |"), "{md}");
-    assert!(
-        md.contains("- `not run`: missing: no case directory out/none"),
-        "{md}"
-    );
+    for want in [
+        "## 5. Runs compared",
+        "| | at 2 s | at 1.6 s |",
+        "- `not run`: missing: no case directory out/none",
+    ] {
+        assert!(md.contains(want), "{want}: {md}");
+    }
     for stem in [
         "compare_surface",
         "compare_height",

@@ -2,7 +2,7 @@
 //! on the CPU backend, with a different thread count), SIGKILL and SIGINT mid-run, a second
 //! Ctrl-C, damaged checkpoints and frames, blow-up diagnosis, the resource estimate.
 
-use crate::harness::{bin, run, run_ok};
+use crate::harness::{bin, run, run_ok, run_ok_stderr};
 use flume_core::layout::CaseDir;
 use flume_core::vtk::{read_frame, read_series};
 use std::path::Path;
@@ -36,24 +36,27 @@ fn generate(cwd: &Path, name: &str, yaml: &str) -> CaseDir {
     CaseDir::new(out)
 }
 
+/// The solver on `dir` on the CPU with 2 threads and the `extra` arguments, asserting success;
+/// its stderr.
+fn solve_on_2_threads(dir: &CaseDir, extra: &[&str], cwd: &Path) -> String {
+    let mut args = vec![
+        dir.root.to_str().unwrap(),
+        "--device",
+        "cpu",
+        "--threads",
+        "2",
+    ];
+    args.extend_from_slice(extra);
+    run_ok_stderr("solver", &args, cwd)
+}
+
 /// The uninterrupted reference run of [`DAM`] on 2 threads (made once).
 fn reference() -> &'static CaseDir {
     static REF: OnceLock<(tempfile::TempDir, CaseDir)> = OnceLock::new();
     &REF.get_or_init(|| {
         let tmp = tempfile::tempdir().unwrap();
         let dir = generate(tmp.path(), "ref", DAM);
-        run_ok(
-            "solver",
-            &[
-                dir.root.to_str().unwrap(),
-                "--device",
-                "cpu",
-                "--threads",
-                "2",
-                "--quiet",
-            ],
-            tmp.path(),
-        );
+        solve_on_2_threads(&dir, &["--quiet"], tmp.path());
         (tmp, dir)
     })
     .1
@@ -171,20 +174,7 @@ fn sigkill_then_restart_equals_the_uninterrupted_run_bitwise() {
     let c = solver::checkpoint::read(&c).unwrap();
     assert!(c.time > 0.0 && c.time < 0.3);
 
-    let o = run(
-        "solver",
-        &[
-            dir.root.to_str().unwrap(),
-            "--device",
-            "cpu",
-            "--threads",
-            "2",
-            "--restart",
-        ],
-        tmp.path(),
-    );
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(o.status.success(), "{err}");
+    let err = solve_on_2_threads(&dir, &["--restart"], tmp.path());
     assert!(err.contains("restarting from"), "{err}");
     assert_same_outputs(reference, &dir);
 }
@@ -303,7 +293,7 @@ fn damaged_checkpoints_and_frames_are_refused_clearly() {
     let n = b.len();
     b[n / 2] ^= 0x40;
     std::fs::write(&ck[0].1, &b).unwrap();
-    let o = run(
+    let err = run_ok_stderr(
         "solver",
         &[
             d,
@@ -317,8 +307,6 @@ fn damaged_checkpoints_and_frames_are_refused_clearly() {
         ],
         cwd,
     );
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(o.status.success(), "{err}");
     assert!(
         err.contains("checksum") && err.contains("continuing from"),
         "{err}"
@@ -550,7 +538,7 @@ fn bad_flags_restarts_and_leftovers_are_handled() {
     std::fs::write(&stale, "half a row").unwrap();
     let mine = dir.root.join("notes.tmp");
     std::fs::write(&mine, "the user's").unwrap();
-    let o = run(
+    let err = run_ok_stderr(
         "solver",
         &[
             d,
@@ -563,8 +551,6 @@ fn bad_flags_restarts_and_leftovers_are_handled() {
         ],
         tmp.path(),
     );
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(o.status.success(), "{err}");
     assert!(
         err.contains("warning: --threads 100000 is more than this machine's"),
         "{err}"

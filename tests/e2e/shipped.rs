@@ -3,7 +3,7 @@
 //! succeed without overrides, write no NaN or inf in any CSV, report.md or report.json, and
 //! (for the flume) warn once for each report section a short run cannot support.
 
-use crate::harness::{repo, run, run_ok};
+use crate::harness::{repo, run, run_ok, succeeded};
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
@@ -84,13 +84,8 @@ fn non_finite_words(text: &str) -> Vec<String> {
 /// Asserts post succeeded, wrote `expected` (relative to `<case>/post`), and wrote no NaN or
 /// inf in any CSV, Markdown or JSON file; returns post's stderr.
 fn check_post(dir: &Path, out: &Output, expected: &[&str]) -> String {
+    succeeded(out, "post");
     let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert!(
-        out.status.success(),
-        "post failed ({:?}):\nstdout:\n{}\nstderr:\n{stderr}",
-        out.status,
-        String::from_utf8_lossy(&out.stdout)
-    );
     let post = dir.join("post");
     for f in expected {
         assert!(

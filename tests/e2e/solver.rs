@@ -25,6 +25,15 @@ pub(crate) fn generate(cwd: &Path, name: &str, yaml: &str) -> CaseDir {
     CaseDir::new(out)
 }
 
+/// [`generate`], then the solver with the case's settings: the case directory, the resolved
+/// case and the solver's stdout.
+fn generate_and_solve(cwd: &Path, name: &str, yaml: &str) -> (CaseDir, ResolvedCase, String) {
+    let dir = generate(cwd, name, yaml);
+    let rc = ResolvedCase::load(&dir.case_file()).unwrap();
+    let out = run_ok("solver", &[dir.root.to_str().unwrap()], cwd);
+    (dir, rc, out)
+}
+
 /// A gauge CSV: header and rows (empty cells as NaN).
 fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
     let mut r = csv::Reader::from_path(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
@@ -105,9 +114,7 @@ geometry:
 #[test]
 fn still_tank_is_hydrostatic() {
     let tmp = tempfile::tempdir().unwrap();
-    let dir = generate(tmp.path(), "tank", STILL_TANK);
-    let rc = ResolvedCase::load(&dir.case_file()).unwrap();
-    let out = run_ok("solver", &[dir.root.to_str().unwrap()], tmp.path());
+    let (dir, rc, out) = generate_and_solve(tmp.path(), "tank", STILL_TANK);
     assert!(out.contains("particle-steps/s"), "no summary line: {out}");
 
     // No particle lost, all frames there, the run log complete.
@@ -390,9 +397,7 @@ fn up_crossings(rows: &[(f64, f64)], t0: f64, t1: f64) -> Vec<f64> {
 #[test]
 fn reduced_flume_makes_the_wave() {
     let tmp = tempfile::tempdir().unwrap();
-    let dir = generate(tmp.path(), "reduced", REDUCED_FLUME);
-    let rc = ResolvedCase::load(&dir.case_file()).unwrap();
-    let out = run_ok("solver", &[dir.root.to_str().unwrap()], tmp.path());
+    let (dir, rc, out) = generate_and_solve(tmp.path(), "reduced", REDUCED_FLUME);
     eprintln!("{}", out.trim());
     let (h, elev) = read_csv(&dir.gauges_dir().join("elevation.csv"));
     assert_eq!(h[1], "eta at x=2.7 m [m]");

@@ -7,6 +7,9 @@ use flume_core::vtk::{read_frame, write_frame, FrameOptions};
 use proptest::prelude::*;
 use std::path::Path;
 
+mod common;
+use common::splice_line;
+
 const CASE: &str = include_str!("../../../cases/flume.yaml");
 
 fn frame_bytes() -> Vec<u8> {
@@ -36,13 +39,7 @@ proptest! {
 
     #[test]
     fn case_parser_survives_line_edits(line in 0usize..30, cut in 0usize..40, insert in "[ -~]{0,12}") {
-        let mut lines: Vec<String> = CASE.lines().map(String::from).collect();
-        let i = line % lines.len();
-        let l = &mut lines[i];
-        let at = cut.min(l.len());
-        l.truncate(at);
-        l.push_str(&insert);
-        parse_case(&lines.join("\n"));
+        parse_case(&splice_line(CASE, line, cut, &insert));
     }
 
     #[test]

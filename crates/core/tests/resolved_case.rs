@@ -6,6 +6,9 @@ use flume_core::resolve::ResolvedCase;
 use proptest::prelude::*;
 use std::path::Path;
 
+mod common;
+use common::splice_line;
+
 const TANK: &str = include_str!("../../../tests/fixtures/resolved_still_tank.yaml");
 const FLUME: &str = include_str!("../../../tests/fixtures/resolved_flume.yaml");
 
@@ -75,114 +78,80 @@ fn gencase_output_is_valid() {
 fn hand_edited_values_are_refused_with_line_and_field() {
     let t = TANK;
     let l = |s| Some(line_of(t, s));
-    refused(&edit(t, "dp:", "dp: -0.02"), "dp", l("dp:"), "positive");
-    refused(&edit(t, "dp:", "dp: .nan"), "dp", l("dp:"), "positive");
-    // dp alone changed: h and the mass belong to another spacing
-    refused(
-        &edit(t, "dp:", "dp: 0.01"),
-        "derived.h",
-        l("h:"),
-        "does not match",
-    );
-    refused(&edit(t, "h:", "h: .inf"), "derived.h", l("h:"), "positive");
-    refused(&edit(t, "c0:", "c0: 0"), "derived.c0", l("c0:"), "positive");
-    refused(
-        &edit(t, "b:", "b: 1.0"),
-        "derived.b",
-        l("b:"),
-        "does not match",
-    );
-    refused(
-        &edit(t, "mass:", "mass: -0.4"),
-        "derived.mass",
-        l("mass:"),
-        "positive",
-    );
-    refused(
-        &edit(t, "dt_initial:", "dt_initial: .nan"),
-        "derived.dt_initial",
-        l("dt_initial:"),
-        "positive",
-    );
-    refused(
-        &edit(t, "tout:", "tout: 0"),
-        "run.tout",
-        l("tout:"),
-        "positive",
-    );
-    refused(
-        &edit(t, "tmax:", "tmax: -1"),
-        "run.tmax",
-        l("tmax:"),
-        "positive",
-    );
-    refused(
-        &edit(t, "hdp:", "hdp: .nan"),
-        "constants.hdp",
-        l("hdp:"),
-        "positive",
-    );
-    refused(
-        &edit(t, "total:", "total: 1797"),
-        "counts.total",
-        l("total:"),
-        "fluid + fixed",
-    );
-    refused(
-        &edit(t, "fluid: 1250", "fluid: 18446744073709551615"),
-        "counts.total",
-        l("total:"),
-        "fluid + fixed",
-    );
+    for (from, to, field, line, want) in [
+        ("dp:", "dp: -0.02", "dp", "dp:", "positive"),
+        ("dp:", "dp: .nan", "dp", "dp:", "positive"),
+        // dp alone changed: h and the mass belong to another spacing
+        ("dp:", "dp: 0.01", "derived.h", "h:", "does not match"),
+        ("h:", "h: .inf", "derived.h", "h:", "positive"),
+        ("c0:", "c0: 0", "derived.c0", "c0:", "positive"),
+        ("b:", "b: 1.0", "derived.b", "b:", "does not match"),
+        ("mass:", "mass: -0.4", "derived.mass", "mass:", "positive"),
+        (
+            "dt_initial:",
+            "dt_initial: .nan",
+            "derived.dt_initial",
+            "dt_initial:",
+            "positive",
+        ),
+        ("tout:", "tout: 0", "run.tout", "tout:", "positive"),
+        ("tmax:", "tmax: -1", "run.tmax", "tmax:", "positive"),
+        ("hdp:", "hdp: .nan", "constants.hdp", "hdp:", "positive"),
+        (
+            "total:",
+            "total: 1797",
+            "counts.total",
+            "total:",
+            "fluid + fixed",
+        ),
+        (
+            "fluid: 1250",
+            "fluid: 18446744073709551615",
+            "counts.total",
+            "total:",
+            "fluid + fixed",
+        ),
+        ("name:", "name: ../../x", "name", "name:", "one folder name"),
+        (
+            "particles:",
+            "particles: ../../elsewhere.vtk",
+            "particles",
+            "particles:",
+            "inside the case directory",
+        ),
+        // a domain that is not a box: its max x below its min
+        ("- 1.1378822509939086", "- -1.0", "domain", "domain:", "box"),
+        // gauges outside the domain or at NaN
+        (
+            "- 0.5",
+            "- 7.5",
+            "gauges.elevation",
+            "elevation:",
+            "outside the domain",
+        ),
+        ("- 0.4", "- .nan", "gauges.points", "points:", "finite"),
+        (
+            "- 0.4",
+            "- 9.0",
+            "gauges.points",
+            "points:",
+            "outside the domain",
+        ),
+        (
+            "interval:",
+            "interval: 0",
+            "gauges.interval",
+            "interval:",
+            "positive",
+        ),
+    ] {
+        refused(&edit(t, from, to), field, l(line), want);
+    }
     refused(
         &edit(&edit(t, "fluid: 1250", "fluid: 0"), "total:", "total: 546"),
         "counts.fluid",
         l("fluid: 1250"),
         "no fluid",
-    );
-    refused(
-        &edit(t, "name:", "name: ../../x"),
-        "name",
-        l("name:"),
-        "one folder name",
-    );
-    refused(
-        &edit(t, "particles:", "particles: ../../elsewhere.vtk"),
-        "particles",
-        l("particles:"),
-        "inside the case directory",
-    );
-    // a domain that is not a box: its max x below its min
-    refused(
-        &edit(t, "- 1.1378822509939086", "- -1.0"),
-        "domain",
-        l("domain:"),
-        "box",
-    );
-    // gauges outside the domain or at NaN
-    refused(
-        &edit(t, "- 0.5", "- 7.5"),
-        "gauges.elevation",
-        l("elevation:"),
-        "outside the domain",
-    );
-    refused(
-        &edit(t, "- 0.4", "- .nan"),
-        "gauges.points",
-        l("points:"),
-        "finite",
-    );
-    refused(
-        &edit(t, "- 0.4", "- 9.0"),
-        "gauges.points",
-        l("points:"),
-        "outside the domain",
-    );
-    refused(
-        &edit(t, "interval:", "interval: 0"),
-        "gauges.interval",
-        l("interval:"),
-        "positive",
     );
     // the paddle's law
     let f = FLUME;
@@ -262,12 +231,6 @@ proptest! {
 
     #[test]
     fn cut_and_spliced_lines_never_panic(line in 0usize..100, cut in 0usize..60, insert in "[ -~]{0,16}") {
-        let mut lines: Vec<String> = TANK.lines().map(String::from).collect();
-        let i = line % lines.len();
-        let l = &mut lines[i];
-        let at = cut.min(l.len());
-        l.truncate(at);
-        l.push_str(&insert);
-        parse_validate(&lines.join("\n"));
+        parse_validate(&splice_line(TANK, line, cut, &insert));
     }
 }

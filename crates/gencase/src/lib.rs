@@ -654,6 +654,19 @@ mod tests {
         generate(&case, p, text)
     }
 
+    /// The x of the generated particles whose kind `keep` accepts.
+    fn xs<'a>(
+        g: &'a Generated,
+        keep: impl Fn(Kind) -> bool + 'a,
+    ) -> impl Iterator<Item = f64> + 'a {
+        let ps = &g.particles;
+        ps.pos
+            .iter()
+            .zip(&ps.kind)
+            .filter(move |(_, k)| keep(**k))
+            .map(|(p, _)| p[0])
+    }
+
     #[test]
     fn resolved_constants_of_the_paper_flume() {
         let g = gen(FLUME).unwrap();
@@ -728,14 +741,7 @@ mod tests {
             }
         }
         // and the bed runs under the paddle's whole back stroke
-        let bed_start = g
-            .particles
-            .pos
-            .iter()
-            .zip(&g.particles.kind)
-            .filter(|(_, k)| **k == Kind::Fixed)
-            .map(|(p, _)| p[0])
-            .fold(f64::INFINITY, f64::min);
+        let bed_start = xs(&g, |k| k == Kind::Fixed).fold(f64::INFINITY, f64::min);
         assert!(bed_start < -(e + 4.0 * 0.02));
     }
 
@@ -757,20 +763,32 @@ mod tests {
                     .unwrap()
             )
         );
-        let e = err_of(&FLUME.replace(
-            "beach: {slope: 0.1, length: 17.0}",
-            "beach: {slope: 0.1, length: 17.0}\n  length: 20.0",
-        ));
-        assert_eq!(e.field, "flume.beach.length");
-        assert!(e.message.contains("longer than the flume"), "{e}");
-        let e = err_of(&FLUME.replace("flat_length: 11.0", "flat_length: 0.03"));
-        assert!(e.message.contains("reaches the beach"), "{e}");
-        let e = err_of(&FLUME.replace(
-            "flat_length: 11.0",
-            "flat_length: 11.0\n  back_length: 0.05",
-        ));
-        assert_eq!(e.field, "flume.back_length");
-        assert!(e.message.contains("leaves the tank"), "{e}");
+        for (from, to, field, want) in [
+            (
+                "beach: {slope: 0.1, length: 17.0}",
+                "beach: {slope: 0.1, length: 17.0}\n  length: 20.0",
+                Some("flume.beach.length"),
+                "longer than the flume",
+            ),
+            (
+                "flat_length: 11.0",
+                "flat_length: 0.03",
+                None,
+                "reaches the beach",
+            ),
+            (
+                "flat_length: 11.0",
+                "flat_length: 11.0\n  back_length: 0.05",
+                Some("flume.back_length"),
+                "leaves the tank",
+            ),
+        ] {
+            let e = err_of(&FLUME.replace(from, to));
+            if let Some(field) = field {
+                assert_eq!(e.field, field);
+            }
+            assert!(e.message.contains(want), "{e}");
+        }
         let e = err_of(&FLUME.replace("dp: 0.02", "dp: 0"));
         assert_eq!((e.field.as_str(), e.line), ("dp", Some(5)));
     }
@@ -822,21 +840,9 @@ mod tests {
     fn underwater_beach_gets_an_end_wall() {
         let g = gen(&FLUME.replace("length: 17.0", "length: 5.0")).unwrap();
         assert!(g.warnings.iter().any(|w| w.contains("end wall")));
-        let xmax = g
-            .particles
-            .pos
-            .iter()
-            .map(|p| p[0])
-            .fold(f64::NEG_INFINITY, f64::max);
+        let xmax = xs(&g, |_| true).fold(f64::NEG_INFINITY, f64::max);
         assert!(xmax > 16.0 && xmax < 16.1, "end wall at {xmax}");
-        let fmax = g
-            .particles
-            .pos
-            .iter()
-            .zip(&g.particles.kind)
-            .filter(|(_, k)| **k == Kind::Fluid)
-            .map(|(p, _)| p[0])
-            .fold(f64::NEG_INFINITY, f64::max);
+        let fmax = xs(&g, |k| k == Kind::Fluid).fold(f64::NEG_INFINITY, f64::max);
         assert!(fmax < 16.0);
     }
     const TANK: &str = "name: t\ndp: 0.02\ngeometry:\n  fluid:\n    - box: {min: [0, 0], max: [1, 0.5]}\n  walls:\n    - polyline: [[0, 0.8], [0, 0], [1, 0], [1, 0.8]]\n";

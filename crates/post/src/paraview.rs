@@ -529,22 +529,18 @@ mod tests {
     #[test]
     fn relative_paths_go_through_the_common_folder() {
         let rel = |a: &str, b: &str| relative(Path::new(a), Path::new(b));
-        assert_eq!(
-            rel("/tmp/c/post", "/tmp/c/frames/p.series").as_deref(),
-            Some("../frames/p.series")
-        );
-        assert_eq!(
-            rel("/tmp/c/post", "/tmp/c/post/vtk/g.series").as_deref(),
-            Some("vtk/g.series")
-        );
-        assert_eq!(
-            rel("/tmp/c/./x/../post", "/tmp/c/frames/p").as_deref(),
-            Some("../frames/p")
-        );
-        assert_eq!(
-            rel("/tmp/a/b/post", "/tmp/c/p").as_deref(),
-            Some("../../../c/p")
-        );
+        for (from, to, want) in [
+            (
+                "/tmp/c/post",
+                "/tmp/c/frames/p.series",
+                "../frames/p.series",
+            ),
+            ("/tmp/c/post", "/tmp/c/post/vtk/g.series", "vtk/g.series"),
+            ("/tmp/c/./x/../post", "/tmp/c/frames/p", "../frames/p"),
+            ("/tmp/a/b/post", "/tmp/c/p", "../../../c/p"),
+        ] {
+            assert_eq!(rel(from, to).as_deref(), Some(want), "{from} to {to}");
+        }
         // nothing shared below the root: absolute
         assert_eq!(rel("/home/u/post", "/tmp/c/p"), None);
         assert_eq!(rel("/a", "/a"), None);
@@ -554,13 +550,14 @@ mod tests {
     fn the_script_opens_the_series_relative_to_itself() {
         let dir = tempfile::tempdir().unwrap();
         let text = sample(dir.path());
-        assert!(
-            text.contains("PARTICLES = \"../frames/parts.vtk.series\"\n"),
-            "{text}"
-        );
-        assert!(text.contains("(\"gauges\", \"vtk/gauges.vtk.series\", False)"));
-        assert!(text.contains("(\"field\", \"vtk/field.vtk.series\", True)"));
-        assert!(text.contains("os.path.dirname(os.path.abspath(__file__))"));
+        for want in [
+            "PARTICLES = \"../frames/parts.vtk.series\"\n",
+            "(\"gauges\", \"vtk/gauges.vtk.series\", False)",
+            "(\"field\", \"vtk/field.vtk.series\", True)",
+            "os.path.dirname(os.path.abspath(__file__))",
+        ] {
+            assert!(text.contains(want), "{want}: {text}");
+        }
         // the absolute folder appears only as the fallback for a missing __file__
         let abs = normalized(dir.path()).to_string_lossy().into_owned();
         let with_abs: Vec<&str> = text.lines().filter(|l| l.contains(&abs)).collect();
@@ -572,28 +569,36 @@ mod tests {
     fn the_script_shows_the_fluid_coloured_over_the_series() {
         let text = script(Path::new("/tmp/c/frames/parts.vtk.series"), &[]);
         // a Threshold on Type keeping 0 (fluid); the boundary only on --boundary
-        assert!(text.contains("fluid = Threshold(Input=parts)"));
-        assert!(text.contains("fluid.Scalars = ['POINTS', 'Type']"));
-        assert!(text.contains("fluid.LowerThreshold = 0\n"));
-        assert!(text.contains("fluid.UpperThreshold = 0\n"));
-        assert!(text.contains("if OPTS.boundary and 'Type' in arrays:"));
-        assert!(text.contains("Hide(parts, view)"));
-        // the range over every frame, fixed after the ColorBy calls (which rescale)
-        assert!(text.contains("for t in scan:\n    fluid.UpdatePipeline(t)"));
-        assert!(text.contains("'AutomaticRescaleRangeMode', 'Never'"));
+        for want in [
+            "fluid = Threshold(Input=parts)",
+            "fluid.Scalars = ['POINTS', 'Type']",
+            "fluid.LowerThreshold = 0\n",
+            "fluid.UpperThreshold = 0\n",
+            "if OPTS.boundary and 'Type' in arrays:",
+            "Hide(parts, view)",
+            // the range over every frame, fixed after the ColorBy calls (which rescale)
+            "for t in scan:\n    fluid.UpdatePipeline(t)",
+            "'AutomaticRescaleRangeMode', 'Never'",
+        ] {
+            assert!(text.contains(want), "{want}");
+        }
         let rescale = text.find("f.RescaleTransferFunction(lo, hi)").unwrap();
         let last_color_by = text.rfind("ColorBy(").unwrap();
         assert!(rescale > last_color_by, "a later ColorBy resets the range");
         assert!(!text.contains("RescaleTransferFunctionToDataRange("));
         // velocity magnitude by default, a titled colour bar, a 2-D x-z camera
-        assert!(text.contains("OPTS.color or next((a for a in ('Vel'"));
-        assert!(text.contains("'Vel': 'm/s', 'Press': 'Pa'"));
-        assert!(text.contains("bar.Title = title"));
-        assert!(text.contains("view.CameraParallelProjection = 1"));
-        assert!(text.contains("view.CameraViewUp = [0.0, 0.0, 1.0]"));
-        assert!(text.contains("view.CameraPosition = [cx, -10.0 * max(w, h), cz]"));
-        // pictures and the documented options
-        assert!(text.contains("SaveScreenshot(path, view, ImageResolution=[W, H])"));
+        for want in [
+            "OPTS.color or next((a for a in ('Vel'",
+            "'Vel': 'm/s', 'Press': 'Pa'",
+            "bar.Title = title",
+            "view.CameraParallelProjection = 1",
+            "view.CameraViewUp = [0.0, 0.0, 1.0]",
+            "view.CameraPosition = [cx, -10.0 * max(w, h), cz]",
+            // pictures and the documented options
+            "SaveScreenshot(path, view, ImageResolution=[W, H])",
+        ] {
+            assert!(text.contains(want), "{want}");
+        }
         for opt in [
             "--png",
             "--animation",

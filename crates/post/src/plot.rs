@@ -506,9 +506,13 @@ mod tests {
                 "gauge{g:02} missing"
             );
         }
-        assert!(svg.contains("gauge07 (dry: no fluid)"));
-        assert!(svg.contains("panel 1 of 2: curves 1 to 10 of 12"));
-        assert!(svg.contains("panel 2 of 2: curves 11 to 12 of 12"));
+        for want in [
+            "gauge07 (dry: no fluid)",
+            "panel 1 of 2: curves 1 to 10 of 12",
+            "panel 2 of 2: curves 11 to 12 of 12",
+        ] {
+            assert!(svg.contains(want), "{want}: {svg}");
+        }
         // ten or fewer: one panel, the title as given
         let d = write_counted(
             &dir.path().join("few"),

@@ -166,15 +166,13 @@ fn compare_reads_reports_on_disk_and_tabulates_them() {
     assert!(cell(2, "missing").contains("gencase"), "{:?}", rows[2]);
 
     // the markdown: the found runs as columns, the missing one as a line, the old one's gaps
-    assert!(md.contains("| | dp 0.03 | dp 0.04 |"), "{md}");
-    assert!(
-        md.contains("| Constantin's checks passed | 2/3 | 2/3 |"),
-        "{md}"
-    );
-    assert!(
-        md.contains("- `dp 0.02`: missing: no case directory"),
-        "{md}"
-    );
+    for want in [
+        "| | dp 0.03 | dp 0.04 |",
+        "| Constantin's checks passed | 2/3 | 2/3 |",
+        "- `dp 0.02`: missing: no case directory",
+    ] {
+        assert!(md.contains(want), "{want}: {md}");
+    }
     assert!(md.contains("`dp 0.04`: its report") && md.contains("lacks the sampled surface"));
     // the plots: the old run has no surface, bed line or profile, but has gauges
     for stem in [

@@ -5,6 +5,10 @@ use post::probes::{validate, LinesFile, Source};
 use proptest::prelude::*;
 use std::path::Path;
 
+#[path = "../../core/tests/common/mod.rs"]
+mod common;
+use common::splice_line;
+
 const LINES: &str = include_str!("../../../cases/lines.yaml");
 
 fn parse(text: &str) {
@@ -19,13 +23,7 @@ proptest! {
 
     #[test]
     fn probes_parser_survives_line_edits(line in 0usize..200, cut in 0usize..60, insert in "[ -~]{0,12}") {
-        let mut lines: Vec<String> = LINES.lines().map(String::from).collect();
-        let i = line % lines.len();
-        let l = &mut lines[i];
-        let at = cut.min(l.len());
-        l.truncate(at);
-        l.push_str(&insert);
-        parse(&lines.join("\n"));
+        parse(&splice_line(LINES, line, cut, &insert));
     }
 
     #[test]

@@ -10,16 +10,22 @@ fn parse(text: &str) -> Result<LinesFile, CaseError> {
     Ok(lf)
 }
 
-fn expand_all(text: &str) -> Result<Vec<ProbeSet>, CaseError> {
-    let lf = parse(text)?;
-    let case = crate::testutil::case(
+/// The case the probe sets are checked against: dp 0.02, depth 1.4, domain (-0.5, -0.5) to
+/// (12, 2).
+fn flume_case() -> flume_core::ResolvedCase {
+    crate::testutil::case(
         0.02,
         1.4,
         BoxSpec {
             min: [-0.5, -0.5],
             max: [12.0, 2.0],
         },
-    );
+    )
+}
+
+fn expand_all(text: &str) -> Result<Vec<ProbeSet>, CaseError> {
+    let lf = parse(text)?;
+    let case = flume_case();
     let src = Source {
         file: Path::new("lines.yaml"),
         text,
@@ -175,6 +181,18 @@ fn the_sample_lines_file_fits_the_papers_flume() {
     assert_eq!(r.phase_average.as_ref().map(|p| p.x), Some(5.0));
 }
 
+/// `text` refused at `field`, on line `line` (on some line where `None`), the message
+/// containing `want`.
+fn refused(text: &str, field: &str, line: Option<usize>, want: &str) {
+    let e = parse(text).unwrap_err();
+    assert_eq!(e.field, field, "{e}");
+    match line {
+        Some(line) => assert_eq!(e.line, Some(line), "{e}"),
+        None => assert!(e.line.is_some(), "{e}"),
+    }
+    assert!(e.message.contains(want), "{text}: {e}");
+}
+
 #[test]
 fn report_section_errors_name_their_field() {
     let base = "probes:\n  - {name: g, kind: elevation, x: [1.0]}\n";
@@ -191,9 +209,7 @@ fn report_section_errors_name_their_field() {
             "report.modes",
         ),
     ] {
-        let e = parse(&format!("{base}{extra}")).unwrap_err();
-        assert_eq!(e.field, field, "{e}");
-        assert_eq!(e.line, Some(line), "{e}");
+        refused(&format!("{base}{extra}"), field, Some(line), "");
     }
     let e = parse(&format!(
         "{base}report: {{time: 1, x_range: [0, 1], tme: 2}}\n"
@@ -348,22 +364,12 @@ fn crest_and_report_sizes_are_capped() {
             "inf is not a time",
         ),
     ] {
-        let e = parse(&format!("{base}{extra}")).unwrap_err();
-        assert_eq!(e.field, field, "{e}");
-        assert!(e.line.is_some(), "{e}");
-        assert!(e.message.contains(want), "{extra}: {e}");
+        refused(&format!("{base}{extra}"), field, None, want);
     }
     // against the case: a crest search along 1e300 m at spacing dp
     let text = format!("{base}crests:\n  - {{time: 1, x_range: [0, 1e300]}}\n");
     let lf = parse(&text).unwrap();
-    let case = crate::testutil::case(
-        0.02,
-        1.4,
-        BoxSpec {
-            min: [-0.5, -0.5],
-            max: [12.0, 2.0],
-        },
-    );
+    let case = flume_case();
     let src = Source {
         file: Path::new("lines.yaml"),
         text: &text,
@@ -490,10 +496,7 @@ report:
             "after the run's end",
         ),
     ] {
-        let e = parse(&format!("{base}{extra}")).unwrap_err();
-        assert_eq!(e.field, field, "{e}");
-        assert_eq!(e.line, Some(line), "{e}");
-        assert!(e.message.contains(want), "{extra}: {e}");
+        refused(&format!("{base}{extra}"), field, Some(line), want);
     }
 }
 
