@@ -19,13 +19,11 @@ fn damping_weight(s: f32) -> f32 {
 @compute @workgroup_size(256)
 fn main(inv: Invocation) {
     let i = invocation_index(inv);
-    if (i >= S.n_alive) {
+    // `||` short-circuits: parts[i] is read only for i < n_alive
+    if (i >= S.n_alive || kind_of(parts[i].tag) != FLUID) {
         return;
     }
     let p = parts[i];
-    if (kind_of(p.tag) != FLUID) {
-        return;
-    }
     let x = f32(p.cell.x) * K.cell + p.off.x;
     let w = damping_weight((x - K.damp_start) * K.damp_inv_len);
     parts[i].vel = p.vel * exp(-K.damp_rate * w * S.dt);

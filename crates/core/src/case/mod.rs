@@ -17,7 +17,9 @@ pub use crate::error::CaseError;
 pub use crate::yaml_input::{parse_yaml, read_yaml};
 pub use checks::*;
 pub use constants::*;
-pub use damping::{DampingZone, DEFAULT_STRENGTH as DEFAULT_DAMPING_STRENGTH};
+pub use damping::{
+    weight as damping_weight, DampingZone, DEFAULT_STRENGTH as DEFAULT_DAMPING_STRENGTH,
+};
 pub use geometry::*;
 pub use preset::Preset;
 pub use run::*;

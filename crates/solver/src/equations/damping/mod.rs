@@ -7,7 +7,8 @@
 //! reflection small.
 //!
 //! The arithmetic is f32 on the particle's abscissa from the grid's origin, as in
-//! `shaders/damping.wgsl`.
+//! `shaders/damping.wgsl`; the profile is the case's own function (in f64: the f32 argument
+//! is exact in f64, and the parity test holds the two sides together).
 
 pub mod gpu;
 
@@ -17,26 +18,15 @@ mod gpu_tests;
 use super::integration::ALIVE;
 use super::Particle;
 use crate::step::Consts;
+use flume_core::case::damping_weight as weight;
 use flume_core::particles::Kind;
 use rayon::prelude::*;
-
-/// The zone's profile in f32, the same function as `flume_core::case::damping::weight`.
-#[inline]
-pub fn weight(s: f32) -> f32 {
-    if s >= 1.0 {
-        1.0
-    } else if s > 0.0 {
-        s * s
-    } else {
-        0.0
-    }
-}
 
 /// The factor a velocity is multiplied by over a step `dt` at abscissa `x` (from the grid's
 /// origin): 1 outside the zone, and 1 wherever there is no zone (`k.damp_rate == 0`).
 #[inline]
 pub fn factor(x: f32, k: &Consts, dt: f32) -> f32 {
-    let w = weight((x - k.damp_start) * k.damp_inv_len);
+    let w = weight(((x - k.damp_start) * k.damp_inv_len) as f64) as f32;
     (-k.damp_rate * w * dt).exp()
 }
 
@@ -68,20 +58,6 @@ mod tests {
         p.damping = zone;
         let grid = Grid::new(&p);
         (Consts::new(&p, &grid), grid)
-    }
-
-    /// The f32 profile is the case's f64 one.
-    #[test]
-    fn the_profile_is_the_cases() {
-        let z = DampingZone {
-            x: [4.0, 6.0],
-            strength: 10.0,
-        };
-        for i in -10..=90 {
-            let x = i as f64 * 0.1;
-            let s = ((x - 4.0) / 2.0) as f32;
-            assert!((weight(s) as f64 - z.weight(x)).abs() < 1e-6, "x {x}");
-        }
     }
 
     /// Before the zone nothing changes; past its end the velocity decays at sigma_max; half-way
