@@ -95,9 +95,18 @@ struct Step {
     full_vel: f32,
     start_acc: f32,    // paddle acceleration at t (mDBC clone form, before the predictor)
     half_acc: f32,     // at t + dt/2 (before the corrector)
-    _p2: u32,
-    _p3: u32,
-    _p4: u32,
+    flap: u32,         // 1: a flap (docs/physics.md §8.6.2): half_off/full_off hold its angle
+                       // [rad], half_vel/full_vel its angular velocity, the cells 0
+    hinge_cx: i32,     // the flap's hinge as cell + offset
+    hinge_cz: i32,
+    hinge_ox: f32,
+    hinge_oz: f32,
+    _p5: u32,
+    _p6: u32,
+    _p7: u32,
+    _p8: u32,
+    _p9: u32,
+    _p10: u32,
 }
 
 // Which half step (0: predictor, 1: corrector) a pass serves.

@@ -1,7 +1,10 @@
 // Paddle pass: moving boundary particles are placed rigidly at rest + x_paddle(t) with velocity
 // x_paddle'(t), both from the host's exact law in f64 (docs/physics.md §8.2), handed over as a
 // cell count plus an f32 offset: at t + dt/2 after the predictor (stage 0), t + dt after the
-// corrector.
+// corrector. A flap (S.flap = 1, docs/physics.md §8.6.2) rotates them rigidly about its hinge by
+// the angle theta (in the *_off fields, its rate in *_vel): r = rest - hinge from the cell
+// difference and the f32 offsets (both small), r' = R(theta) r, position hinge + r' renormalized,
+// velocity theta' (r'_z, -r'_x).
 
 @group(0) @binding(1) var<uniform> S: Step;
 @group(0) @binding(2) var<uniform> G: Stage;
@@ -27,6 +30,19 @@ fn main(inv: Invocation) {
     }
     let rc = parts[i].rest_cell;
     let ro = parts[i].rest_off;
+    if (S.flap != 0u) {
+        let hc = vec2<i32>(S.hinge_cx, S.hinge_cz);
+        let ho = vec2<f32>(S.hinge_ox, S.hinge_oz);
+        let r = vec2<f32>(rc - hc) * K.cell + (ro - ho);
+        let c = cos(doff);
+        let s = sin(doff);
+        let rp = vec2<f32>(r.x * c + r.y * s, -r.x * s + r.y * c);
+        let qf = renormalize(hc, ho + rp);
+        parts[i].cell = qf.cell;
+        parts[i].off = qf.off;
+        parts[i].vel = vel * vec2<f32>(rp.y, -rp.x);
+        return;
+    }
     let q = renormalize(vec2<i32>(rc.x + dcell, rc.y), vec2<f32>(ro.x + doff, ro.y));
     parts[i].cell = q.cell;
     parts[i].off = q.off;

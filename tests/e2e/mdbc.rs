@@ -392,7 +392,11 @@ fn run_paddle(tmp: &Path, boundary: &str, form: &str) -> PaddleRun {
         &paddle_flume(boundary, form),
     );
     let rc = ResolvedCase::load(&dir.case_file()).unwrap();
-    let law = rc.paddle.as_ref().expect("the flume has a paddle").law;
+    let flume_core::paddle::PaddleLaw::Regular(law) =
+        rc.paddle.as_ref().expect("the flume has a paddle").law
+    else {
+        panic!("a regular wave keeps Madsen's law")
+    };
     run_ok(
         "solver",
         &[dir.root.to_str().unwrap(), "--quiet", "--device", "cpu"],

@@ -327,7 +327,11 @@ fn paddle_follows_the_law() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = generate(tmp.path(), "reduced", REDUCED_FLUME);
     let rc = ResolvedCase::load(&dir.case_file()).unwrap();
-    let law = rc.paddle.expect("the flume has a paddle").law;
+    let flume_core::paddle::PaddleLaw::Regular(law) =
+        rc.paddle.expect("the flume has a paddle").law
+    else {
+        panic!("a regular wave keeps Madsen's law")
+    };
     run_ok(
         "solver",
         &[

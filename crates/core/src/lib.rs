@@ -22,6 +22,8 @@ pub mod layout;
 pub mod locate;
 pub mod manifest;
 pub mod message;
+pub mod paddle;
+pub mod paddle_file;
 pub mod particles;
 pub mod resolve;
 pub mod sets;

@@ -2,14 +2,15 @@
 //! as gencase writes it to `case.yaml` in the case directory and the solver reads it.
 
 use crate::case::{BoxSpec, CaseError, CaseFile, Constants, GaugeSpec, RunSettings};
-use crate::waves::{LinearWave, PistonLaw};
+use crate::paddle::{MotionSource, PaddleKind, PaddleLaw};
+use crate::waves::LinearWave;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// Format tag of `case.yaml`.
 pub const RESOLVED_FORMAT: &str = "openflume-resolved-case";
 /// Version of `case.yaml`'s layout; readers reject other versions.
-pub const RESOLVED_VERSION: u32 = 1;
+pub const RESOLVED_VERSION: u32 = 2;
 
 /// The most particles a case may have: ids are 32-bit, and a count above 2^31 is a mistake
 /// (a dp far too small for the geometry), not a simulation this toolkit can run.
@@ -66,30 +67,57 @@ impl Derived {
     }
 }
 
-/// The moving paddle: its rest position and law.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// The moving paddle: its rest position, its kind and its law.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PaddleMotion {
     /// x of the paddle's face at rest [m].
     pub x0: f64,
-    /// The displacement law.
-    pub law: PistonLaw,
-    /// Target wave height H [m].
+    /// Piston (the default, left out) or flap.
+    #[serde(default, skip_serializing_if = "PaddleKind::is_piston")]
+    pub kind: PaddleKind,
+    /// A flap's hinge height above the bed [m]; it lies on the paddle's face (x = x0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hinge: Option<f64>,
+    /// What the motion was made from (default regular, left out).
+    #[serde(default, skip_serializing_if = "MotionSource::is_regular")]
+    pub source: MotionSource,
+    /// The law of the displacement [m] (piston) or the angle [rad] (flap).
+    pub law: PaddleLaw,
+    /// Target wave height H [m] (irregular: Hs; focused: twice the crest amplitude;
+    /// solitary: H; file: 0).
     pub wave_height: f64,
-    /// Wave period T [s].
+    /// Wave period T [s] (irregular, focused: Tp; solitary: the paddle's motion time; file:
+    /// the file's duration).
     pub period: f64,
     /// Still-water depth d [m].
     pub depth: f64,
-    /// Linear wavelength [m].
+    /// Linear wavelength at the period [m].
     pub wavelength: f64,
-    /// Linear wavenumber [1/m].
+    /// Linear wavenumber at the period [1/m].
     pub k: f64,
 }
 
 impl PaddleMotion {
-    /// The linear wave this paddle makes.
+    /// The linear wave this paddle makes (of its period).
     pub fn linear_wave(&self, g: f64) -> LinearWave {
         LinearWave::new(self.period, self.depth, g)
+    }
+
+    /// The target height and period of a regular wave; none for the other sources, whose
+    /// height and period are no target for post's regular-wave analyses.
+    pub fn regular_wave(&self) -> Option<(f64, f64)> {
+        self.source
+            .is_regular()
+            .then_some((self.wave_height, self.period))
+    }
+
+    /// The flap's hinge point [x, z] (none for a piston).
+    pub fn hinge_point(&self) -> Option<[f64; 2]> {
+        match self.kind {
+            PaddleKind::Piston => None,
+            PaddleKind::Flap => self.hinge.map(|z| [self.x0, z]),
+        }
     }
 }
 
@@ -245,6 +273,12 @@ impl ResolvedCase {
         self.gauges.check_in_domain(path, text, &self.domain)?;
         if let Some(p) = &self.paddle {
             p.validate(path, text)?;
+            if p.kind == PaddleKind::Flap && c.boundary == crate::case::BoundaryCondition::Mdbc {
+                return err(
+                    "constants.boundary",
+                    "mDBC with a flap is not supported yet: use `boundary: dbc`".into(),
+                );
+            }
         }
         if let Some(z) = self.still_water_level {
             if !z.is_finite() {
@@ -381,20 +415,35 @@ impl PaddleMotion {
         let err = |field: &str, msg: String| Err(CaseError::at_field(path, text, field, msg));
         let positive = |field: &str, v: f64| check_positive(path, text, field, v);
         let p = self;
-        for (field, v) in [
-            ("paddle.x0", p.x0),
-            ("paddle.law.stroke", p.law.stroke),
-            ("paddle.law.e2", p.law.e2),
-            ("paddle.law.omega", p.law.omega),
-            ("paddle.law.phase", p.law.phase),
-        ] {
-            if !v.is_finite() {
-                return err(field, format!("must be a finite number, got {v}"));
-            }
+        if !p.x0.is_finite() {
+            return err(
+                "paddle.x0",
+                format!("must be a finite number, got {}", p.x0),
+            );
         }
-        check_non_negative(path, text, "paddle.law.ramp_time", p.law.ramp_time)?;
+        if let Err((f, msg)) = p.law.check() {
+            return err(&format!("paddle.law.{f}"), msg);
+        }
+        match (p.kind, p.hinge) {
+            (PaddleKind::Flap, None) => {
+                return err("paddle.hinge", "a flap needs its hinge".into())
+            }
+            (PaddleKind::Flap, Some(l)) if !(l.is_finite() && l < p.depth) => {
+                return err(
+                    "paddle.hinge",
+                    format!(
+                        "{l} must be a finite height below the still water ({} m)",
+                        p.depth
+                    ),
+                )
+            }
+            (PaddleKind::Piston, Some(_)) => {
+                return err("paddle.hinge", "a piston has no hinge".into())
+            }
+            _ => {}
+        }
+        check_non_negative(path, text, "paddle.wave_height", p.wave_height)?;
         for (field, v) in [
-            ("paddle.wave_height", p.wave_height),
             ("paddle.period", p.period),
             ("paddle.depth", p.depth),
             ("paddle.wavelength", p.wavelength),

@@ -7,7 +7,6 @@ use crate::geometry::WallLine;
 use flume_core::case::{CaseError, FlumeSpec, Side};
 use flume_core::particles::Kind;
 use flume_core::resolve::PaddleMotion;
-use flume_core::waves::{validity_warnings, LinearWave, PistonLaw};
 use std::path::Path;
 
 /// The flume as primitives, with its paddle and the extent of everything that moves.
@@ -17,6 +16,10 @@ pub struct CompiledFlume {
     pub scene: Scene,
     /// The paddle's motion.
     pub paddle: PaddleMotion,
+    /// The paddle's signal for the case directory (`paddle_signal.csv`), if any.
+    pub signal: Option<String>,
+    /// How far the moving particles travel in x, at most \[m\] (the domain check).
+    pub reach: f64,
     /// Extent of the geometry including the paddle's whole path (min, max).
     pub extent: ([f64; 2], [f64; 2]),
     /// Warnings for the user.
@@ -35,40 +38,37 @@ pub fn compile(
     text: &str,
 ) -> Result<CompiledFlume, CaseError> {
     let err = |field: &str, msg: String| CaseError::at_field(file, text, field, msg);
-    let w = &f.paddle.wave;
-    let law = PistonLaw::madsen(
-        w.height,
-        w.period,
-        f.depth,
-        g,
-        w.order,
-        w.phase,
-        w.ramp_periods,
-    );
-    let wave = LinearWave::new(w.period, f.depth, g);
-    let excursion = law.max_excursion();
+    let motion = crate::wavemaker::compile(f, dp, g, file, text)?;
+    let [back_reach, excursion] = crate::wavemaker::reach(f, motion.range);
     let thickness = layers as f64 * dp;
-    let mut warnings = validity_warnings(w.height, &wave);
+    let mut warnings = motion.warnings.clone();
 
     if excursion >= f.flat_length {
-        return Err(err(
-            "flume.paddle.wave.height",
+        return Err(motion.stroke_field.error(
+            file,
+            text,
+            true,
             format!(
                 "the paddle's stroke (up to {excursion:.3} m forward) reaches the beach at x = {} m",
                 f.flat_length
             ),
         ));
     }
+    let excursion = excursion.max(back_reach);
     let needed_back = excursion + thickness + 2.0 * h;
     let back = match f.back_length {
-        Some(b) if b < excursion + thickness => {
-            return Err(err(
-                "flume.back_length",
-                format!(
-                    "the paddle leaves the tank: its back stroke reaches x = {:.3} m (stroke {excursion:.3} m plus {thickness:.3} m of paddle), behind the bed's end at x = -{b} m",
-                    -(excursion + thickness)
-                ),
-            ))
+        Some(b) if b < back_reach + thickness => {
+            let msg = format!(
+                "the paddle leaves the tank: its back stroke reaches x = {:.3} m (stroke {back_reach:.3} m plus {thickness:.3} m of paddle), behind the bed's end at x = -{b} m",
+                -(back_reach + thickness)
+            );
+            return Err(
+                if matches!(motion.stroke_field, crate::wavemaker::StrokeField::File(..)) {
+                    motion.stroke_field.error(file, text, false, msg)
+                } else {
+                    err("flume.back_length", msg)
+                },
+            );
         }
         Some(b) => b,
         None => needed_back,
@@ -111,7 +111,36 @@ pub fn compile(
         poly.extend([[x_end, f.depth], [0.0, f.depth]]);
         poly
     };
-    let paddle_region = Region::Box([-thickness, 0.0], [0.0, f.paddle.height]);
+    // The paddle: a plate of boundary layers up to its height; a flap hinged above the bed
+    // stands on a fixed wall below its hinge (nothing moves there, docs/physics.md §8.6.2).
+    let mut walls = Vec::new();
+    match (f.paddle.kind, f.paddle.hinge) {
+        (flume_core::case::PaddleKind::Flap, Some(l)) if l > 0.0 => {
+            let l = l.min(f.paddle.height);
+            walls.push(Wall::Solid(
+                Region::Box([-thickness, 0.0], [0.0, l]),
+                Kind::Fixed,
+                Some([1.0, 0.0]),
+            ));
+            walls.push(Wall::Solid(
+                Region::Box([-thickness, l], [0.0, f.paddle.height]),
+                Kind::Moving,
+                Some([1.0, 0.0]),
+            ));
+        }
+        _ => walls.push(Wall::Solid(
+            Region::Box([-thickness, 0.0], [0.0, f.paddle.height]),
+            Kind::Moving,
+            Some([1.0, 0.0]),
+        )),
+    }
+    walls.push(Wall::Line(
+        WallLine {
+            points: bed,
+            side: Side::Right,
+        },
+        layers,
+    ));
     let scene = Scene {
         dp,
         fluid: vec![FluidRegion {
@@ -119,51 +148,58 @@ pub fn compile(
             surface: f.depth,
             rows: flume_core::case::Rows::Lattice,
         }],
-        walls: vec![
-            Wall::Solid(paddle_region, Kind::Moving, Some([1.0, 0.0])),
-            Wall::Line(
-                WallLine {
-                    points: bed,
-                    side: Side::Right,
-                },
-                layers,
-            ),
-        ],
+        walls,
     };
 
-    if w.height / dp < 10.0 {
-        warnings.push(format!(
-            "H/dp = {:.1} < 10: the wave is resolved by fewer than 10 particles over its height",
-            w.height / dp
-        ));
-    }
-    if f.flat_length < 2.0 * wave.length {
-        warnings.push(format!(
-            "the flat bed ({} m) is shorter than two wavelengths ({:.2} m): the wave has little room to form before the beach",
-            f.flat_length,
-            2.0 * wave.length
-        ));
-    }
-    if law.stroke > 0.1 * f.flat_length {
-        warnings.push(format!(
-            "the paddle's stroke ({:.3} m) is over a tenth of the flat bed",
-            law.stroke
-        ));
-    }
+    warnings.extend(motion_warnings(f, &motion, dp, excursion));
     let top = f.paddle.height.max(beach_top);
     let extent = ([-back, -(thickness + dp)], [x_end, top]);
     Ok(CompiledFlume {
         scene,
-        paddle: PaddleMotion {
-            x0: 0.0,
-            law,
-            wave_height: w.height,
-            period: w.period,
-            depth: f.depth,
-            wavelength: wave.length,
-            k: wave.k,
-        },
+        paddle: motion.paddle,
+        signal: motion.signal,
+        reach: excursion,
         extent,
         warnings,
     })
+}
+
+/// The warnings on the wave the paddle makes: its height in dp, the flat bed's length in
+/// wavelengths, the stroke against the flat bed.
+fn motion_warnings(
+    f: &FlumeSpec,
+    motion: &crate::wavemaker::Motion,
+    dp: f64,
+    excursion: f64,
+) -> Vec<String> {
+    let mut warnings = Vec::new();
+    let height = motion.height;
+    if height > 0.0 && height / dp < 10.0 {
+        warnings.push(format!(
+            "H/dp = {:.1} < 10: the wave is resolved by fewer than 10 particles over its height",
+            height / dp
+        ));
+    }
+    let wavelength = motion.paddle.wavelength;
+    let periodic = !matches!(
+        motion.paddle.source,
+        flume_core::paddle::MotionSource::Solitary | flume_core::paddle::MotionSource::File
+    );
+    if periodic && f.flat_length < 2.0 * wavelength {
+        warnings.push(format!(
+            "the flat bed ({} m) is shorter than two wavelengths ({:.2} m): the wave has little room to form before the beach",
+            f.flat_length,
+            2.0 * wavelength
+        ));
+    }
+    let stroke = match &motion.paddle.law {
+        flume_core::paddle::PaddleLaw::Regular(l) => l.stroke,
+        _ => excursion,
+    };
+    if stroke > 0.1 * f.flat_length {
+        warnings.push(format!(
+            "the paddle's stroke ({stroke:.3} m) is over a tenth of the flat bed"
+        ));
+    }
+    warnings
 }

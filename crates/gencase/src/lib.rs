@@ -9,6 +9,9 @@ pub mod flume;
 pub mod geometry;
 pub mod primitives;
 pub mod runtime;
+pub mod wavemaker;
+#[cfg(test)]
+mod wavemaker_tests;
 
 use anyhow::Context;
 use estimate::Estimate;
@@ -96,6 +99,8 @@ pub struct Generated {
     pub estimate: Estimate,
     /// The memory available when it was made [bytes], if known.
     pub available: Option<u64>,
+    /// The paddle's signal, written to the case directory as [`wavemaker::SIGNAL_FILE`].
+    pub paddle_signal: Option<String>,
 }
 
 /// Boundary layers for full kernel support: ceil(2h / dp) (saturating: an absurd h/dp gives
@@ -127,6 +132,10 @@ pub fn generate_with(
     check_layers(case, h, file, text)?;
     let (scene, hswl_geom, paddle, extent, mut warnings, still) =
         compile_scene(case, h, file, text)?;
+    let (paddle, paddle_signal, reach) = match paddle {
+        Some((p, s, r)) => (Some(p), s, r),
+        None => (None, None, 0.0),
+    };
     let hswl = c.hswl.unwrap_or(hswl_geom);
     let mut constants = c.clone();
     constants.coefh = Some(coefh);
@@ -188,7 +197,7 @@ pub fn generate_with(
     }
     let domain = match case.domain {
         Some(d) => {
-            check_domain_holds(&particles, &d, paddle.as_ref(), file, text)?;
+            check_domain_holds(&particles, &d, reach, file, text)?;
             d
         }
         None => default_domain(&particles, extent, h),
@@ -222,6 +231,7 @@ pub fn generate_with(
         fill_seconds,
         estimate: est,
         available: limits.available,
+        paddle_signal,
     })
 }
 
@@ -262,7 +272,7 @@ fn check_layers(case: &CaseFile, h: f64, file: &Path, text: &str) -> Result<(), 
 type Compiled = (
     fill::Scene,
     f64,
-    Option<flume_core::resolve::PaddleMotion>,
+    Option<(flume_core::resolve::PaddleMotion, Option<String>, f64)>,
     Option<([f64; 2], [f64; 2])>,
     Vec<String>,
     Option<f64>,
@@ -277,7 +287,7 @@ fn compile_scene(case: &CaseFile, h: f64, file: &Path, text: &str) -> Result<Com
         (
             fl.scene,
             f.depth,
-            Some(fl.paddle),
+            Some((fl.paddle, fl.signal, fl.reach)),
             Some(fl.extent),
             fl.warnings,
             Some(f.depth),
@@ -313,11 +323,11 @@ fn default_domain(p: &ParticleSet, extent: Option<([f64; 2], [f64; 2])>, h: f64)
 fn check_domain_holds(
     p: &ParticleSet,
     d: &BoxSpec,
-    paddle: Option<&flume_core::resolve::PaddleMotion>,
+    reach: f64,
     file: &Path,
     text: &str,
 ) -> Result<(), CaseError> {
-    let e = paddle.map(|m| m.law.max_excursion()).unwrap_or(0.0);
+    let e = reach;
     for (i, q) in p.pos.iter().enumerate() {
         let reach = if p.kind[i] == Kind::Moving { e } else { 0.0 };
         if q[0] - reach < d.min[0] || q[0] + reach > d.max[0] || q[1] < d.min[1] || q[1] > d.max[1]
@@ -444,6 +454,9 @@ pub fn write_case(g: &Generated, dir: &CaseDir) -> anyhow::Result<Written> {
         .with_context(|| format!("cannot remove stale temporary files in {}", root.display()))?;
     manifest.insert("case.yaml", false)?;
     manifest.insert("initial.vtk", false)?;
+    if g.paddle_signal.is_some() {
+        manifest.insert(wavemaker::SIGNAL_FILE, false)?;
+    }
     manifest
         .save(root)
         .with_context(|| format!("cannot write {}", Manifest::path(root).display()))?;
@@ -469,9 +482,50 @@ pub fn write_case(g: &Generated, dir: &CaseDir) -> anyhow::Result<Written> {
         0.0,
         &flume_core::vtk::FrameOptions::default(),
     )?;
+    if let Some(signal) = &g.paddle_signal {
+        let path = root.join(wavemaker::SIGNAL_FILE);
+        flume_core::fsio::write_string_atomic(&path, signal)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
     rc.save(&dir.case_file())
         .with_context(|| format!("cannot write {}", dir.case_file().display()))?;
     Ok(written)
+}
+
+/// The summary's paddle line.
+fn paddle_line(p: &flume_core::resolve::PaddleMotion) -> String {
+    use flume_core::paddle::PaddleLaw;
+    let kind = match p.kind {
+        flume_core::paddle::PaddleKind::Piston => "piston".to_string(),
+        flume_core::paddle::PaddleKind::Flap => {
+            format!("flap hinged at z = {} m", p.hinge.unwrap_or(0.0))
+        }
+    };
+    match &p.law {
+        PaddleLaw::Regular(l) => format!(
+            "  paddle: stroke S0 = {:.5} m, e2 = {:.6} m, wavelength {:.3} m (linear), ramp {:.2} s\n",
+            l.stroke, l.e2, p.wavelength, l.ramp_time
+        ),
+        PaddleLaw::Components(c) => format!(
+            "  paddle ({kind}): {} component(s), |X| <= {:.4} m at the still-water level, H {} m, T(p) {} s, linear L {:.3} m, ramp {:.2} s{}\n",
+            c.components.len(),
+            c.bound(),
+            p.wave_height,
+            p.period,
+            p.wavelength,
+            c.ramp_time,
+            if c.duration.is_some() { format!(", signal in {}", wavemaker::SIGNAL_FILE) } else { String::new() }
+        ),
+        PaddleLaw::Solitary(s) => format!(
+            "  paddle ({kind}): solitary wave H = {} m on d = {} m (Goring), moving from t = {} s for {:.3} s, signal in {}\n",
+            s.height, s.depth, s.start, p.period, wavemaker::SIGNAL_FILE
+        ),
+        PaddleLaw::File(f) => format!(
+            "  paddle ({kind}): motion file copied to {}, ramp {} s\n",
+            f.file.display(),
+            f.ramp_time
+        ),
+    }
 }
 
 /// A short summary of the generated case for the terminal.
@@ -493,10 +547,7 @@ pub fn summary(g: &Generated, dir: &CaseDir) -> String {
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     s += &format!("  {}\n", runtime::summary_line(rc, threads));
     if let Some(p) = &rc.paddle {
-        s += &format!(
-            "  paddle: stroke S0 = {:.5} m, e2 = {:.6} m, wavelength {:.3} m (linear), ramp {:.2} s\n",
-            p.law.stroke, p.law.e2, p.wavelength, p.law.ramp_time
-        );
+        s += &paddle_line(p);
     }
     s += &format!(
         "  domain: x [{:.3}, {:.3}] m, z [{:.3}, {:.3}] m\n",
@@ -664,7 +715,10 @@ mod tests {
         assert!((d.dt_initial - 9.16e-5).abs() < 1e-7);
         assert_eq!(default_layers(d.h, 0.02), 4);
         let p = g.resolved.paddle.unwrap();
-        assert!((p.law.stroke - 0.10210).abs() < 1e-5);
+        let flume_core::paddle::PaddleLaw::Regular(law) = p.law else {
+            panic!("a regular wave keeps Madsen's law")
+        };
+        assert!((law.stroke - 0.10210).abs() < 1e-5);
     }
 
     #[test]
@@ -717,7 +771,10 @@ mod tests {
     fn domain_holds_the_paddles_whole_path() {
         let g = gen(FLUME).unwrap();
         let rc = &g.resolved;
-        let e = rc.paddle.unwrap().law.max_excursion();
+        let flume_core::paddle::PaddleLaw::Regular(law) = rc.paddle.as_ref().unwrap().law else {
+            panic!("regular")
+        };
+        let e = law.max_excursion();
         for (i, p) in g.particles.pos.iter().enumerate() {
             if g.particles.kind[i] == Kind::Moving {
                 assert!(

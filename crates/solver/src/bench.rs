@@ -84,8 +84,9 @@ pub fn bench(
     case: &ResolvedCase,
     params: &SimParams,
     steps: u64,
+    case_dir: &std::path::Path,
 ) -> Result<BenchReport, SolverError> {
-    let paddle = Paddle::new(case.paddle.map(|p| p.law));
+    let paddle = Paddle::from_case(case, case_dir)?;
     let mut ts = TimeStep::for_run(params);
     let particles = backend.total_count();
     let fluid = backend.fluid_count();

@@ -517,12 +517,12 @@ fn prepare_and_run(
         ))
     })?;
     let params = params::SimParams::from_case(&case);
-    let paddle = motion::Paddle::new(case.paddle.map(|p| p.law)).at(t_start);
+    let paddle = motion::Paddle::from_case(&case, &dir.root)?.at(t_start);
     pool.install(|| {
         let mut backend = make_backend(opts, use_gpu, &frame, &ppath, params, paddle, log)?;
         let backend = backend.as_mut();
         if let Some(steps) = opts.bench {
-            let r = bench::bench(backend, &case, &params, steps)?;
+            let r = bench::bench(backend, &case, &params, steps, &dir.root)?;
             if use_gpu && opts.bench_allow_cpu_adapter {
                 outln!("(measured on a CPU implementation of the GPU API: not a GPU figure)");
             }

@@ -1,10 +1,15 @@
-//! The paddle's motion on the host, in f64 (docs/physics.md §1.2 and §8.2): the backend is
-//! handed the displacement and velocity from the exact law at the half step and at the full
-//! step.
+//! The paddle's motion on the host, in f64 (docs/physics.md §1.2, §8.2 and §8.6): the backend
+//! is handed the displacement and velocity (a flap's angle and angular velocity) from the
+//! exact law at the half step and at the full step.
 
-use flume_core::waves::PistonLaw;
+use flume_core::paddle::Drive;
+use flume_core::resolve::ResolvedCase;
+use flume_core::CaseError;
+use std::path::Path;
 
-/// Where the paddle is and how fast it moves at one instant.
+/// Where the paddle is and how fast it moves at one instant: for a piston its displacement in
+/// x [m] and its rates; for a flap (`SimParams::flap_hinge`) its angle [rad], positive with
+/// the top towards +x, and its rates.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct PaddleKinematics {
     /// Displacement in x from the rest position [m].
@@ -26,15 +31,25 @@ pub struct PaddleState {
 }
 
 /// The moving boundary's law; `None` for cases without a paddle (everything then reads 0).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Paddle {
-    law: Option<PistonLaw>,
+    law: Option<Drive>,
 }
 
 impl Paddle {
     /// A paddle following `law` (or none).
-    pub fn new(law: Option<PistonLaw>) -> Self {
+    pub fn new(law: Option<Drive>) -> Self {
         Self { law }
+    }
+
+    /// The paddle of a resolved case in `case_dir` (a motion file's samples read from there).
+    pub fn from_case(case: &ResolvedCase, case_dir: &Path) -> Result<Self, CaseError> {
+        Ok(Self {
+            law: match &case.paddle {
+                Some(p) => Some(Drive::new(&p.law, case_dir)?),
+                None => None,
+            },
+        })
     }
 
     /// Displacement and velocity at time `t` [s].
@@ -64,8 +79,8 @@ mod tests {
 
     #[test]
     fn half_and_full_step_come_from_the_law() {
-        let law = PistonLaw::madsen(0.2, 1.31, 1.4, 9.81, 2, 0.0, 1.0);
-        let p = Paddle::new(Some(law));
+        let law = flume_core::waves::PistonLaw::madsen(0.2, 1.31, 1.4, 9.81, 2, 0.0, 1.0);
+        let p = Paddle::new(Some(Drive::Regular(law)));
         let s = p.step(0.7, 1e-3);
         assert_eq!(s.half.displacement, law.position(0.7 + 0.5 * 1e-3));
         assert_eq!(s.full.velocity, law.velocity(0.7 + 1e-3));

@@ -27,8 +27,8 @@ pub struct FlumeSpec {
     /// Past the beach's end the bed continues level at the beach's top.
     #[serde(default)]
     pub length: Option<f64>,
-    /// The piston paddle.
-    pub paddle: PaddleSpec,
+    /// The paddle (piston or flap) and the wave it makes.
+    pub paddle: super::PaddleSpec,
     /// Boundary particle layers (default: enough for full kernel support, ceil(2h/dp)).
     #[serde(default)]
     pub layers: Option<u32>,
@@ -46,42 +46,6 @@ pub struct BeachSpec {
     pub slope: f64,
     /// Horizontal length L2 [m].
     pub length: f64,
-}
-
-/// The piston paddle and the wave it makes.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PaddleSpec {
-    /// Paddle height above the bed [m].
-    pub height: f64,
-    /// The regular wave to generate.
-    pub wave: WaveSpec,
-}
-
-/// A regular wave for the Madsen piston law.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct WaveSpec {
-    /// Wave height H [m].
-    pub height: f64,
-    /// Wave period T [s].
-    pub period: f64,
-    /// 1 (linear) or 2 (second-order Madsen).
-    #[serde(default = "d_order")]
-    pub order: u8,
-    /// Phase [rad].
-    #[serde(default)]
-    pub phase: f64,
-    /// Ramp duration in periods.
-    #[serde(default = "d_ramp")]
-    pub ramp_periods: f64,
-}
-
-fn d_order() -> u8 {
-    2
-}
-fn d_ramp() -> f64 {
-    1.0
 }
 
 /// Geometry primitives.

@@ -7,6 +7,7 @@
 mod checks;
 mod constants;
 mod geometry;
+mod paddle;
 mod preset;
 mod run;
 #[cfg(test)]
@@ -17,6 +18,7 @@ pub use crate::yaml_input::{parse_yaml, read_yaml};
 pub use checks::*;
 pub use constants::*;
 pub use geometry::*;
+pub use paddle::*;
 pub use preset::Preset;
 pub use run::*;
 
@@ -141,20 +143,14 @@ impl CaseFile {
                     );
                 }
             }
-            positive("flume.paddle.height", f.paddle.height)?;
-            positive("flume.paddle.wave.height", f.paddle.wave.height)?;
-            positive("flume.paddle.wave.period", f.paddle.wave.period)?;
-            if !matches!(f.paddle.wave.order, 1 | 2) {
+            f.paddle.validate(file, text, f.depth)?;
+            if f.paddle.kind == PaddleKind::Flap
+                && self.constants.boundary == BoundaryCondition::Mdbc
+            {
                 return err(
-                    "flume.paddle.wave.order",
-                    format!("must be 1 or 2, got {}", f.paddle.wave.order),
+                    "constants.boundary",
+                    "mDBC with a flap is not supported yet (the flap's normals and wall velocities would have to rotate with it): use `boundary: dbc`".into(),
                 );
-            }
-            if !(f.paddle.wave.ramp_periods.is_finite() && f.paddle.wave.ramp_periods >= 0.0) {
-                return err("flume.paddle.wave.ramp_periods", "must be >= 0".into());
-            }
-            if !f.paddle.wave.phase.is_finite() {
-                return err("flume.paddle.wave.phase", "must be a finite number".into());
             }
             if f.depth >= f.paddle.height {
                 return err(

@@ -16,8 +16,10 @@ fn minimal_flume_gets_defaults() {
     assert_eq!(c.constants.cfl, 0.1);
     assert_eq!(c.constants.coefsound, 10.0);
     let f = c.flume.unwrap();
-    assert_eq!(f.paddle.wave.order, 2);
-    assert_eq!(f.paddle.wave.ramp_periods, 1.0);
+    let w = f.paddle.wave.as_ref().unwrap();
+    assert_eq!(w.order_for(f.paddle.kind), 2);
+    assert_eq!(w.ramp_periods(), 1.0);
+    assert_eq!(w.kind, WaveKind::Regular);
     assert!(c.output.is_none());
 }
 

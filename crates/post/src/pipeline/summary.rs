@@ -119,12 +119,8 @@ pub(super) fn summary_text(
                 dm
             );
         }
-        if let Some(p) = case.paddle {
-            let _ = writeln!(
-                s,
-                "target (paddle): H = {} m, T = {} s, linear L = {:.4} m",
-                p.wave_height, p.period, p.wavelength
-            );
+        if let Some(p) = &case.paddle {
+            s.push_str(&paddle_target(p));
         }
     }
     for c in crests {
@@ -194,4 +190,32 @@ pub(super) fn summary_report(
         );
     }
     report
+}
+
+/// The summary's line on the paddle's target wave (a regular wave's H and T; none otherwise).
+fn paddle_target(p: &flume_core::resolve::PaddleMotion) -> String {
+    match p.regular_wave() {
+        Some((h, t)) => format!(
+            "target (paddle): H = {h} m, T = {t} s, linear L = {:.4} m\n",
+            p.wavelength
+        ),
+        None => format!(
+            "paddle: {} wave (H = {} m, T = {} s as gencase resolved them, docs/case_format.md): not a regular wave, so no target for these statistics\n",
+            source_name(p.source),
+            p.wave_height,
+            p.period
+        ),
+    }
+}
+
+/// The name of a paddle's motion source.
+fn source_name(s: flume_core::paddle::MotionSource) -> &'static str {
+    use flume_core::paddle::MotionSource::*;
+    match s {
+        Regular => "regular",
+        Irregular => "irregular",
+        Solitary => "solitary",
+        Focused => "focused",
+        File => "file-driven",
+    }
 }

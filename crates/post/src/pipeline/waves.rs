@@ -10,7 +10,12 @@ pub(super) fn write_waves(
     plots: bool,
 ) -> Result<Vec<PathBuf>, PostError> {
     let mut files = Vec::new();
-    let target = case.paddle.map(|p| p.wave_height);
+    // only a regular wave has a target height (docs/physics.md §9.4)
+    let target = case
+        .paddle
+        .as_ref()
+        .and_then(|p| p.regular_wave())
+        .map(|w| w.0);
     let mut names: Vec<&str> = waves.iter().map(|w| w.set.as_str()).collect();
     names.dedup();
     for name in names {
@@ -113,10 +118,16 @@ pub(super) fn waves_window(
         .ok_or_else(|| {
             src.err(
                 "waves.window",
-                "`steady` needs the case's paddle (or report.wave) for the wave's period: give [FROM, TO]",
+                "`steady` needs a regular wave (the case's paddle, or report.wave) for the wave's period: give [FROM, TO]",
             )
         })
-        .or_else(|e| case.paddle.map(|p| p.period).ok_or(e))?;
+        .or_else(|e| {
+            case.paddle
+                .as_ref()
+                .and_then(|p| p.regular_wave())
+                .map(|w| w.1)
+                .ok_or(e)
+        })?;
     let x_r = lf.report.as_ref().and_then(|r| r.reflection_x);
     let (t0, t1) = (
         times.first().copied().unwrap_or(0.0),

@@ -235,7 +235,7 @@ fn variables(cx: &SetCx) -> Result<Vec<Variable>, CaseError> {
 /// depth) + h, within the domain; the domain's top when the case has no still water.
 fn water_top(case: &ResolvedCase) -> f64 {
     let dom = case.domain;
-    let wave_h = case.paddle.map_or(0.0, |p| p.wave_height);
+    let wave_h = case.paddle.as_ref().map_or(0.0, |p| p.wave_height);
     match case.still_water_level {
         Some(d) => (d + wave_h.max(0.1 * d) + case.derived.h).min(dom.max[1]),
         None => dom.max[1],

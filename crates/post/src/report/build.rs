@@ -267,7 +267,9 @@ fn crest_spacings(ex: &[analysis::Extremum]) -> (Vec<f64>, f64) {
 
 /// The paddle's position and ramp time (both 0 without a paddle).
 fn paddle_start(case: &ResolvedCase) -> (f64, f64) {
-    case.paddle.map_or((0.0, 0.0), |p| (p.x0, p.law.ramp_time))
+    case.paddle
+        .as_ref()
+        .map_or((0.0, 0.0), |p| (p.x0, p.law.ramp_time()))
 }
 
 /// The one window report.window gives every gauge, if any [s].

@@ -3,12 +3,14 @@
 
 use super::*;
 
-/// The report's wave: `report.wave`, else the case's paddle's.
+/// The report's wave: `report.wave`, else the case's paddle's regular wave (none for an
+/// irregular, solitary, focused or file-driven paddle: they have no target height and period).
 pub fn wave_params(spec: &ReportSpec, case: &ResolvedCase) -> Option<WaveSpec> {
-    spec.wave.or(case.paddle.map(|p| WaveSpec {
-        height: p.wave_height,
-        period: p.period,
-    }))
+    spec.wave.or(case
+        .paddle
+        .as_ref()
+        .and_then(|p| p.regular_wave())
+        .map(|(height, period)| WaveSpec { height, period }))
 }
 
 /// The steady window at `x`: `report.window` if given, else [`steady_window`] for the case's
@@ -41,7 +43,10 @@ pub fn steady_at(
     t_last: f64,
 ) -> [f64; 2] {
     let lin = LinearWave::new(period, crate::sample::eta_reference(case), case.constants.g);
-    let (x_paddle, ramp) = case.paddle.map_or((0.0, 0.0), |p| (p.x0, p.law.ramp_time));
+    let (x_paddle, ramp) = case
+        .paddle
+        .as_ref()
+        .map_or((0.0, 0.0), |p| (p.x0, p.law.ramp_time()));
     let x_r = reflection_x.unwrap_or(case.domain.max[0]);
     steady_window(
         x,

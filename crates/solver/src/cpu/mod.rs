@@ -103,10 +103,9 @@ impl CpuBackend {
             let (p, v) = match kind {
                 Kind::Fluid => (pos, set.vel[i]),
                 Kind::Fixed => (pos, [0.0; 2]),
-                Kind::Moving => (
-                    [pos[0] + paddle.displacement, pos[1]],
-                    [paddle.velocity as f32, 0.0],
-                ),
+                Kind::Moving => {
+                    crate::equations::integration::paddle_place(pos, &paddle, params.flap_hinge)
+                }
             };
             parts.push(Particle {
                 pos: p,
@@ -368,6 +367,7 @@ impl Backend for CpuBackend {
             g: p.g,
             rho0: p.rho0,
             paddle,
+            hinge: p.flap_hinge,
         };
         self.sort_and_prepare();
         if let Some(k) = self.mdbc.as_ref().map(|m| m.paddle) {

@@ -171,9 +171,20 @@ pub struct StepUniform {
     /// The paddle's acceleration at t and at t + dt/2 (mDBC's `clone` form).
     pub start_acc: f32,
     pub half_acc: f32,
-    pub _p2: u32,
-    pub _p3: u32,
-    pub _p4: u32,
+    /// 1 for a flap (docs/physics.md §8.6.2): then `half_off`/`full_off` carry its angle [rad],
+    /// `half_vel`/`full_vel` its angular velocity [rad/s] and the cells are 0; 0 for a piston.
+    pub flap: u32,
+    /// The flap's hinge as cell + offset (0 for a piston).
+    pub hinge_cx: i32,
+    pub hinge_cz: i32,
+    pub hinge_ox: f32,
+    pub hinge_oz: f32,
+    pub _p5: u32,
+    pub _p6: u32,
+    pub _p7: u32,
+    pub _p8: u32,
+    pub _p9: u32,
+    pub _p10: u32,
 }
 
 /// Which half step a pass serves (WGSL `Stage`).
@@ -282,7 +293,8 @@ mod tests {
             (
                 "Step",
                 host_fields!(StepUniform; dt, half_dt, n_slots, n_alive, half_cell, half_off,
-                    half_vel, start_vel, full_cell, full_off, full_vel, start_acc, half_acc),
+                    half_vel, start_vel, full_cell, full_off, full_vel, start_acc, half_acc, flap,
+                    hinge_cx, hinge_cz, hinge_ox, hinge_oz),
                 std::mem::size_of::<StepUniform>(),
             ),
             (
@@ -316,7 +328,7 @@ mod tests {
     #[test]
     fn struct_sizes_match_wgsl() {
         assert_eq!(std::mem::size_of::<ConstsUniform>(), 144);
-        assert_eq!(std::mem::size_of::<StepUniform>(), 64);
+        assert_eq!(std::mem::size_of::<StepUniform>(), 96);
         assert_eq!(std::mem::size_of::<StageUniform>(), 16);
         assert_eq!(std::mem::size_of::<Particle>(), 80);
         assert_eq!(std::mem::size_of::<Record>(), 32);

@@ -248,8 +248,18 @@ impl GpuBackend {
     }
 
     pub(crate) fn write_step(&self, dt: f64, paddle: &PaddleState) {
-        let (hc, ho) = self.grid.split(paddle.half.displacement);
-        let (fc, fo) = self.grid.split(paddle.full.displacement);
+        let flap = self.params.flap_hinge;
+        let ((hc, ho), (fc, fo)) = match flap {
+            None => (
+                self.grid.split(paddle.half.displacement),
+                self.grid.split(paddle.full.displacement),
+            ),
+            Some(_) => (
+                (0, paddle.half.displacement as f32),
+                (0, paddle.full.displacement as f32),
+            ),
+        };
+        let (hinge_c, hinge_o) = flap.map_or(([0, 0], [0.0, 0.0]), |h| self.grid.to_cell(h));
         let u = StepUniform {
             dt: dt as f32,
             half_dt: (0.5 * dt) as f32,
@@ -264,9 +274,17 @@ impl GpuBackend {
             full_vel: paddle.full.velocity as f32,
             start_acc: self.paddle_acc as f32,
             half_acc: paddle.half.acceleration as f32,
-            _p2: 0,
-            _p3: 0,
-            _p4: 0,
+            flap: u32::from(flap.is_some()),
+            hinge_cx: hinge_c[0],
+            hinge_cz: hinge_c[1],
+            hinge_ox: hinge_o[0],
+            hinge_oz: hinge_o[1],
+            _p5: 0,
+            _p6: 0,
+            _p7: 0,
+            _p8: 0,
+            _p9: 0,
+            _p10: 0,
         };
         self.gpu
             .queue

@@ -51,8 +51,10 @@ pub(super) fn upload(
             Kind::Fluid => (rc, ro, set.vel[i]),
             Kind::Fixed => (rc, ro, [0.0; 2]),
             Kind::Moving => {
-                let (c, o) = grid.to_cell([pos[0] + paddle.displacement, pos[1]]);
-                (c, o, [paddle.velocity as f32, 0.0])
+                let (p, v) =
+                    crate::equations::integration::paddle_place(pos, paddle, params.flap_hinge);
+                let (c, o) = grid.to_cell(p);
+                (c, o, v)
             }
         };
         let rho = set.rho[i] as f64;

@@ -410,7 +410,7 @@ impl<'a> Run<'a> {
             params,
             log,
             start,
-            paddle: Paddle::new(case.paddle.map(|p| p.law)),
+            paddle: Paddle::from_case(case, &dir.root)?,
             ts,
             st,
             ck,

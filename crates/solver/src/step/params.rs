@@ -62,6 +62,9 @@ pub struct SimParams {
     pub slip: Slip,
     /// mDBC: how the ghost's value reaches the boundary particle.
     pub mdbc_form: flume_core::case::MdbcForm,
+    /// A flap's hinge point [x, z] [m]: its moving particles rotate about it by the paddle's
+    /// angle (docs/physics.md §8.6.2); none for a piston (they translate in x).
+    pub flap_hinge: Option<[f64; 2]>,
 }
 
 impl SimParams {
@@ -97,6 +100,7 @@ impl SimParams {
             boundary: c.boundary,
             slip: c.slip,
             mdbc_form: c.mdbc_form,
+            flap_hinge: case.paddle.as_ref().and_then(|p| p.hinge_point()),
         }
     }
 
@@ -145,6 +149,7 @@ impl SimParams {
             boundary: BoundaryCondition::Dbc,
             slip: Slip::Wall,
             mdbc_form: Default::default(),
+            flap_hinge: None,
         }
     }
 }

@@ -122,6 +122,7 @@ fn integrator_matches_cpu() {
             g: p.g,
             rho0: p.rho0,
             paddle: step.half,
+            hinge: None,
         },
     );
     let gp: Vec<Particle> = read_vec(&gpu, &g.bufs.parts[1], n);
@@ -145,6 +146,7 @@ fn integrator_matches_cpu() {
             g: p.g,
             rho0: p.rho0,
             paddle: step.full,
+            hinge: None,
         },
         &p.domain,
         (p.rho_min, p.rho_max),
@@ -172,4 +174,106 @@ fn integrator_matches_cpu() {
     got.sort();
     want.sort();
     assert_eq!(got, want);
+}
+
+/// The paddle pass for a flap (docs/physics.md §8.6.2): the tank's moving wall rotated about a
+/// hinge by theta, on the GPU from cell + f32 offset against the CPU's f64 `paddle_place`, at
+/// the upload, after the predictor (t + dt/2) and after the corrector (t + dt): positions
+/// within 1e-7 m (f32 rounding of a 0.5 m lever), velocities within 1e-6 of their scale.
+#[test]
+fn flap_paddle_matches_cpu() {
+    use crate::equations::integration::{corrector, predictor, Update};
+    let Some(gpu) = gpu_or_skip("flap_paddle_matches_cpu") else {
+        return;
+    };
+    let (set, mut p) = jittered_tank(0.01, 20, 15, 5);
+    p.flap_hinge = Some([0.0, 0.043]);
+    let k0 = PaddleKinematics {
+        displacement: 0.05,
+        velocity: -0.3,
+        acceleration: 0.0,
+    };
+    let step = PaddleState {
+        half: PaddleKinematics {
+            displacement: 0.0498,
+            velocity: -0.31,
+            acceleration: 0.0,
+        },
+        full: PaddleKinematics {
+            displacement: 0.0496,
+            velocity: -0.32,
+            acceleration: 0.0,
+        },
+    };
+    let n = set.len();
+    let dt = 1.3e-4;
+    let cpu = CpuBackend::new(&set, p, k0).unwrap();
+    let mut cp = cpu.particles().to_vec();
+    let g = GpuBackend::with_gpu(gpu.clone(), &set, p, k0).unwrap();
+    let moving = cp.iter().filter(|q| q.kind == Kind::Moving).count();
+    assert!(moving > 30, "the tank has a moving wall");
+    let compare = |gp: &[Particle], cp: &[crate::equations::Particle], what: &str| {
+        let mut worst = [0.0f64; 2];
+        for (a, b) in gp.iter().zip(cp) {
+            assert_eq!(a.tag & types::ID_MASK, b.id);
+            if b.kind != Kind::Moving {
+                continue;
+            }
+            let pos = g.grid.to_pos(a.cell, a.off);
+            for (k, x) in pos.iter().enumerate() {
+                worst[0] = worst[0].max((x - b.pos[k]).abs());
+                worst[1] = worst[1].max((a.vel[k] - b.vel[k]).abs() as f64);
+            }
+        }
+        assert!(
+            worst[0] < 1e-7,
+            "{what}: flap position off by {:e} m",
+            worst[0]
+        );
+        assert!(
+            worst[1] < 1e-6,
+            "{what}: flap velocity off by {:e} m/s",
+            worst[1]
+        );
+    };
+    // the rotation moved the wall: its top particles travelled about 0.05 rad x lever
+    let top = cp
+        .iter()
+        .filter(|q| q.kind == Kind::Moving)
+        .map(|q| (q.pos[0] - q.rest[0]).abs())
+        .fold(0.0, f64::max);
+    assert!(top > 0.005, "the flap rotated: {top} m");
+    compare(&read_vec(&gpu, &g.bufs.parts[0], n), &cp, "upload");
+    g.write_step(dt, &step);
+    let zeros = vec![[0.0f32; 4]; n];
+    gpu.queue
+        .write_buffer(&g.bufs.rates, 0, bytemuck::cast_slice(&zeros));
+    let (ace, drho) = (vec![[0.0f32; 2]; n], vec![0.0f32; n]);
+    let update = |paddle| Update {
+        dt,
+        g: p.g,
+        rho0: p.rho0,
+        paddle,
+        hinge: p.flap_hinge,
+    };
+    let mut enc = g.encoder();
+    enc.copy_buffer_to_buffer(&g.bufs.parts[0], 0, &g.bufs.parts[1], 0, n as u64 * 80);
+    g.encode_predictor(&mut enc);
+    gpu.queue.submit([enc.finish()]);
+    predictor(&mut cp, &ace, &drho, &update(step.half));
+    compare(&read_vec(&gpu, &g.bufs.parts[1], n), &cp, "predictor");
+    let mut enc = g.encoder();
+    enc.clear_buffer(&g.bufs.stats, 0, None);
+    enc.copy_buffer_to_buffer(&g.bufs.parts[1], 0, &g.bufs.parts[0], 0, n as u64 * 80);
+    g.encode_corrector(&mut enc);
+    gpu.queue.submit([enc.finish()]);
+    corrector(
+        &mut cp,
+        &ace,
+        &drho,
+        &update(step.full),
+        &p.domain,
+        (p.rho_min, p.rho_max),
+    );
+    compare(&read_vec(&gpu, &g.bufs.parts[0], n), &cp, "corrector");
 }

@@ -7,7 +7,8 @@
 //!
 //! Boundary particles (DBC) follow continuity only: their density is integrated the same way
 //! and clamped to `rho >= rho0`; fixed ones stay put, moving ones are placed at
-//! `rest + x_paddle(t)` with velocity `x_paddle'(t)` from the host's exact law.
+//! `rest + x_paddle(t)` with velocity `x_paddle'(t)` from the host's exact law, or for a flap
+//! rotated rigidly about its hinge by theta(t) with velocity `theta' x r` ([`paddle_place`]).
 //!
 //! Precision: positions and densities are f64 (positions: an f32 step at x = 28 m is
 //! 1.9e-6 m, more than a slow particle moves in a step; density: an f32 step near 1000 kg/m^3 is
@@ -62,6 +63,64 @@ pub struct Update {
     pub rho0: f64,
     /// The paddle at the stage's time.
     pub paddle: PaddleKinematics,
+    /// A flap's hinge [x, z] (none: a piston).
+    pub hinge: Option<[f64; 2]>,
+}
+
+/// Where a moving particle at rest position `rest` is, and how fast it moves, for the paddle
+/// `k` (docs/physics.md §8.2, §8.6.2): a piston translates it, `rest + (X, 0)` with velocity
+/// `(X', 0)`; a flap hinged at `hinge` rotates it by theta (the top towards +x),
+/// `r' = R(theta) (rest - hinge)`, `pos = hinge + r'`, velocity `theta' (r'_z, -r'_x)`.
+#[inline]
+pub fn paddle_place(
+    rest: [f64; 2],
+    k: &PaddleKinematics,
+    hinge: Option<[f64; 2]>,
+) -> ([f64; 2], [f32; 2]) {
+    match hinge {
+        None => (
+            [rest[0] + k.displacement, rest[1]],
+            [k.velocity as f32, 0.0],
+        ),
+        Some(o) => {
+            let (r, w) = flap_offset(rest, o, k.displacement);
+            (
+                [o[0] + r[0], o[1] + r[1]],
+                [(k.velocity * w[0]) as f32, (k.velocity * w[1]) as f32],
+            )
+        }
+    }
+}
+
+/// The flap's rotated offset `r' = R(theta) (rest - hinge)` and `(r'_z, -r'_x)`, the velocity
+/// per unit angular velocity.
+#[inline]
+pub fn flap_offset(rest: [f64; 2], hinge: [f64; 2], theta: f64) -> ([f64; 2], [f64; 2]) {
+    let (s, c) = theta.sin_cos();
+    let (rx, rz) = (rest[0] - hinge[0], rest[1] - hinge[1]);
+    let r = [rx * c + rz * s, -rx * s + rz * c];
+    (r, [r[1], -r[0]])
+}
+
+/// A moving particle's acceleration for the paddle `k` (mDBC's clone form): `(X'', 0)` for a
+/// piston; for a flap `theta'' (r'_z, -r'_x) - theta'^2 r'`.
+#[inline]
+pub fn paddle_acceleration(
+    rest: [f64; 2],
+    k: &PaddleKinematics,
+    hinge: Option<[f64; 2]>,
+) -> [f64; 2] {
+    match hinge {
+        None => [k.acceleration, 0.0],
+        Some(o) => {
+            let (r, w) = flap_offset(rest, o, k.displacement);
+            let w2 = k.velocity * k.velocity;
+            [
+                k.acceleration * w[0] - w2 * r[0],
+                k.acceleration * w[1] - w2 * r[1],
+            ]
+        }
+    }
 }
 
 /// The predictor: from the state at tⁿ (saved into the `_pre` fields) to t^(n+1/2).
@@ -90,8 +149,7 @@ pub fn predictor(parts: &mut [Particle], ace: &[[f32; 2]], drho: &[f32], u: &Upd
                 Kind::Fixed => p.rho = p.rho.max(u.rho0),
                 Kind::Moving => {
                     p.rho = p.rho.max(u.rho0);
-                    p.pos = [p.rest[0] + u.paddle.displacement, p.rest[1]];
-                    p.vel = [u.paddle.velocity as f32, 0.0];
+                    (p.pos, p.vel) = paddle_place(p.rest, &u.paddle, u.hinge);
                 }
             }
         });
@@ -147,8 +205,7 @@ pub fn corrector(
                 }
                 Kind::Moving => {
                     p.rho = rho.max(u.rho0);
-                    p.pos = [p.rest[0] + u.paddle.displacement, p.rest[1]];
-                    p.vel = [u.paddle.velocity as f32, 0.0];
+                    (p.pos, p.vel) = paddle_place(p.rest, &u.paddle, u.hinge);
                     0
                 }
             }

@@ -1,0 +1,425 @@
+//! The paddle's resolved law, as gencase writes it to `case.yaml` and the solver evaluates it
+//! in f64 (docs/physics.md §8.2, §8.6): the regular Madsen piston law, a sum of components
+//! (irregular seas, focused groups, a first-order flap), Goring's solitary-wave piston, or a
+//! sampled motion file. Nothing random is recomputed: the components are written out, the
+//! file's samples copied into the case directory.
+
+use crate::error::CaseError;
+use crate::paddle_file::{Hermite, SignalTable};
+use crate::wavegen::{ramp, GoringPaddle};
+use crate::waves::PistonLaw;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// The kind of wavemaker.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PaddleKind {
+    /// A piston: the paddle's particles translate in x by the displacement X(t).
+    #[default]
+    Piston,
+    /// A flap: the paddle's particles rotate rigidly about the hinge by the angle theta(t)
+    /// (positive: the top towards +x).
+    Flap,
+}
+
+impl PaddleKind {
+    /// True for a piston (the default, left out of `case.yaml`).
+    pub fn is_piston(&self) -> bool {
+        *self == PaddleKind::Piston
+    }
+}
+
+/// What the motion was made from (for post: only a `regular` wave has a target height and
+/// period for its regular-wave analyses).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MotionSource {
+    /// A regular wave (Madsen's piston law, or Biesel's first-order flap).
+    #[default]
+    Regular,
+    /// An irregular sea state from a spectrum.
+    Irregular,
+    /// A solitary wave (Goring's piston).
+    Solitary,
+    /// A focused (NewWave) group.
+    Focused,
+    /// A motion file.
+    File,
+}
+
+impl MotionSource {
+    /// True for a regular wave (the default, left out of `case.yaml`).
+    pub fn is_regular(&self) -> bool {
+        *self == MotionSource::Regular
+    }
+}
+
+/// One component of a paddle signal: displacement `amplitude cos(omega t + phase)` at the
+/// still-water level.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SignalComponent {
+    /// Paddle displacement amplitude at the still-water level, a_i / (H/S)_i \[m\].
+    pub amplitude: f64,
+    /// Angular frequency [rad/s].
+    pub omega: f64,
+    /// Phase \[rad\].
+    pub phase: f64,
+}
+
+/// A sum of components with ramps (docs/physics.md §8.6.3):
+/// `X(t) = F(t) sum_i A_i cos(omega_i t + phi_i)`, `F(t) = f(t) f(duration - t)` (only the
+/// start ramp without a duration); a flap is driven by `theta = atan(X / lever)`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ComponentLaw {
+    /// The components.
+    pub components: Vec<SignalComponent>,
+    /// The signal's duration \[s\] (ramped down to rest at its end); none: it runs on.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub duration: Option<f64>,
+    /// Ramp time at each end \[s\].
+    pub ramp_time: f64,
+    /// A flap's lever d - l \[m\] (still-water depth less the hinge height): the law is the
+    /// angle atan(X / lever); none for a piston (the law is X).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lever: Option<f64>,
+}
+
+impl ComponentLaw {
+    /// F(t) and F'(t).
+    fn envelope(&self, t: f64) -> (f64, f64) {
+        match self.duration {
+            None => ramp(t, self.ramp_time),
+            Some(d) => {
+                if t <= 0.0 || t >= d {
+                    return (0.0, 0.0);
+                }
+                let (a, da) = ramp(t, self.ramp_time);
+                let (b, db) = ramp(d - t, self.ramp_time);
+                (a * b, da * b - a * db)
+            }
+        }
+    }
+
+    /// The displacement X(t) at the still-water level and its derivative.
+    pub fn displacement(&self, t: f64) -> (f64, f64) {
+        let (f, df) = self.envelope(t);
+        if f == 0.0 && df == 0.0 {
+            return (0.0, 0.0);
+        }
+        let (mut x, mut dx) = (0.0, 0.0);
+        for c in &self.components {
+            let th = c.omega * t + c.phase;
+            x += c.amplitude * th.cos();
+            dx -= c.amplitude * c.omega * th.sin();
+        }
+        (f * x, df * x + f * dx)
+    }
+
+    /// The law's value (X, or the flap's angle) and its derivative.
+    pub fn eval(&self, t: f64) -> (f64, f64) {
+        let (x, dx) = self.displacement(t);
+        match self.lever {
+            None => (x, dx),
+            Some(l) => {
+                let r = x / l;
+                (r.atan(), dx / l / (1.0 + r * r))
+            }
+        }
+    }
+
+    /// A bound of |X|: sum |A_i| \[m\].
+    pub fn bound(&self) -> f64 {
+        self.components.iter().map(|c| c.amplitude.abs()).sum()
+    }
+}
+
+/// Goring's solitary-wave piston (docs/physics.md §8.6.4), starting at `start`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolitaryLaw {
+    /// Wave height H \[m\].
+    pub height: f64,
+    /// Still-water depth d \[m\].
+    pub depth: f64,
+    /// Gravity [m/s^2].
+    pub g: f64,
+    /// Half-range of the phase variable (3.8, Goring's).
+    pub xi_edge: f64,
+    /// When the motion starts \[s\].
+    pub start: f64,
+}
+
+impl SolitaryLaw {
+    /// The paddle (the parameters were checked by gencase and by `validate`).
+    pub fn paddle(&self) -> Result<GoringPaddle, crate::wavegen::WaveGenError> {
+        GoringPaddle::with_edge(self.height, self.depth, self.g, self.xi_edge)
+    }
+}
+
+/// A motion file's samples, copied into the case directory, with a start ramp.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FileLaw {
+    /// The samples' CSV file, relative to the case directory.
+    pub file: PathBuf,
+    /// The start ramp \[s\] (0: none): the law is f(t) s(t).
+    pub ramp_time: f64,
+}
+
+/// The resolved law of the paddle's one degree of freedom: the displacement X(t) \[m\] of a
+/// piston or the angle theta(t) \[rad\] of a flap.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case")]
+pub enum PaddleLaw {
+    /// Madsen's piston law (docs/physics.md §8.2), evaluated as before the other laws existed.
+    Regular(PistonLaw),
+    /// A sum of components (irregular, focused, a regular flap).
+    Components(ComponentLaw),
+    /// Goring's solitary-wave piston.
+    Solitary(SolitaryLaw),
+    /// A sampled motion.
+    File(FileLaw),
+}
+
+/// A law ready to evaluate (the file's samples loaded).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Drive {
+    /// [`PaddleLaw::Regular`].
+    Regular(PistonLaw),
+    /// [`PaddleLaw::Components`].
+    Components(ComponentLaw),
+    /// [`PaddleLaw::Solitary`]: the paddle and its start.
+    Solitary(GoringPaddle, f64),
+    /// [`PaddleLaw::File`]: the interpolant and the ramp time.
+    File(Hermite, f64),
+}
+
+impl Drive {
+    /// Prepares `law`; a file law reads its samples from `case_dir` (`value_name` names
+    /// their column in messages).
+    pub fn new(law: &PaddleLaw, case_dir: &Path) -> Result<Self, CaseError> {
+        Ok(match law {
+            PaddleLaw::Regular(l) => Drive::Regular(*l),
+            PaddleLaw::Components(c) => Drive::Components(c.clone()),
+            PaddleLaw::Solitary(s) => {
+                let p = s.paddle().map_err(|e| {
+                    CaseError::whole_file(&case_dir.join("case.yaml"), format!("paddle: {e}"))
+                })?;
+                Drive::Solitary(p, s.start)
+            }
+            PaddleLaw::File(f) => {
+                let t = SignalTable::read(&case_dir.join(&f.file), "value")?;
+                Drive::File(Hermite::new(&t.t, &t.v), f.ramp_time)
+            }
+        })
+    }
+
+    /// The law's value at `t` [m or rad].
+    pub fn position(&self, t: f64) -> f64 {
+        match self {
+            Drive::Regular(l) => l.position(t),
+            Drive::Components(c) => c.eval(t).0,
+            Drive::Solitary(p, t0) => p.position(t - t0),
+            Drive::File(h, r) => ramp(t, *r).0 * h.value(t),
+        }
+    }
+
+    /// The law's rate at `t` [m/s or rad/s], the exact derivative of [`Drive::position`].
+    pub fn velocity(&self, t: f64) -> f64 {
+        match self {
+            Drive::Regular(l) => l.velocity(t),
+            Drive::Components(c) => c.eval(t).1,
+            Drive::Solitary(p, t0) => p.velocity(t - t0),
+            Drive::File(h, r) => {
+                let (f, df) = ramp(t, *r);
+                df * h.value(t) + f * h.slope(t)
+            }
+        }
+    }
+}
+
+impl PaddleLaw {
+    /// The range [lowest, highest] the law's value can take (a bound for the component sums;
+    /// the file's samples exactly, since its interpolant stays between them), given the
+    /// file's samples for a file law.
+    pub fn range(&self, samples: Option<&SignalTable>) -> [f64; 2] {
+        match self {
+            PaddleLaw::Regular(l) => [-l.max_excursion(), l.max_excursion()],
+            PaddleLaw::Components(c) => {
+                let b = match c.lever {
+                    None => c.bound(),
+                    Some(l) => (c.bound() / l).atan(),
+                };
+                [-b, b]
+            }
+            PaddleLaw::Solitary(s) => [0.0, s.paddle().map_or(f64::NAN, |p| p.stroke)],
+            PaddleLaw::File(_) => samples.map_or([f64::NAN; 2], |t| {
+                t.v.iter()
+                    .fold([0.0f64, 0.0f64], |[a, b], &v| [a.min(v), b.max(v)])
+            }),
+        }
+    }
+
+    /// The start ramp's duration \[s\] (post's steady window; 0 for a solitary wave).
+    pub fn ramp_time(&self) -> f64 {
+        match self {
+            PaddleLaw::Regular(l) => l.ramp_time,
+            PaddleLaw::Components(c) => c.ramp_time,
+            PaddleLaw::Solitary(_) => 0.0,
+            PaddleLaw::File(f) => f.ramp_time,
+        }
+    }
+
+    /// Every number finite (and the lengths positive): `Err((field, message))`, the field
+    /// relative to `paddle.law`.
+    pub fn check(&self) -> Result<(), (String, String)> {
+        let finite = |name: &str, v: f64| {
+            if v.is_finite() {
+                Ok(())
+            } else {
+                Err((
+                    name.to_string(),
+                    format!("must be a finite number, got {v}"),
+                ))
+            }
+        };
+        let positive = |name: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err((
+                    name.to_string(),
+                    format!("must be a finite number > 0, got {v}"),
+                ))
+            }
+        };
+        let non_negative = |name: &str, v: f64| {
+            if v.is_finite() && v >= 0.0 {
+                Ok(())
+            } else {
+                Err((
+                    name.to_string(),
+                    format!("must be a finite number >= 0, got {v}"),
+                ))
+            }
+        };
+        match self {
+            PaddleLaw::Regular(l) => {
+                for (f, v) in [
+                    ("stroke", l.stroke),
+                    ("e2", l.e2),
+                    ("omega", l.omega),
+                    ("phase", l.phase),
+                ] {
+                    finite(f, v)?;
+                }
+                non_negative("ramp_time", l.ramp_time)?;
+            }
+            PaddleLaw::Components(c) => {
+                if c.components.is_empty() {
+                    return Err(("components".into(), "the law has no component".into()));
+                }
+                for s in &c.components {
+                    finite("components.amplitude", s.amplitude)?;
+                    positive("components.omega", s.omega)?;
+                    finite("components.phase", s.phase)?;
+                }
+                if let Some(d) = c.duration {
+                    positive("duration", d)?;
+                }
+                non_negative("ramp_time", c.ramp_time)?;
+                if let Some(l) = c.lever {
+                    positive("lever", l)?;
+                }
+            }
+            PaddleLaw::Solitary(s) => {
+                non_negative("start", s.start)?;
+                s.paddle()
+                    .map_err(|e| ("height".to_string(), e.to_string()))?;
+            }
+            PaddleLaw::File(f) => {
+                let inside = !f.file.as_os_str().is_empty()
+                    && f.file
+                        .components()
+                        .all(|c| matches!(c, std::path::Component::Normal(_)));
+                if !inside {
+                    return Err((
+                        "file".into(),
+                        format!(
+                            "`{}` must be a file name inside the case directory",
+                            f.file.display()
+                        ),
+                    ));
+                }
+                non_negative("ramp_time", f.ramp_time)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::wavegen::{discretise, Jonswap, PaddleSignal, Spacing, Wavemaker};
+
+    #[test]
+    fn regular_round_trips_with_its_tag() {
+        let law = PaddleLaw::Regular(PistonLaw::madsen(0.2, 1.31, 1.4, 9.81, 2, 0.0, 1.0));
+        let text = serde_norway::to_string(&law).unwrap();
+        assert!(text.starts_with("type: regular"), "{text}");
+        let back: PaddleLaw = serde_norway::from_str(&text).unwrap();
+        assert_eq!(back, law);
+        // unknown fields are refused inside the variant
+        let bad = text.replace("stroke", "strok");
+        assert!(serde_norway::from_str::<PaddleLaw>(&bad).is_err());
+        let PaddleLaw::Regular(l) = law else { panic!() };
+        let d = Drive::new(&law, Path::new(".")).unwrap();
+        for i in 0..50 {
+            let t = i as f64 * 0.077;
+            assert_eq!(d.position(t), l.position(t));
+            assert_eq!(d.velocity(t), l.velocity(t));
+        }
+    }
+
+    #[test]
+    fn components_are_wavegens_signal_and_its_derivative() {
+        let s = Jonswap::new(0.1, 1.3, 3.3).unwrap();
+        let comps = discretise(&s, 0.4, 2.0, 40, Spacing::EqualFrequency, 7).unwrap();
+        let sig = PaddleSignal::new(&comps, Wavemaker::Piston, 0.7, 9.81, 30.0, 2.0).unwrap();
+        let law = ComponentLaw {
+            components: sig
+                .components
+                .iter()
+                .map(|c| SignalComponent {
+                    amplitude: c.amplitude,
+                    omega: c.omega,
+                    phase: c.phase,
+                })
+                .collect(),
+            duration: Some(30.0),
+            ramp_time: 2.0,
+            lever: None,
+        };
+        for i in 0..600 {
+            let t = i as f64 * 0.0513;
+            let (x, dx) = law.eval(t);
+            assert!((x - sig.displacement(t)).abs() < 1e-12, "t {t}");
+            let fd = (law.eval(t + 1e-6).0 - law.eval(t - 1e-6).0) / 2e-6;
+            assert!((dx - fd).abs() < 1e-6, "t {t}: {dx} vs {fd}");
+        }
+        // the flap's angle and its rate
+        let flap = ComponentLaw {
+            lever: Some(0.5),
+            ..law
+        };
+        let t = 10.3;
+        let (th, dth) = flap.eval(t);
+        assert!((th - (sig.displacement(t) / 0.5).atan()).abs() < 1e-12);
+        let fd = (flap.eval(t + 1e-6).0 - flap.eval(t - 1e-6).0) / 2e-6;
+        assert!((dth - fd).abs() < 1e-6);
+    }
+}

@@ -1,0 +1,315 @@
+//! The wavemakers through gencase: the case file's keys to the resolved motion, the files in
+//! the case directory and the errors (docs/physics.md §8.6).
+
+use crate::{generate, write_case, Generated};
+use flume_core::case::{parse_yaml, CaseError, CaseFile};
+use flume_core::layout::CaseDir;
+use flume_core::paddle::{Drive, MotionSource, PaddleKind, PaddleLaw};
+use flume_core::resolve::ResolvedCase;
+use std::f64::consts::PI;
+use std::path::Path;
+
+fn gen_at(file: &Path, text: &str) -> Result<Generated, CaseError> {
+    let case: CaseFile = parse_yaml(file, text)?;
+    case.validate(file, text)?;
+    generate(&case, file, text)
+}
+
+fn gen(text: &str) -> Result<Generated, CaseError> {
+    gen_at(Path::new("case.yaml"), text)
+}
+
+/// A flume like the paper's, shortened, with `paddle` as its paddle block (indented 4).
+fn flume(dp: f64, paddle: &str) -> String {
+    format!(
+        "name: t\ndp: {dp}\nrun: {{tmax: 1.0}}\nflume:\n  depth: 1.4\n  flat_length: 11.0\n  beach: {{slope: 0.1, length: 17.0}}\n  paddle:\n    height: 2.0\n{paddle}"
+    )
+}
+
+/// Writes the case directory and loads its resolved case back, as the solver would.
+fn written(g: &Generated) -> (tempfile::TempDir, ResolvedCase, Drive) {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = CaseDir::new(tmp.path().join("case"));
+    write_case(g, &dir).unwrap();
+    let rc = ResolvedCase::load(&dir.case_file()).unwrap();
+    let drive = Drive::new(&rc.paddle.as_ref().unwrap().law, &dir.root).unwrap();
+    (tmp, rc, drive)
+}
+
+/// The irregular sea through gencase's resolved motion, as the solver evaluates it: the
+/// paddle's displacement sampled over two repeat periods of its steady part, its Fourier
+/// amplitudes through the piston's transfer function, give back the target Hm0 within 3 % and
+/// Tp within 2 %.
+#[test]
+fn irregular_paddle_reproduces_the_target_hm0_and_tp() {
+    let (hs, tp, n) = (0.1, 1.3, 64);
+    // the band [0.5, 2.5]/Tp in 64 components: df = 2 / (64 Tp), repeat 1/df = 41.6 s
+    let repeat = n as f64 * tp / 2.0;
+    let ramp = 2.6;
+    let duration = 2.0 * repeat + 2.0 * ramp;
+    let g = gen(&flume(
+        0.03,
+        &format!("    wave: {{kind: irregular, hs: {hs}, tp: {tp}, components: {n}, seed: 3, duration: {duration}, ramp: {ramp}}}\n"),
+    ))
+    .unwrap();
+    let (_tmp, rc, drive) = written(&g);
+    let p = rc.paddle.as_ref().unwrap();
+    assert_eq!(p.source, MotionSource::Irregular);
+    assert!(p.regular_wave().is_none());
+    let signal = std::fs::read_to_string(_tmp.path().join("case/paddle_signal.csv")).unwrap();
+    assert!(signal.starts_with("time [s],displacement [m]\n"));
+    // sample the steady part: two repeat periods after the start ramp
+    let dt = 0.02;
+    let m = (2.0 * repeat / dt).round() as usize;
+    let xs: Vec<f64> = (0..m)
+        .map(|i| drive.position(ramp + i as f64 * dt))
+        .collect();
+    let window = m as f64 * dt;
+    let d = 1.4;
+    let (mut m0, mut best) = (0.0, (0.0, 0.0));
+    // bins k / window up to 3 / Tp
+    for k in 1..(3.0 / tp * window) as usize {
+        let f = k as f64 / window;
+        let (mut re, mut im) = (0.0, 0.0);
+        for (i, x) in xs.iter().enumerate() {
+            let th = 2.0 * PI * f * (ramp + i as f64 * dt);
+            re += x * th.cos();
+            im += x * th.sin();
+        }
+        let amp = 2.0 * (re * re + im * im).sqrt() / m as f64;
+        let kw = flume_core::waves::wavenumber(2.0 * PI * f, d, 9.81);
+        let a = amp * flume_core::wavegen::transfer::piston(kw * d);
+        m0 += 0.5 * a * a;
+        if a > best.1 {
+            best = (f, a);
+        }
+    }
+    let hm0 = 4.0 * f64::sqrt(m0);
+    let tp_found = 1.0 / best.0;
+    eprintln!(
+        "irregular through gencase: Hm0 {hm0:.5} m ({:+.2} %), Tp {tp_found:.4} s ({:+.2} %)",
+        100.0 * (hm0 / hs - 1.0),
+        100.0 * (tp_found / tp - 1.0)
+    );
+    assert!((hm0 / hs - 1.0).abs() < 0.03, "Hm0 {hm0}");
+    assert!((tp_found / tp - 1.0).abs() < 0.02, "Tp {tp_found}");
+}
+
+/// A motion file: gencase copies its samples into the case directory, the solver's law
+/// follows the sampled smooth function within the interpolation error at the mid-points, in
+/// value and in derivative, and the ramp is applied.
+#[test]
+fn a_motion_file_is_followed_within_interpolation_error() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (a, period, dt) = (0.05, 1.3, 0.01);
+    let w = 2.0 * PI / period;
+    let f = |t: f64| a * (w * t).sin() * (1.0 - (-t).exp());
+    let df = |t: f64| a * (w * (w * t).cos() * (1.0 - (-t).exp()) + (w * t).sin() * (-t).exp());
+    let mut csv = String::from("time [s],displacement [m]\n");
+    for i in 0..=1000 {
+        let t = i as f64 * dt;
+        csv.push_str(&format!("{t:.6},{:.12}\n", f(t)));
+    }
+    std::fs::write(tmp.path().join("motion.csv"), csv).unwrap();
+    let case_file = tmp.path().join("case.yaml");
+    let text = flume(
+        0.05,
+        "    motion: file\n    file: motion.csv\n    ramp: 1.0\n",
+    );
+    let g = gen_at(&case_file, &text).unwrap();
+    let (_t, rc, drive) = written(&g);
+    let p = rc.paddle.as_ref().unwrap();
+    assert_eq!(p.source, MotionSource::File);
+    let (mut ev, mut ed) = (0.0f64, 0.0f64);
+    for i in 0..1000 {
+        let t = (i as f64 + 0.5) * dt;
+        let (r, dr) = flume_core::wavegen::ramp(t, 1.0);
+        ev = ev.max((drive.position(t) - r * f(t)).abs());
+        ed = ed.max((drive.velocity(t) - (dr * f(t) + r * df(t))).abs());
+    }
+    eprintln!(
+        "motion file at dt = {dt} s: value error {:.2e} of the amplitude, velocity error {:.2e} of a omega",
+        ev / a,
+        ed / (a * w)
+    );
+    assert!(ev < 1e-3 * a, "value error {ev:e}");
+    assert!(ed < 0.02 * a * w, "velocity error {ed:e}");
+    // at rest before the first sample's ramp, and held after the last
+    assert_eq!(drive.position(0.0), 0.0);
+    assert!((drive.position(20.0) - f(10.0)).abs() < 1e-9);
+}
+
+/// Bad motion files: errors name the file, the line and the column.
+#[test]
+fn bad_motion_files_name_file_line_and_field() {
+    let tmp = tempfile::tempdir().unwrap();
+    let case_file = tmp.path().join("case.yaml");
+    let try_file = |csv: &str| {
+        std::fs::write(tmp.path().join("m.csv"), csv).unwrap();
+        gen_at(
+            &case_file,
+            &flume(0.05, "    motion: file\n    file: m.csv\n"),
+        )
+        .unwrap_err()
+    };
+    let e = try_file("time [s],displacement [m]\n0,0\n0.1,0.01\n0.1,0.02\n0.3,0\n");
+    assert!(e.file.ends_with("m.csv"), "{e}");
+    assert_eq!((e.line, e.field.as_str()), (Some(4), "time [s]"), "{e}");
+    let e = try_file("time [s],displacement [m]\n0,0\n0.1,nan\n0.2,0\n");
+    assert_eq!((e.line, e.column), (Some(3), Some(2)), "{e}");
+    let e = try_file("time [s],displacement [m]\n0,0\n");
+    assert!(e.message.contains("at least 3"), "{e}");
+    // a stroke that reaches the beach at x = 11 m: the line of the farthest row
+    let e = try_file("time [s],displacement [m]\n0,0\n1,0.5\n2,12\n3,0\n");
+    assert!(e.file.ends_with("m.csv"), "{e}");
+    assert_eq!(
+        (e.line, e.field.as_str()),
+        (Some(4), "displacement [m]"),
+        "{e}"
+    );
+    assert!(e.message.contains("reaches the beach"), "{e}");
+    // one that leaves the tank behind a given back_length
+    std::fs::write(tmp.path().join("m.csv"), "t,x\n0,0\n1,-0.4\n2,0.1\n").unwrap();
+    let e = gen_at(
+        &case_file,
+        &flume(0.05, "    motion: file\n    file: m.csv\n")
+            .replace("flume:\n", "flume:\n  back_length: 0.3\n"),
+    )
+    .unwrap_err();
+    assert_eq!((e.line, e.field.as_str()), (Some(3), "x"), "{e}");
+    assert!(e.message.contains("leaves the tank"), "{e}");
+    // a missing file: the file named
+    let e = gen_at(
+        &case_file,
+        &flume(0.05, "    motion: file\n    file: none.csv\n"),
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("none.csv"), "{e}");
+}
+
+/// The case file's new keys: what each kind needs and refuses, and the resolution rule.
+#[test]
+fn wave_keys_are_checked_by_kind() {
+    let bad = |paddle: &str, dp: f64| gen(&flume(dp, paddle)).unwrap_err();
+    let e = bad("    wave: {kind: irregular, hs: 0.1, tp: 1.3}\n", 0.03);
+    assert!(e.message.contains("needs `duration:`"), "{e}");
+    let e = bad(
+        "    wave: {kind: irregular, hs: 0.1, tp: 1.3, duration: 30, period: 1}\n",
+        0.03,
+    );
+    assert_eq!(e.field, "flume.paddle.wave.period");
+    assert!(e.message.contains("regular waves only"), "{e}");
+    let e = bad("    wave: {kind: solitary, height: 1.2}\n", 0.03);
+    assert_eq!(e.field, "flume.paddle.wave.height");
+    assert!(e.message.contains("0.78"), "{e}");
+    // the resolution rule: Hs under 3 dp, a wavelength at Tp under 20 dp
+    let e = bad(
+        "    wave: {kind: irregular, hs: 0.1, tp: 1.3, duration: 30}\n",
+        0.04,
+    );
+    assert_eq!(e.field, "flume.paddle.wave.hs");
+    assert!(e.message.contains("3 dp"), "{e}");
+    let e = bad(
+        "    wave: {kind: irregular, hs: 0.2, tp: 0.6, duration: 30}\n",
+        0.03,
+    );
+    assert_eq!(e.field, "flume.paddle.wave.tp");
+    assert!(e.message.contains("20 dp"), "{e}");
+    let e = bad(
+        "    wave: {kind: focused, amplitude: 0.05, tp: 1.3, focus_x: 5}\n",
+        0.03,
+    );
+    assert!(e.message.contains("needs `focus_t:`"), "{e}");
+    let e = bad(
+        "    kind: flap\n    wave: {height: 0.1, period: 1.3}\n",
+        0.05,
+    );
+    assert_eq!(e.field, "flume.paddle.kind");
+    let e = bad(
+        "    kind: flap\n    hinge: 0.2\n    wave: {height: 0.1, period: 1.3, order: 2}\n",
+        0.05,
+    );
+    assert_eq!(e.field, "flume.paddle.wave.order");
+    let e = bad(
+        "    kind: flap\n    hinge: 1.5\n    wave: {height: 0.1, period: 1.3}\n",
+        0.05,
+    );
+    assert_eq!(e.field, "flume.paddle.hinge");
+    let e = bad(
+        "    kind: flap\n    hinge: 0.2\n    wave: {kind: solitary, height: 0.1}\n",
+        0.05,
+    );
+    assert_eq!(e.field, "flume.paddle.wave.kind");
+    let e = bad(
+        "    hinge: 0.2\n    wave: {height: 0.1, period: 1.3}\n",
+        0.05,
+    );
+    assert_eq!(e.field, "flume.paddle.hinge");
+    let e = bad("    motion: file\n", 0.05);
+    assert_eq!(e.field, "flume.paddle.motion");
+    let e = gen(&flume(
+        0.05,
+        "    kind: flap\n    hinge: 0.2\n    wave: {height: 0.1, period: 1.3}\n",
+    )
+    .replace("run:", "constants: {boundary: mdbc}\nrun:"))
+    .unwrap_err();
+    assert_eq!(e.field, "constants.boundary");
+}
+
+/// The flap: the plate below a hinge above the bed is fixed, the rest moves; the law is the
+/// first-order Biesel angle, whose top excursion the stroke check uses.
+#[test]
+fn flap_geometry_and_law() {
+    let g = gen(&flume(
+        0.05,
+        "    kind: flap\n    hinge: 0.3\n    wave: {height: 0.1, period: 1.3}\n",
+    ))
+    .unwrap();
+    let rc = &g.resolved;
+    let p = rc.paddle.as_ref().unwrap();
+    assert_eq!(p.kind, PaddleKind::Flap);
+    assert_eq!(p.hinge_point(), Some([0.0, 0.3]));
+    let PaddleLaw::Components(c) = &p.law else {
+        panic!("a flap's regular wave is one component")
+    };
+    assert_eq!(c.lever, Some(1.4 - 0.3));
+    let wave = flume_core::waves::LinearWave::new(1.3, 1.4, 9.81);
+    let tf = flume_core::wavegen::transfer::flap(wave.k, 1.4, 0.3);
+    assert!((c.components[0].amplitude - 0.05 / tf).abs() < 1e-12);
+    let ps = &g.particles;
+    let mut moving_low = f64::INFINITY;
+    let mut fixed_in_plate = 0;
+    for i in 0..ps.len() {
+        let [x, z] = ps.pos[i];
+        if x < 0.0 && x > -0.2 && z > 0.0 {
+            match ps.kind[i] {
+                flume_core::Kind::Moving => moving_low = moving_low.min(z),
+                flume_core::Kind::Fixed if z < 0.3 => fixed_in_plate += 1,
+                _ => {}
+            }
+        }
+    }
+    assert!(
+        moving_low > 0.3,
+        "nothing below the hinge moves: {moving_low}"
+    );
+    assert!(
+        fixed_in_plate > 0,
+        "the plate below the hinge is a fixed wall"
+    );
+    // a hinge below the bed: all of the plate moves
+    let g = gen(&flume(
+        0.05,
+        "    kind: flap\n    hinge: -0.5\n    wave: {height: 0.1, period: 1.3}\n",
+    ))
+    .unwrap();
+    assert!(g.resolved.counts.moving > 0);
+    // the stroke check at the flap's top: a huge wave's angle reaches the beach
+    let e = gen(&flume(
+        0.05,
+        "    kind: flap\n    hinge: 0.0\n    wave: {height: 0.9, period: 12}\n",
+    )
+    .replace("flat_length: 11.0", "flat_length: 1.5"))
+    .unwrap_err();
+    assert!(e.message.contains("reaches the beach"), "{e}");
+}
