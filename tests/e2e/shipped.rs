@@ -223,3 +223,59 @@ fn the_still_tank_runs_briefly_and_post_reads_its_probes_file() {
     );
     assert!(!stderr.contains("error"), "{stderr}");
 }
+
+#[test]
+fn the_irregular_sea_runs_briefly_and_post_reads_its_probes_file() {
+    // dp 0.03: the coarsest the resolution rule allows for Hs = 0.1 m (3 dp)
+    let (_tmp, dir, out) = run_shipped("irregular", "irregular_lines.yaml", "0.03", "0.1");
+    let stderr = check_post(&dir, &out, &["gauges.csv", "surface.csv", "summary.txt"]);
+    assert!(dir.join("paddle_signal.csv").is_file());
+    // the waves' window [8, end] is empty on a short run: skipped, warned once
+    assert_eq!(
+        stderr.matches("post: warning: waves skipped: ").count(),
+        1,
+        "{stderr}"
+    );
+}
+
+#[test]
+fn the_solitary_wave_runs_briefly_and_post_reads_its_probes_file() {
+    let (_tmp, dir, out) = run_shipped("solitary", "solitary_lines.yaml", "0.03", "0.3");
+    let stderr = check_post(
+        &dir,
+        &out,
+        &[
+            "gauges.csv",
+            "surface.csv",
+            "mid_vertical.csv",
+            "summary.txt",
+        ],
+    );
+    assert!(!stderr.contains("error"), "{stderr}");
+    let signal = std::fs::read_to_string(dir.join("paddle_signal.csv")).unwrap();
+    assert!(
+        signal.starts_with("time [s],displacement [m]\n"),
+        "{signal}"
+    );
+}
+
+#[test]
+fn the_flap_runs_briefly_and_post_reads_its_probes_file() {
+    let (_tmp, dir, out) = run_shipped("flap", "flap_lines.yaml", "0.05", "1");
+    let stderr = check_post(
+        &dir,
+        &out,
+        &[
+            "gauges.csv",
+            "surface.csv",
+            "vertical_1m.csv",
+            "summary.txt",
+        ],
+    );
+    // the steady window lies beyond a 1 s run: skipped, warned once
+    assert_eq!(
+        stderr.matches("post: warning: waves skipped: ").count(),
+        1,
+        "{stderr}"
+    );
+}
