@@ -16,5 +16,6 @@ mod reliability;
 mod shipped;
 mod solver;
 mod viscosity;
+mod wavemakers;
 
 mod gpu;

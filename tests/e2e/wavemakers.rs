@@ -1,0 +1,187 @@
+//! The wavemakers end to end (docs/physics.md §8.6): small CPU runs of a solitary wave made by
+//! Goring's piston and of a flap's regular wave, measured at the solver's own gauges.
+
+use crate::harness::run_ok;
+use flume_core::layout::CaseDir;
+use std::path::Path;
+
+fn generate(cwd: &Path, name: &str, yaml: &str) -> CaseDir {
+    let file = cwd.join(format!("{name}.yaml"));
+    std::fs::write(&file, yaml).unwrap();
+    let out = cwd.join(name);
+    run_ok(
+        "gencase",
+        &[file.to_str().unwrap(), "--out", out.to_str().unwrap(), "-q"],
+        cwd,
+    );
+    CaseDir::new(out)
+}
+
+/// The gauges' columns: time, then one elevation per gauge (NaN where empty).
+fn gauge_columns(dir: &CaseDir) -> Vec<Vec<f64>> {
+    let path = dir.gauges_dir().join("elevation.csv");
+    let mut r = csv::Reader::from_path(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let rows: Vec<Vec<f64>> = r
+        .records()
+        .map(|rec| {
+            rec.unwrap()
+                .iter()
+                .map(|s| s.parse().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect();
+    let n = rows.first().map_or(0, |r| r.len());
+    (0..n)
+        .map(|c| rows.iter().map(|r| r[c]).collect())
+        .collect()
+}
+
+/// The crest of a series: (time, elevation) from the parabola through the highest sample and
+/// its neighbours.
+fn crest(t: &[f64], eta: &[f64]) -> (f64, f64) {
+    let mut k = 0;
+    for i in 0..eta.len() {
+        if eta[i].is_finite() && (!eta[k].is_finite() || eta[i] > eta[k]) {
+            k = i;
+        }
+    }
+    assert!(
+        k > 0 && k + 1 < eta.len(),
+        "the crest is at the series' end"
+    );
+    let (a, b, c) = (eta[k - 1], eta[k], eta[k + 1]);
+    let den = a - 2.0 * b + c;
+    let s = if den.abs() > 0.0 {
+        0.5 * (a - c) / den
+    } else {
+        0.0
+    };
+    let dt = t[k + 1] - t[k];
+    (t[k] + s * dt, b - 0.25 * (a - c) * s)
+}
+
+/// A solitary wave of H/d = 0.2 (H = 0.06 m on d = 0.3 m, dp = 0.02 m: H = 3 dp, 15 particles
+/// over the depth) made by Goring's piston, measured at gauges 4 and 9 depths from the paddle
+/// (5 depths of travel between them): its crest height within 5 % of H at both, and its
+/// celerity between them (distance over the crests' times) within 5 % of sqrt(g (d + H)).
+#[test]
+fn a_solitary_wave_keeps_its_height_and_celerity() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (d, h) = (0.3, 0.06);
+    let (x1, x2) = (4.0 * d, 9.0 * d);
+    let dir = generate(
+        tmp.path(),
+        "solitary",
+        &format!(
+            "
+name: solitary
+dp: 0.02
+constants: {{cfl: 0.2, alpha: 0.01, density_diffusion: fourtakas}}
+run: {{tmax: 3.2, tout: 1.0}}
+gauges: {{interval: 0.005, elevation: [{x1}, {x2}]}}
+flume:
+  depth: {d}
+  flat_length: 5.5
+  beach: {{slope: 0.1, length: 0}}
+  paddle:
+    height: 0.5
+    wave: {{kind: solitary, height: {h}}}
+"
+        ),
+    );
+    run_ok("solver", &[dir.root.to_str().unwrap(), "-q"], tmp.path());
+    let cols = gauge_columns(&dir);
+    let (t1, e1) = crest(&cols[0], &cols[1]);
+    let (t2, e2) = crest(&cols[0], &cols[2]);
+    let c = (x2 - x1) / (t2 - t1);
+    let c_th = (9.81 * (d + h)).sqrt();
+    eprintln!(
+        "solitary H/d = 0.2: crest {e1:.4} m at x = {x1} m ({:+.1} %), {e2:.4} m at x = {x2} m ({:+.1} %); celerity {c:.4} m/s vs sqrt(g (d + H)) = {c_th:.4} m/s ({:+.1} %)",
+        100.0 * (e1 / h - 1.0),
+        100.0 * (e2 / h - 1.0),
+        100.0 * (c / c_th - 1.0)
+    );
+    for (x, e) in [(x1, e1), (x2, e2)] {
+        assert!(
+            (e / h - 1.0).abs() < 0.05,
+            "crest {e} m at x = {x} m, target {h} m"
+        );
+    }
+    assert!(
+        (c / c_th - 1.0).abs() < 0.05,
+        "celerity {c} m/s, theory {c_th} m/s"
+    );
+}
+
+/// The mean crest-to-trough height (waves between zero up-crossings) of gauge column `c` over
+/// t in `window`, and the heights.
+fn mean_height(cols: &[Vec<f64>], c: usize, window: [f64; 2]) -> (f64, Vec<f64>) {
+    let g: Vec<(f64, f64)> = cols[0]
+        .iter()
+        .zip(&cols[c])
+        .map(|(&t, &e)| (t, e))
+        .filter(|r| r.1.is_finite() && (window[0]..=window[1]).contains(&r.0))
+        .collect();
+    let ups: Vec<usize> = (1..g.len())
+        .filter(|&k| g[k - 1].1 < 0.0 && g[k].1 >= 0.0)
+        .collect();
+    let heights: Vec<f64> = ups
+        .windows(2)
+        .map(|w| {
+            let seg = &g[w[0]..w[1]];
+            seg.iter().map(|r| r.1).fold(f64::MIN, f64::max)
+                - seg.iter().map(|r| r.1).fold(f64::MAX, f64::min)
+        })
+        .collect();
+    assert!(!heights.is_empty(), "no whole wave in {window:?}");
+    (heights.iter().sum::<f64>() / heights.len() as f64, heights)
+}
+
+/// The first-order regular wave of a flap hinged at the bed (Biesel's transfer function) and of
+/// a piston (Madsen's law at order 1), H = 0.1 m, T = 1.2 s on d = 0.6 m (kd = 1.9) at
+/// dp = 0.025 m (4 dp over the height), under the same settings: the flap's height at
+/// x = 1.5 m over t in [3, 6] s within 5 % of the piston's (their transfer functions differ by a
+/// factor 1.7 here, H/S 0.95 against 1.58, so a wrong one shows), and within 10 % of the target (the coarse
+/// resolution's shortfall, as docs/results reports for the piston).
+#[test]
+fn a_flap_makes_its_first_order_wave() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (hw, period) = (0.1, 1.2);
+    let case = |name: &str, paddle: &str| {
+        let dir = generate(
+            tmp.path(),
+            name,
+            &format!(
+                "
+name: {name}
+dp: 0.025
+constants: {{cfl: 0.2, density_diffusion: fourtakas}}
+run: {{tmax: 6.0, tout: 1.0}}
+gauges: {{interval: 0.01, elevation: [1.5]}}
+flume:
+  depth: 0.6
+  flat_length: 4
+  beach: {{slope: 0.3333, length: 2.4}}
+  paddle:
+    height: 1.0
+{paddle}    wave: {{height: {hw}, period: {period}, order: 1, ramp_periods: 1}}
+"
+            ),
+        );
+        run_ok("solver", &[dir.root.to_str().unwrap(), "-q"], tmp.path());
+        mean_height(&gauge_columns(&dir), 1, [3.0, 6.0])
+    };
+    let (flap, fh) = case("flap", "    kind: flap\n    hinge: 0.0\n");
+    let (piston, ph) = case("piston", "");
+    eprintln!(
+        "flap: H at x = 1.5 m {flap:.4} m ({:+.1} % of {hw} m) {fh:.4?}; piston {piston:.4} m ({:+.1} %) {ph:.4?}; flap/piston {:+.1} %",
+        100.0 * (flap / hw - 1.0),
+        100.0 * (piston / hw - 1.0),
+        100.0 * (flap / piston - 1.0)
+    );
+    assert!(
+        (flap / piston - 1.0).abs() < 0.05,
+        "flap {flap} m, piston {piston} m"
+    );
+    assert!((flap / hw - 1.0).abs() < 0.10, "flap wave height {flap} m");
+}
