@@ -313,3 +313,53 @@ fn flap_geometry_and_law() {
     .unwrap_err();
     assert!(e.message.contains("reaches the beach"), "{e}");
 }
+
+/// A focused group through gencase's resolved components: the linear far field of the paddle
+/// components (each through the piston's transfer function, as the solver's law drives them)
+/// reaches the crest amplitude A at the focus, and the written signal is the law's.
+#[test]
+fn focused_group_focuses_through_the_resolved_law() {
+    let (a, tp, xf, tf) = (0.05, 1.3, 6.0, 20.0);
+    let g = gen(&flume(
+        0.03,
+        &format!(
+            "    wave: {{kind: focused, amplitude: {a}, tp: {tp}, focus_x: {xf}, focus_t: {tf}}}\n"
+        ),
+    ))
+    .unwrap();
+    let (tmp, rc, drive) = written(&g);
+    let p = rc.paddle.as_ref().unwrap();
+    assert_eq!(p.source, MotionSource::Focused);
+    let PaddleLaw::Components(c) = &p.law else {
+        panic!("a focused group is a component sum")
+    };
+    assert_eq!(c.duration, Some(2.0 * tf));
+    let d = 1.4;
+    let eta = |x: f64, t: f64| -> f64 {
+        c.components
+            .iter()
+            .map(|s| {
+                let k = flume_core::waves::wavenumber(s.omega, d, 9.81);
+                let tf = flume_core::wavegen::transfer::piston(k * d);
+                s.amplitude * tf * (s.omega * t + s.phase + 0.5 * PI - k * x).cos()
+            })
+            .sum()
+    };
+    let at_focus = eta(xf, tf);
+    eprintln!("focused: eta at the focus {at_focus:.5} m (A = {a} m)");
+    assert!(
+        (at_focus / a - 1.0).abs() < 1e-6,
+        "eta at the focus {at_focus}"
+    );
+    assert!(eta(xf, tf + 5.0 * tp).abs() < 0.3 * a);
+    // the written signal is the law, sampled
+    let csv = std::fs::read_to_string(tmp.path().join("case/paddle_signal.csv")).unwrap();
+    let row: Vec<f64> = csv
+        .lines()
+        .nth(1 + 1500)
+        .unwrap()
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect();
+    assert!((row[1] - drive.position(row[0])).abs() < 1e-8, "{row:?}");
+}
