@@ -94,7 +94,7 @@ fn write_case_yaml(dir: &Path) {
     let c0 = 10.0 * (9.81 * DEPTH).sqrt();
     let case = serde_json::json!({
         "format": "openflume-resolved-case",
-        "version": 1,
+        "version": flume_core::resolve::RESOLVED_VERSION,
         "name": "synthetic-wave",
         "source": "synthetic.yaml",
         "dp": DP,
