@@ -8,6 +8,7 @@ mod checks;
 mod constants;
 mod damping;
 mod geometry;
+mod paddle;
 mod preset;
 mod run;
 #[cfg(test)]
@@ -21,6 +22,7 @@ pub use damping::{
     weight as damping_weight, DampingZone, DEFAULT_STRENGTH as DEFAULT_DAMPING_STRENGTH,
 };
 pub use geometry::*;
+pub use paddle::*;
 pub use preset::Preset;
 pub use run::*;
 
@@ -148,20 +150,14 @@ impl CaseFile {
                     );
                 }
             }
-            positive("flume.paddle.height", f.paddle.height)?;
-            positive("flume.paddle.wave.height", f.paddle.wave.height)?;
-            positive("flume.paddle.wave.period", f.paddle.wave.period)?;
-            if !matches!(f.paddle.wave.order, 1 | 2) {
+            f.paddle.validate(file, text, f.depth)?;
+            if f.paddle.kind == PaddleKind::Flap
+                && self.constants.boundary == BoundaryCondition::Mdbc
+            {
                 return err(
-                    "flume.paddle.wave.order",
-                    format!("must be 1 or 2, got {}", f.paddle.wave.order),
+                    "constants.boundary",
+                    "mDBC with a flap is not supported yet (the flap's normals and wall velocities would have to rotate with it): use `boundary: dbc`".into(),
                 );
-            }
-            if !(f.paddle.wave.ramp_periods.is_finite() && f.paddle.wave.ramp_periods >= 0.0) {
-                return err("flume.paddle.wave.ramp_periods", "must be >= 0".into());
-            }
-            if !f.paddle.wave.phase.is_finite() {
-                return err("flume.paddle.wave.phase", "must be a finite number".into());
             }
             if f.depth >= f.paddle.height {
                 return err(

@@ -64,6 +64,9 @@ pub struct SimParams {
     pub mdbc_form: flume_core::case::MdbcForm,
     /// The passive damping zone, if any.
     pub damping: Option<flume_core::case::DampingZone>,
+    /// A flap's hinge point [x, z] [m]: its moving particles rotate about it by the paddle's
+    /// angle (docs/physics.md §8.6.2); none for a piston (they translate in x).
+    pub flap_hinge: Option<[f64; 2]>,
 }
 
 impl SimParams {
@@ -100,6 +103,7 @@ impl SimParams {
             slip: c.slip,
             mdbc_form: c.mdbc_form,
             damping: case.damping,
+            flap_hinge: case.paddle.as_ref().and_then(|p| p.hinge_point()),
         }
     }
 
@@ -149,6 +153,7 @@ impl SimParams {
             slip: Slip::Wall,
             mdbc_form: Default::default(),
             damping: None,
+            flap_hinge: None,
         }
     }
 }
