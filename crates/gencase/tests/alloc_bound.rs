@@ -69,6 +69,9 @@ const AVAILABLE: u64 = 256 << 20;
 struct Outcome {
     peak: usize,
     estimate: Option<f64>,
+    /// Refused after filling because the geometry holds no fluid at this dp (the walls were
+    /// filled first, at most `MAX_LAYERS` layers of a bounded geometry).
+    no_fluid: bool,
     particles: usize,
     took: Duration,
 }
@@ -83,16 +86,20 @@ fn measure(text: &str) -> Outcome {
     PEAK.store(base, Ordering::Relaxed);
     let mut estimate = None;
     let mut particles = 0;
+    let mut no_fluid = false;
     if let Ok(case) = parse_yaml::<CaseFile>(p, text) {
         if case.validate(p, text).is_ok() {
             let limits = Limits {
                 available: Some(AVAILABLE),
                 force: false,
             };
-            if let Ok(g) = generate_with(&case, p, text, limits) {
-                estimate = Some(g.estimate.bytes);
-                particles = g.resolved.counts.total;
-                write_case(&g, &out).expect("writing a generated case");
+            match generate_with(&case, p, text, limits) {
+                Ok(g) => {
+                    estimate = Some(g.estimate.bytes);
+                    particles = g.resolved.counts.total;
+                    write_case(&g, &out).expect("writing a generated case");
+                }
+                Err(e) => no_fluid = e.message.contains("holds no fluid particle"),
             }
         }
     }
@@ -100,6 +107,7 @@ fn measure(text: &str) -> Outcome {
     Outcome {
         peak,
         estimate,
+        no_fluid,
         particles,
         took: start.elapsed(),
     }
@@ -188,6 +196,14 @@ fn check(text: &str) -> Result<(), TestCaseError> {
             "peak {} bytes above the estimate {est} ({} particles) for\n{text}",
             o.peak,
             o.particles
+        );
+    } else if o.no_fluid {
+        // refused after filling the walls (the fluid is thinner than the lattice at this dp):
+        // bounded by the walls, at most MAX_LAYERS layers of the test's few metres
+        prop_assert!(
+            o.peak < 64 << 20,
+            "a no-fluid refusal allocated {} bytes for\n{text}",
+            o.peak
         );
     } else {
         // refused: before allocating anything sized by the input
