@@ -16,6 +16,7 @@ mod post;
 mod reliability;
 mod shipped;
 mod solver;
+mod structures;
 mod viscosity;
 
 mod gpu;

@@ -107,6 +107,26 @@ pub struct Counts {
     pub total: usize,
 }
 
+/// A named body as gencase filled it: its particles are the fixed boundary particles with ids
+/// `first_id .. first_id + count` (docs/case_format.md).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ResolvedBody {
+    /// Its name.
+    pub name: String,
+    /// The first particle id.
+    pub first_id: u32,
+    /// Its particle count.
+    pub count: u32,
+    /// The outline's area [m^2 per metre width].
+    pub area: f64,
+    /// The outline's centroid [x, z] [m].
+    pub centre: [f64; 2],
+    /// The point the moment is taken about [x, z] [m] (the centre unless `gauges.moments`
+    /// names another).
+    pub moment_about: [f64; 2],
+}
+
 /// Resource estimates for the run.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -172,6 +192,9 @@ pub struct ResolvedCase {
     /// The passive damping zone, if any (absent from the file when there is none).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub damping: Option<crate::case::DampingZone>,
+    /// The named bodies and their particles (absent from the file when there are none).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub bodies: Vec<ResolvedBody>,
     /// Particle counts.
     pub counts: Counts,
     /// Resource estimates.
@@ -266,6 +289,7 @@ impl ResolvedCase {
             check_non_negative(path, text, field, v)?;
         }
         self.counts.validate(path, text)?;
+        self.check_bodies(path, text)?;
         let inside = !self.particles.as_os_str().is_empty()
             && self
                 .particles
@@ -281,6 +305,41 @@ impl ResolvedCase {
             );
         }
         Ok(())
+    }
+
+    /// The bodies' particle ranges lie among the fixed particles, one after another without
+    /// overlap, and every moment point names a body.
+    fn check_bodies(&self, path: &Path, text: &str) -> Result<(), CaseError> {
+        let mut end = 0u64;
+        for (i, b) in self.bodies.iter().enumerate() {
+            let first = b.first_id as u64;
+            let last = first + b.count as u64;
+            let ok = b.count > 0
+                && first >= end
+                && last <= self.counts.fixed as u64
+                && b.area.is_finite()
+                && b.area >= 0.0
+                && b.centre
+                    .iter()
+                    .chain(&b.moment_about)
+                    .all(|v| v.is_finite());
+            if !ok {
+                return Err(CaseError::at_field(
+                    path,
+                    text,
+                    "bodies",
+                    format!(
+                        "body {} (`{}`): ids {first}..{last} are not a range of the {} fixed particles after the previous body's, or its numbers are not finite: run gencase again",
+                        i + 1,
+                        b.name,
+                        self.counts.fixed
+                    ),
+                ));
+            }
+            end = last;
+        }
+        let names: Vec<&str> = self.bodies.iter().map(|b| b.name.as_str()).collect();
+        crate::case::check_moments(path, text, &self.gauges.moments, &names)
     }
 
     /// The derived constants are positive and agree with dp and the constants.

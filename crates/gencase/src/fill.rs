@@ -22,7 +22,8 @@ pub enum Region {
 }
 
 impl Region {
-    fn contains(&self, p: [f64; 2]) -> bool {
+    /// Whether `p` is strictly inside.
+    pub fn contains(&self, p: [f64; 2]) -> bool {
         match self {
             Region::Box(lo, hi) => p[0] > lo[0] && p[0] < hi[0] && p[1] > lo[1] && p[1] < hi[1],
             Region::Polygon(poly) => in_polygon(poly, p),
@@ -58,6 +59,10 @@ pub enum Wall {
     Solid(Region, Kind, Option<[f64; 2]>),
     /// A fixed wall behind an interface polyline, `layers` particles thick.
     Line(WallLine, u32),
+    /// A named body (its index among the scene's bodies): a region filled with fixed
+    /// boundary particles whose normals point to the nearest point of its outline. Bodies
+    /// come after the other walls, so each body's particles are one run of ids.
+    Body(Region, usize),
 }
 
 /// Everything to fill.
@@ -107,9 +112,28 @@ const EPS: f64 = 1e-9;
 pub fn fill(scene: &Scene, law: DensityLaw) -> Filled {
     let dp = scene.dp;
     let mut taken: HashSet<Key> = HashSet::new();
-    let mut walls: Vec<(Key, Kind, [f64; 2])> = Vec::new();
+    // (a u32 body index keeps an entry at 40 bytes, as without bodies: tests/alloc_bound.rs)
+    let mut walls: Vec<(Key, Kind, [f64; 2], u32)> = Vec::new();
+    let mut nbodies = 0;
     for wall in &scene.walls {
         match wall {
+            Wall::Body(region, b) => {
+                nbodies = nbodies.max(b + 1);
+                let (lo, hi) = region.bounds();
+                for k in lattice_in(lo, hi, dp) {
+                    let p = point(k, dp);
+                    if region.contains(p) && taken.insert(k) {
+                        let n = match region {
+                            Region::Box(lo, hi) => box_normal(*lo, *hi, p, None),
+                            Region::Polygon(poly) => {
+                                let c = closest_on_outline(poly, p);
+                                [c[0] - p[0], c[1] - p[1]]
+                            }
+                        };
+                        walls.push((k, Kind::Fixed, n, *b as u32));
+                    }
+                }
+            }
             Wall::Solid(region, kind, facing) => {
                 let (lo, hi) = region.bounds();
                 for k in lattice_in(lo, hi, dp) {
@@ -119,7 +143,7 @@ pub fn fill(scene: &Scene, law: DensityLaw) -> Filled {
                             Region::Box(lo, hi) => box_normal(*lo, *hi, p, *facing),
                             Region::Polygon(_) => [0.0, 0.0],
                         };
-                        walls.push((k, *kind, n));
+                        walls.push((k, *kind, n, NO_BODY));
                     }
                 }
             }
@@ -132,7 +156,7 @@ pub fn fill(scene: &Scene, law: DensityLaw) -> Filled {
                     let p = point(k, dp);
                     let (d, c) = line.closest(p);
                     if d > EPS * dp && d <= t + EPS * dp && taken.insert(k) {
-                        walls.push((k, Kind::Fixed, [c[0] - p[0], c[1] - p[1]]));
+                        walls.push((k, Kind::Fixed, [c[0] - p[0], c[1] - p[1]], NO_BODY));
                     }
                 }
             }
@@ -153,8 +177,14 @@ pub fn fill(scene: &Scene, law: DensityLaw) -> Filled {
     let mut set = ParticleSet::default();
     let mut normals = Vec::with_capacity(walls.len() + fluid.len());
     let rho0 = law.rho0 as f32;
+    let mut bodies = vec![(u32::MAX, 0u32); nbodies];
     for kind in [Kind::Fixed, Kind::Moving] {
-        for (k, _, n) in walls.iter().filter(|(_, kk, _)| *kk == kind) {
+        for (k, _, n, b) in walls.iter().filter(|(_, kk, _, _)| *kk == kind) {
+            if *b != NO_BODY {
+                let e = &mut bodies[*b as usize];
+                e.0 = e.0.min(set.len() as u32);
+                e.1 += 1;
+            }
             set.push(point(*k, dp), rho0, kind);
             normals.push([n[0] as f32, n[1] as f32]);
         }
@@ -190,7 +220,33 @@ pub fn fill(scene: &Scene, law: DensityLaw) -> Filled {
     Filled {
         particles: set,
         normals,
+        bodies,
     }
+}
+
+/// The body index of a wall particle that belongs to no body.
+const NO_BODY: u32 = u32::MAX;
+
+/// The nearest point to `p` on the closed polygon's outline.
+fn closest_on_outline(poly: &[[f64; 2]], p: [f64; 2]) -> [f64; 2] {
+    let n = poly.len();
+    let mut best = (f64::INFINITY, p);
+    for i in 0..n {
+        let (a, b) = (poly[i], poly[(i + 1) % n]);
+        let (dx, dz) = (b[0] - a[0], b[1] - a[1]);
+        let len2 = dx * dx + dz * dz;
+        let t = if len2 > 0.0 {
+            (((p[0] - a[0]) * dx + (p[1] - a[1]) * dz) / len2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let c = [a[0] + t * dx, a[1] + t * dz];
+        let d = (c[0] - p[0]).powi(2) + (c[1] - p[1]).powi(2);
+        if d < best.0 {
+            best = (d, c);
+        }
+    }
+    best.1
 }
 
 /// The filled particles and, per particle, the boundary normal: the vector from a boundary
@@ -202,6 +258,9 @@ pub struct Filled {
     pub particles: ParticleSet,
     /// Boundary normals [m], one per particle.
     pub normals: Vec<[f32; 2]>,
+    /// Per body of the scene (by its index): the first particle id and the particle count
+    /// (`u32::MAX` and 0 for a body that got no particle).
+    pub bodies: Vec<(u32, u32)>,
 }
 
 /// Vector from `p` inside the box to the box face facing `facing` (or the nearest face).
@@ -233,7 +292,7 @@ fn box_normal(lo: [f64; 2], hi: [f64; 2], p: [f64; 2], facing: Option<[f64; 2]>)
 /// (on or behind its interface, up to its thickness and half a dp more).
 fn inside_a_wall(scene: &Scene, p: [f64; 2]) -> bool {
     scene.walls.iter().any(|w| match w {
-        Wall::Solid(region, _, _) => region.contains(p),
+        Wall::Solid(region, _, _) | Wall::Body(region, _) => region.contains(p),
         Wall::Line(line, layers) => {
             let d = line.signed_distance(p);
             d > -EPS * scene.dp && d <= (*layers as f64 + 0.5) * scene.dp

@@ -3,6 +3,7 @@
 //! [`generate`] turns a validated [`CaseFile`] into particles and a [`ResolvedCase`] without
 //! touching the disk; [`write_case`] writes them; [`run`] is the program.
 
+pub mod bodies;
 pub mod estimate;
 pub mod fill;
 pub mod flume;
@@ -125,8 +126,9 @@ pub fn generate_with(
     let h = flume_core::kernel::smoothing_length(coefh, dp);
     let start = Instant::now();
     check_layers(case, h, file, text)?;
-    let (scene, hswl_geom, paddle, extent, mut warnings, still) =
+    let (mut scene, hswl_geom, paddle, extent, mut warnings, still) =
         compile_scene(case, h, file, text)?;
+    bodies::add(case, &mut scene, file, text)?;
     let hswl = c.hswl.unwrap_or(hswl_geom);
     let mut constants = c.clone();
     constants.coefh = Some(coefh);
@@ -162,9 +164,10 @@ pub fn generate_with(
         }
         warnings.push(format!("{why}; generating anyway (--force)"));
     }
-    let fill::Filled { particles, normals } = fill::fill(&scene, law);
+    let filled = fill::fill(&scene, law);
     let fill_seconds = start.elapsed().as_secs_f64();
 
+    let particles = &filled.particles;
     let counts = Counts {
         fluid: particles.count(Kind::Fluid),
         fixed: particles.count(Kind::Fixed),
@@ -186,12 +189,27 @@ pub fn generate_with(
     if counts.fixed + counts.moving == 0 {
         warnings.push("the case has no boundary particles: the fluid falls freely".into());
     }
+    // A body must lie in the domain given (checked before the particles are, for the clearer
+    // message), or in the flume; in a `geometry:` case without a domain it may close the tank
+    // itself (the default domain holds it).
+    let in_domain = case
+        .domain
+        .map(|d| bodies::resolve(case, &filled, dp, (&d, "the domain"), file, text))
+        .transpose()?;
     let domain = match case.domain {
         Some(d) => {
-            check_domain_holds(&particles, &d, paddle.as_ref(), file, text)?;
+            check_domain_holds(particles, &d, paddle.as_ref(), file, text)?;
             d
         }
-        None => default_domain(&particles, extent, h),
+        None => default_domain(particles, extent, h),
+    };
+    let bodies = match (in_domain, extent) {
+        (Some(b), _) => b,
+        (None, Some((lo, hi))) => {
+            let flume = BoxSpec { min: lo, max: hi };
+            bodies::resolve(case, &filled, dp, (&flume, "the flume"), file, text)?
+        }
+        (None, None) => bodies::resolve(case, &filled, dp, (&domain, "the domain"), file, text)?,
     };
     case.gauges.check_in_domain(file, text, &domain)?;
     if let Some(z) = &case.damping {
@@ -216,6 +234,7 @@ pub fn generate_with(
         paddle,
         still_water_level: still,
         damping: case.damping,
+        bodies,
         counts,
         estimates: Estimates::compute(counts.total, &case.run),
         particles: CaseDir::initial_particles_rel().to_path_buf(),
@@ -225,8 +244,8 @@ pub fn generate_with(
     resolved.validate(file, text)?;
     Ok(Generated {
         resolved,
-        particles,
-        normals,
+        particles: filled.particles,
+        normals: filled.normals,
         warnings,
         fill_seconds,
         estimate: est,
@@ -511,6 +530,7 @@ pub fn summary(g: &Generated, dir: &CaseDir) -> String {
         "  domain: x [{:.3}, {:.3}] m, z [{:.3}, {:.3}] m\n",
         rc.domain.min[0], rc.domain.max[0], rc.domain.min[1], rc.domain.max[1]
     );
+    s += &bodies::summary(&rc.bodies);
     let e = &rc.estimates;
     s += &format!(
         "  memory about {:.0} MB; {} frames of {:.1} MB ({:.0} MB of disk)\n",

@@ -9,12 +9,14 @@
 //! `gauges/<name>.csv` when the run ends, so a file under the final name is always whole.
 //! A point without fluid (Shepard sum below the threshold) is written as an empty cell.
 
-use crate::step::backend::HostParticles;
+use crate::overtopping::Section;
+use crate::step::backend::{HostParticles, Load, LoadBody};
 use crate::SolverError;
-use flume_core::case::{BoxSpec, GaugeSpec};
+use flume_core::case::{BoxSpec, GaugeSpec, OvertoppingSection};
 use flume_core::csv_style::{Cell, Column, CsvFormat, CsvSettings, NumFormat};
 use flume_core::interp::Sampler;
 use flume_core::layout::CaseDir;
+use flume_core::resolve::ResolvedBody;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
@@ -146,6 +148,42 @@ pub struct Gauges {
     elevation: Option<GaugeFile>,
     points: Option<GaugeFile>,
     row: Vec<Cell<'static>>,
+    /// The bodies whose loads go to `forces.csv` (docs/physics.md §6.6).
+    bodies: Vec<LoadBody>,
+    forces: Option<GaugeFile>,
+    /// The overtopping sections and their file (§9.8).
+    sections: Vec<Section>,
+    overtopping: Option<GaugeFile>,
+    /// The time of the last sample.
+    last_t: Option<f64>,
+}
+
+/// The columns of `forces.csv`: time, then Fx, Fz (3 decimals) and M (4 decimals) of each body.
+fn forces_columns(bodies: &[ResolvedBody]) -> Vec<Column> {
+    let mut c = vec![Column::new("time [s]", NumFormat::Fixed(6))];
+    for b in bodies {
+        let n = &b.name;
+        c.push(Column::new(format!("Fx {n} [N/m]"), NumFormat::Fixed(3)));
+        c.push(Column::new(format!("Fz {n} [N/m]"), NumFormat::Fixed(3)));
+        let [x, z] = b.moment_about;
+        c.push(Column::new(
+            format!("M {n} about (x={x} z={z}) m [N m/m]"),
+            NumFormat::Fixed(4),
+        ));
+    }
+    c
+}
+
+/// The columns of `overtopping.csv`: time, then the discharge (empty at the first sample) and
+/// the cumulative volume per metre width at each section, 8 decimals.
+fn overtopping_columns(sections: &[OvertoppingSection]) -> Vec<Column> {
+    let mut c = vec![Column::new("time [s]", NumFormat::Fixed(6))];
+    for o in sections {
+        let at = format!("at x={} m above z={} m", o.x, o.z_min);
+        c.push(Column::new(format!("q {at} [m^2/s]"), NumFormat::Fixed(8)));
+        c.push(Column::new(format!("V {at} [m^3/m]"), NumFormat::Fixed(8)));
+    }
+    c
 }
 
 /// The columns of `elevation.csv`: time, then the surface (eta with a still-water level) at
@@ -220,7 +258,63 @@ impl Gauges {
             elevation,
             points,
             row: Vec::new(),
+            bodies: Vec::new(),
+            forces: None,
+            sections: Vec::new(),
+            overtopping: None,
+            last_t: None,
         })
+    }
+
+    /// Adds `forces.csv` for `bodies` and `overtopping.csv` for the spec's sections (over
+    /// particle ids below `ids`), where the case has them.
+    pub fn structures(
+        &mut self,
+        dir: &CaseDir,
+        bodies: &[ResolvedBody],
+        ids: usize,
+        csv: &CsvSettings,
+    ) -> Result<(), SolverError> {
+        let gdir = dir.gauges_dir();
+        if (!bodies.is_empty() || !self.spec.overtopping.is_empty()) && !self.any() {
+            std::fs::create_dir_all(&gdir).map_err(|e| SolverError::io(&gdir, e))?;
+            flume_core::manifest::Manifest::record_dir(&dir.root, "gauges")
+                .map_err(|e| SolverError::io(&gdir, e))?;
+        }
+        if !bodies.is_empty() {
+            self.bodies = bodies
+                .iter()
+                .map(|b| LoadBody {
+                    first_id: b.first_id,
+                    count: b.count,
+                    about: b.moment_about,
+                })
+                .collect();
+            self.forces = Some(GaugeFile::create(
+                gdir.join("forces.csv"),
+                forces_columns(bodies),
+                csv.format(),
+            )?);
+        }
+        if !self.spec.overtopping.is_empty() {
+            self.sections = self
+                .spec
+                .overtopping
+                .iter()
+                .map(|o| Section::new(*o, ids))
+                .collect();
+            self.overtopping = Some(GaugeFile::create(
+                gdir.join("overtopping.csv"),
+                overtopping_columns(&self.spec.overtopping),
+                csv.format(),
+            )?);
+        }
+        Ok(())
+    }
+
+    /// The bodies whose loads a sample takes (empty: none; then no load pass runs).
+    pub fn load_bodies(&self) -> &[LoadBody] {
+        &self.bodies
     }
 
     /// The gauges of an interrupted run: as [`Gauges::new`], but the files are reopened and cut
@@ -273,6 +367,11 @@ impl Gauges {
             elevation,
             points,
             row: Vec::new(),
+            bodies: Vec::new(),
+            forces: None,
+            sections: Vec::new(),
+            overtopping: None,
+            last_t: None,
         })
     }
 
@@ -296,7 +395,10 @@ impl Gauges {
 
     /// Whether there are any gauges.
     pub fn any(&self) -> bool {
-        self.elevation.is_some() || self.points.is_some()
+        self.elevation.is_some()
+            || self.points.is_some()
+            || self.forces.is_some()
+            || self.overtopping.is_some()
     }
 
     /// Whether a sample is due at time `t`.
@@ -304,9 +406,36 @@ impl Gauges {
         self.any() && t >= self.next
     }
 
-    /// Samples at time `t` from the fluid particles `fluid`, and schedules the next sample at
-    /// the first multiple of the interval after `t`.
-    pub fn sample(&mut self, t: f64, fluid: &HostParticles) -> Result<(), SolverError> {
+    /// Samples at time `t` from the fluid particles `fluid` and the bodies' `loads` (in the
+    /// order of [`Gauges::load_bodies`]), and schedules the next sample at the first multiple
+    /// of the interval after `t`.
+    pub fn sample(
+        &mut self,
+        t: f64,
+        fluid: &HostParticles,
+        loads: &[Load],
+    ) -> Result<(), SolverError> {
+        if let Some(f) = &mut self.forces {
+            self.row.clear();
+            self.row.push(Cell::Num(t));
+            for l in loads {
+                self.row
+                    .extend([Cell::Num(l.fx), Cell::Num(l.fz), Cell::Num(l.m)]);
+            }
+            f.row(&self.row)?;
+        }
+        if let Some(f) = &mut self.overtopping {
+            self.row.clear();
+            self.row.push(Cell::Num(t));
+            let dt = self.last_t.map(|t0| t - t0);
+            for s in &mut self.sections {
+                let smp = s.sample(fluid, self.sp.mass, dt);
+                self.row.push(Cell::finite(smp.q));
+                self.row.push(Cell::Num(smp.volume));
+            }
+            f.row(&self.row)?;
+        }
+        self.last_t = Some(t);
         let s = &fluid.set;
         let sampler = Sampler::new(
             &s.pos,
@@ -349,9 +478,14 @@ impl Gauges {
 
     /// Flushes the partial files.
     pub fn flush(&mut self) -> Result<(), SolverError> {
-        for f in [&mut self.elevation, &mut self.points]
-            .into_iter()
-            .flatten()
+        for f in [
+            &mut self.elevation,
+            &mut self.points,
+            &mut self.forces,
+            &mut self.overtopping,
+        ]
+        .into_iter()
+        .flatten()
         {
             f.flush()?;
         }
@@ -361,9 +495,14 @@ impl Gauges {
     /// Flushes and renames the files to their final names (once: afterwards there is nothing
     /// left to write).
     pub fn finish(&mut self) -> Result<(), SolverError> {
-        for f in [self.elevation.take(), self.points.take()]
-            .into_iter()
-            .flatten()
+        for f in [
+            self.elevation.take(),
+            self.points.take(),
+            self.forces.take(),
+            self.overtopping.take(),
+        ]
+        .into_iter()
+        .flatten()
         {
             f.finish()?;
         }

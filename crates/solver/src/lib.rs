@@ -46,6 +46,7 @@ pub mod gauges;
 pub mod gpu;
 pub mod motion;
 pub mod output;
+pub mod overtopping;
 pub mod resources;
 pub mod run;
 pub mod signals;

@@ -36,6 +36,10 @@ pub struct FlumeSpec {
     /// thickness and a kernel support. A paddle whose stroke leaves it is an error.
     #[serde(default)]
     pub back_length: Option<f64>,
+    /// Named bodies in the flume (structures whose loads are measured); the flume's water is
+    /// left out of them.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub bodies: Vec<super::bodies::BodySpec>,
 }
 
 /// A plane beach of constant slope.
@@ -92,6 +96,10 @@ pub struct Geometry {
     pub fluid: Vec<FluidShape>,
     /// Fixed walls.
     pub walls: Vec<WallShape>,
+    /// Named bodies (structures whose loads are measured); they must not overlap the fluid
+    /// regions, the walls or each other.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub bodies: Vec<super::bodies::BodySpec>,
 }
 
 /// A fluid region: exactly one of `box` or `polygon`.

@@ -4,6 +4,7 @@
 //! (`deny_unknown_fields`), reported with the nearest valid key. Errors name the file, the
 //! line and the field.
 
+mod bodies;
 mod checks;
 mod constants;
 mod damping;
@@ -15,6 +16,7 @@ mod tests;
 
 pub use crate::error::CaseError;
 pub use crate::yaml_input::{parse_yaml, read_yaml};
+pub use bodies::*;
 pub use checks::*;
 pub use constants::*;
 pub use damping::{DampingZone, DEFAULT_STRENGTH as DEFAULT_DAMPING_STRENGTH};
@@ -84,6 +86,15 @@ impl CaseFile {
         case.constants.apply_preset(&text, &[]);
         case.validate(path, &text)?;
         Ok((case, text))
+    }
+
+    /// The named bodies and the field of their list (`flume.bodies` or `geometry.bodies`).
+    pub fn bodies(&self) -> (&'static str, &[BodySpec]) {
+        match (&self.flume, &self.geometry) {
+            (Some(f), _) => ("flume.bodies", &f.bodies),
+            (_, Some(g)) => ("geometry.bodies", &g.bodies),
+            _ => ("geometry.bodies", &[]),
+        }
     }
 
     /// The output (case) directory.
@@ -193,6 +204,10 @@ impl CaseFile {
                 }
             }
         }
+        let (list, bodies) = self.bodies();
+        check_bodies(file, text, list, bodies)?;
+        let names: Vec<&str> = bodies.iter().map(|b| b.name.as_str()).collect();
+        check_moments(file, text, &self.gauges.moments, &names)?;
         if let Some(d) = &self.domain {
             check_box(file, text, "domain", 0, d)?;
         }

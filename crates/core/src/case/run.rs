@@ -1,6 +1,7 @@
 //! The `run:` and `gauges:` sections: times, output, checkpoints, blow-up limits and the
 //! solver's own gauges, with their defaults and checks.
 
+use super::bodies::{MomentPoint, OvertoppingSection};
 use super::checks::*;
 use super::geometry::BoxSpec;
 use crate::error::CaseError;
@@ -92,6 +93,14 @@ pub struct GaugeSpec {
     pub points: Vec<[f64; 2]>,
     /// Interpolation settings (thresholds, vertical step, crossing rule).
     pub interp: InterpSettings,
+    /// Moment points of bodies (default: each body's centre); absent from `case.yaml` when
+    /// empty.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub moments: Vec<MomentPoint>,
+    /// Overtopping sections (discharge across a vertical section above a height); absent from
+    /// `case.yaml` when empty.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub overtopping: Vec<OvertoppingSection>,
 }
 
 impl Default for GaugeSpec {
@@ -101,6 +110,8 @@ impl Default for GaugeSpec {
             elevation: Vec::new(),
             points: Vec::new(),
             interp: InterpSettings::default(),
+            moments: Vec::new(),
+            overtopping: Vec::new(),
         }
     }
 }
@@ -175,6 +186,21 @@ impl GaugeSpec {
                 ));
             }
         }
+        for (i, o) in self.overtopping.iter().enumerate() {
+            if !(o.x.is_finite() && o.z_min.is_finite()) {
+                return Err(CaseError::at_field(
+                    file,
+                    text,
+                    "gauges.overtopping",
+                    format!(
+                        "section {}: x and z_min must be finite numbers, got {} and {}",
+                        i + 1,
+                        o.x,
+                        o.z_min
+                    ),
+                ));
+            }
+        }
         for (i, p) in self.points.iter().enumerate() {
             if !finite2(p) {
                 return Err(CaseError::at_field(
@@ -207,6 +233,25 @@ impl GaugeSpec {
                         "gauge {} at x = {x} m is outside the domain (x in {} m): it would record nothing",
                         i + 1,
                         range(0)
+                    ),
+                ));
+            }
+        }
+        for (i, o) in self.overtopping.iter().enumerate() {
+            let inside =
+                o.x > d.min[0] && o.x < d.max[0] && o.z_min >= d.min[1] && o.z_min < d.max[1];
+            if !inside {
+                return Err(CaseError::at_field(
+                    file,
+                    text,
+                    "gauges.overtopping",
+                    format!(
+                        "section {} at x = {} m above z = {} m is outside the domain (x in {}, z in {} m): it would count nothing",
+                        i + 1,
+                        o.x,
+                        o.z_min,
+                        range(0),
+                        range(1)
                     ),
                 ));
             }

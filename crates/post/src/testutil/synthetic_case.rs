@@ -45,6 +45,7 @@ pub fn case(dp: f64, depth: f64, domain: BoxSpec) -> ResolvedCase {
         paddle: None,
         still_water_level: Some(depth),
         damping: None,
+        bodies: Vec::new(),
         counts: Counts {
             fluid: 1,
             fixed: 0,

@@ -11,8 +11,8 @@ use crate::equations::interaction::{Consts, Hot, PassStats};
 use crate::equations::neighbours::CellList;
 use crate::motion::{PaddleKinematics, PaddleState};
 use crate::step::backend::{
-    Backend, HostParticles, PhaseTimes, RemovalReason, Removed, Selection, StageStats, StateError,
-    StepStats,
+    Backend, HostParticles, Load, LoadBody, PhaseTimes, RemovalReason, Removed, Selection,
+    StageStats, StateError, StepStats,
 };
 use crate::step::input::{check_normals, check_particles};
 use crate::step::params::SimParams;
@@ -43,6 +43,9 @@ pub struct CpuBackend {
     times: PhaseTimes,
     /// mDBC state (None with DBC).
     mdbc: Option<Mdbc>,
+    /// The hot data and cell list hold an interaction pass's inputs (a step or
+    /// [`CpuBackend::compute_rates`] ran since the state was set).
+    prepared: bool,
 }
 
 /// The mDBC state of the CPU backend.
@@ -144,6 +147,7 @@ impl CpuBackend {
             fluid: 0,
             times: PhaseTimes::default(),
             mdbc,
+            prepared: false,
         };
         let d = params.domain;
         for p in this.parts.iter_mut().filter(|p| p.kind == Kind::Fluid) {
@@ -322,6 +326,7 @@ impl CpuBackend {
 
     /// Sorts and runs one interaction pass at the current state without stepping (for tests).
     pub fn compute_rates(&mut self) -> StageStats {
+        self.prepared = true;
         self.sort_and_prepare();
         if let Some(k) = self.mdbc.as_ref().map(|m| m.paddle) {
             self.apply_mdbc(k);
@@ -369,6 +374,7 @@ impl Backend for CpuBackend {
             rho0: p.rho0,
             paddle,
         };
+        self.prepared = true;
         self.sort_and_prepare();
         if let Some(k) = self.mdbc.as_ref().map(|m| m.paddle) {
             self.apply_mdbc(k);
@@ -411,6 +417,24 @@ impl Backend for CpuBackend {
             removed: n_removed,
             blow_up: pre.nonfinite || cor.nonfinite || self.fluid == 0,
         }
+    }
+
+    fn body_loads(&mut self, bodies: &[LoadBody]) -> Vec<Load> {
+        if bodies.is_empty() {
+            return Vec::new();
+        }
+        if !self.prepared {
+            self.compute_rates();
+        }
+        let parts = &self.parts;
+        crate::equations::loads::body_loads(
+            &self.cells,
+            &self.hot,
+            &self.consts,
+            |i| parts[i].id,
+            |i| parts[i].pos,
+            bodies,
+        )
     }
 
     fn download(&mut self, sel: Selection, out: &mut HostParticles) {
@@ -513,6 +537,7 @@ impl CpuBackend {
         self.scratch = parts.clone();
         self.parts = parts;
         self.removed.clear();
+        self.prepared = false;
         Ok(())
     }
 

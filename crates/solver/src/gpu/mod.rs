@@ -30,8 +30,8 @@ use crate::device::{compute_pass, StagedPass};
 use crate::equations::{integration, mdbc, neighbours};
 use crate::motion::{PaddleKinematics, PaddleState};
 use crate::step::backend::{
-    Backend, HostParticles, PhaseTimes, RemovalReason, Removed, Selection, StageStats, StateError,
-    StepStats,
+    Backend, HostParticles, Load, LoadBody, PhaseTimes, RemovalReason, Removed, Selection,
+    StageStats, StateError, StepStats,
 };
 use crate::step::input::check_normals;
 use crate::step::{Grid, SimParams};
@@ -53,6 +53,7 @@ struct Passes {
 /// The device buffers.
 #[derive(Debug)]
 pub(crate) struct Buffers {
+    pub(crate) consts: wgpu::Buffer,
     pub(crate) step: wgpu::Buffer,
     pub(crate) parts: [wgpu::Buffer; 2],
     #[allow(dead_code)] // read back by the tests
@@ -104,6 +105,10 @@ pub struct GpuBackend {
     paddle_vel: f64,
     /// The paddle's acceleration at the state's time [m/s^2] (mDBC's `clone` form).
     paddle_acc: f64,
+    /// The loads pass, built at the first gauge sample of a case with bodies.
+    loads: Option<crate::equations::loads::gpu::Loads>,
+    /// The hot buffers and buffer A's order hold an interaction pass's inputs.
+    prepared: bool,
 }
 
 impl std::fmt::Debug for GpuBackend {
@@ -213,6 +218,8 @@ impl GpuBackend {
             read_wait: Duration::ZERO,
             paddle_vel: paddle.velocity,
             paddle_acc: paddle.acceleration,
+            loads: None,
+            prepared: false,
         })
     }
 
@@ -329,6 +336,7 @@ impl GpuBackend {
         read: bool,
     ) -> Result<Option<[u32; STATS_WORDS]>, GpuError> {
         let t_step = Instant::now();
+        self.prepared = true;
         self.write_step(dt, paddle);
         // the state's time becomes t + dt
         self.paddle_vel = paddle.full.velocity;
@@ -491,6 +499,7 @@ impl GpuBackend {
     /// Sorts and runs one interaction pass at the current state without stepping (for tests);
     /// afterwards the particles are in sorted order and [`GpuBackend::rates`] holds the rates.
     pub fn compute_rates(&mut self) -> Result<StageStats, GpuError> {
+        self.prepared = true;
         self.write_step(0.0, &PaddleState::default());
         let mut enc = self.encoder();
         enc.clear_buffer(&self.bufs.stats, 0, None);
@@ -623,6 +632,7 @@ impl GpuBackend {
         self.alive = alive;
         self.fluid = fluid;
         self.removed.clear();
+        self.prepared = false;
         Ok(())
     }
 }
@@ -686,6 +696,45 @@ impl Backend for GpuBackend {
             let press = tait_pressure(rho, p.rho0, p.b, p.gamma) as f32;
             let pos = self.grid.to_pos(q.cell, q.off);
             out.push(pos, q.vel, rho as f32, kind, q.tag & types::ID_MASK, press);
+        }
+    }
+
+    fn body_loads(&mut self, bodies: &[LoadBody]) -> Vec<Load> {
+        if bodies.is_empty() || self.error.is_some() {
+            return vec![Load::default(); bodies.len()];
+        }
+        if !self.prepared {
+            if let Err(e) = self.compute_rates() {
+                self.error = Some(e);
+                return vec![Load::default(); bodies.len()];
+            }
+        }
+        if self.loads.is_none() {
+            let b = &self.bufs;
+            let inputs = crate::equations::loads::gpu::Inputs {
+                consts: &b.consts,
+                step: &b.step,
+                sorted: neighbours::gpu::Sorted {
+                    starts: &b.starts,
+                    hot0: &b.hot0,
+                    hot1: &b.hot1,
+                    skey: &b.skey,
+                },
+                parts: &b.parts[0],
+            };
+            let origin = self.grid.origin;
+            self.loads = Some(crate::equations::loads::gpu::Loads::new(
+                &self.gpu, &inputs, bodies, origin,
+            ));
+        }
+        let loads = self.loads.as_ref().expect("built above");
+        // the sorted buffers hold `slots` particles (those removed in the last step included)
+        match loads.run(&self.gpu, self.slots) {
+            Ok(l) => l,
+            Err(e) => {
+                self.error = Some(e);
+                vec![Load::default(); bodies.len()]
+            }
         }
     }
 

@@ -240,9 +240,10 @@ pub(super) fn build(
         ),
     };
     let [s0, s1] = stage;
-    let mut other = vec![consts, keys, ranks, s0, s1, shift];
+    let mut other = vec![keys, ranks, s0, s1, shift];
     other.extend(normals);
     let bufs = Buffers {
+        consts,
         step,
         parts,
         starts,

@@ -37,6 +37,7 @@ mod validate {
             ("mdbc", super::mdbc::gpu::SOURCE),
             ("shift", crate::equations::shifting::gpu::SOURCE),
             ("damping", crate::equations::damping::gpu::SOURCE),
+            ("loads", crate::equations::loads::gpu::SOURCE),
             ("eos probe", super::EOS_PROBE),
         ] {
             check(name, src);

@@ -265,8 +265,17 @@ impl RunOutputs {
             case.still_water_level,
             &case.run.csv,
         );
+        if resume.is_some() && (!case.bodies.is_empty() || !case.gauges.overtopping.is_empty()) {
+            return Err(SolverError::BadOption(
+                "a case with bodies or overtopping sections cannot be restarted yet (its forces.csv and overtopping.csv are not in the checkpoint): run without --restart".into(),
+            ));
+        }
         let gauges = match resume {
-            None => Gauges::new(dir, &case.gauges, sample, domain, swl, csv)?,
+            None => {
+                let mut g = Gauges::new(dir, &case.gauges, sample, domain, swl, csv)?;
+                g.structures(dir, &case.bodies, case.counts.total, csv)?;
+                g
+            }
             Some(c) => Gauges::resume(
                 dir,
                 &case.gauges,
@@ -447,7 +456,8 @@ impl<'a> Run<'a> {
             let t0 = Instant::now();
             if self.io.gauges.due(0.0) {
                 backend.download(Selection::Fluid, &mut self.scratch.fluid);
-                self.io.gauges.sample(0.0, &self.scratch.fluid)?;
+                let loads = backend.body_loads(self.io.gauges.load_bodies());
+                self.io.gauges.sample(0.0, &self.scratch.fluid, &loads)?;
             }
             self.write_output(backend)
                 .map_err(|e| disk_error(e, None))?;
@@ -516,9 +526,10 @@ impl<'a> Run<'a> {
         let t = self.st.t;
         if self.io.gauges.due(t) {
             backend.download(Selection::Fluid, &mut self.scratch.fluid);
+            let loads = backend.body_loads(self.io.gauges.load_bodies());
             self.io
                 .gauges
-                .sample(t, &self.scratch.fluid)
+                .sample(t, &self.scratch.fluid, &loads)
                 .map_err(|e| disk_error(e, self.ck.last.as_deref()))?;
         }
         if t >= self.st.next_out - self.eps {

@@ -6,6 +6,30 @@ use crate::motion::PaddleState;
 use flume_core::particles::{Kind, ParticleSet};
 use std::time::Duration;
 
+/// Named bodies' loads (docs/physics.md §6.6), computed by `crate::equations::loads`.
+/// A body as the solver sees it: its particles are those with ids `first_id .. first_id +
+/// count`; its moment is taken about `about` [m].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoadBody {
+    /// The first particle id.
+    pub first_id: u32,
+    /// Its particle count.
+    pub count: u32,
+    /// The moment point [x, z] [m].
+    pub about: [f64; 2],
+}
+
+/// A body's load: force per metre width [N/m] and moment per metre width [N m/m].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Load {
+    /// Horizontal force Fx [N/m].
+    pub fx: f64,
+    /// Vertical force Fz [N/m].
+    pub fz: f64,
+    /// Moment about the body's moment point [N m/m], counter-clockwise positive.
+    pub m: f64,
+}
+
 /// Maxima of one interaction pass, for the time step (docs/physics.md §5.2).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct StageStats {
@@ -201,6 +225,13 @@ pub trait Backend {
     /// Ids of the particles whose rates in the last pass were not finite (empty if unknown).
     fn nonfinite_rates(&self, out: &mut Vec<u32>) {
         out.clear();
+    }
+
+    /// The loads on `bodies` (docs/physics.md §6.6) from the inputs of the last interaction
+    /// pass; before the first step, from a pass at the current state. Zero loads on a backend
+    /// without the pass.
+    fn body_loads(&mut self, bodies: &[LoadBody]) -> Vec<Load> {
+        vec![Load::default(); bodies.len()]
     }
 
     /// The backend's name for messages ("cpu").

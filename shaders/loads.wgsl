@@ -1,0 +1,125 @@
+// Loads on named bodies (docs/physics.md §6.6; mirrors solver::equations::loads), at gauge
+// times only, on the inputs of the last interaction pass (hot0, hot1, sorted keys, starts) and
+// the particles of buffer A in the same sorted order.
+// - `forces`: each boundary particle b of a body gets the force of its fluid neighbours a,
+//   m^2 sum_a (T_ab F_ab r_ab - L_ab v_ab), T_ab = (p_a + p_b)/(rho_a rho_b) + Pi_ab, and its
+//   moment about the body's point, into per[slot + id - first];
+// - `reduce`: one workgroup per body sums its particles' (Fx, Fz, M) into out[body].
+
+struct Body {
+    first: u32,        // the first particle id
+    count: u32,        // particles
+    slot: u32,         // its first entry in `per`
+    _p: u32,
+    about: vec2<f32>,  // the moment point, from the grid's origin [m]
+    _q: vec2<f32>,
+}
+
+@group(0) @binding(1) var<uniform> S: Step;
+@group(0) @binding(2) var<storage, read> hot0: array<vec4<f32>>;
+@group(0) @binding(3) var<storage, read> hot1: array<vec2<f32>>;
+@group(0) @binding(4) var<storage, read> skey: array<u32>;
+@group(0) @binding(5) var<storage, read> starts: array<u32>;
+@group(0) @binding(6) var<storage, read> parts: array<Particle>;
+@group(0) @binding(7) var<storage, read> bodies: array<Body>;
+@group(0) @binding(8) var<storage, read_write> per: array<vec4<f32>>;
+@group(0) @binding(9) var<storage, read_write> out: array<vec4<f32>>;
+
+@compute @workgroup_size(256)
+fn forces(inv: Invocation) {
+    let i = invocation_index(inv);
+    if (i >= S.n_alive) {
+        return;
+    }
+    let key = skey[i];
+    if ((key & 1u) == 1u) {
+        return;
+    }
+    let id = parts[i].tag & ID_MASK;
+    var body = -1;
+    for (var k = 0u; k < arrayLength(&bodies); k++) {
+        if (id >= bodies[k].first && id - bodies[k].first < bodies[k].count) {
+            body = i32(k);
+        }
+    }
+    if (body < 0) {
+        return;
+    }
+    let bd = bodies[u32(body)];
+    let c = i32(key >> 1u);
+    let cx = c % K.nx;
+    let cz = c / K.nx;
+    let hb = hot0[i];
+    let ob = hb.xy;
+    let vb = hb.zw;
+    let rb = hot1[i].x;
+    let irb = 1.0 / rb;
+    let pb = hot1[i].y;
+    let laminar = K.lam != 0.0;
+    var f = vec2<f32>(0.0);
+    for (var z = max(cz - 1, 0); z <= min(cz + 1, K.nz - 1); z++) {
+        for (var x = max(cx - 1, 0); x <= min(cx + 1, K.nx - 1); x++) {
+            let cc = u32(z * K.nx + x);
+            let sx = ob.x - f32(x - cx) * K.cell;
+            let sz = ob.y - f32(z - cz) * K.cell;
+            let a1 = starts[2u * cc + 2u];
+            for (var a = starts[2u * cc + 1u]; a < a1; a++) {
+                let h0 = hot0[a];
+                let dx = sx - h0.x;
+                let dz = sz - h0.y;
+                let r2 = dx * dx + dz * dz;
+                if (r2 >= K.support2) {
+                    continue;
+                }
+                let fac = grad_factor(sqrt(r2));
+                let r = vec2<f32>(-dx, -dz);
+                let ra = hot1[a].x;
+                let dv = vec2<f32>(h0.z - vb.x, h0.w - vb.y);
+                let inv_r2e = 1.0 / (r2 + K.eta2);
+                let dot_rr2 = (dv.x * r.x + dv.y * r.y) * inv_r2e;
+                var term = (hot1[a].y + pb) * (1.0 / ra) * irb;
+                if (dot_rr2 < 0.0) {
+                    term -= K.visc * dot_rr2 / (ra + rb);
+                }
+                if (laminar && K.lam_form == LAM_MCG) {
+                    term -= K.lam * dot_rr2 / (ra + rb);
+                }
+                f += term * fac * r;
+                if (laminar && K.lam_form == LAM_LO_SHAO) {
+                    f -= K.lam * (fac * r2) * inv_r2e / (ra + rb) * dv;
+                }
+            }
+        }
+    }
+    f *= K.mass * K.mass;
+    let p = parts[i];
+    let pos = vec2<f32>(f32(p.cell.x) * K.cell + p.off.x, f32(p.cell.y) * K.cell + p.off.y);
+    let arm = pos - bd.about;
+    per[bd.slot + id - bd.first] = vec4<f32>(f, arm.x * f.y - arm.y * f.x, 0.0);
+}
+
+var<workgroup> red: array<vec4<f32>, 256>;
+
+@compute @workgroup_size(256)
+fn reduce(inv: Invocation) {
+    let k = workgroup_index(inv);
+    let lid = inv.lid;
+    var s = vec4<f32>(0.0);
+    if (k < arrayLength(&bodies)) {
+        let bd = bodies[k];
+        for (var j = lid; j < bd.count; j += WG) {
+            s += per[bd.slot + j];
+        }
+    }
+    red[lid] = s;
+    workgroupBarrier();
+    for (var w = WG / 2u; w > 0u; w = w >> 1u) {
+        if (lid < w) {
+            red[lid] += red[lid + w];
+        }
+        workgroupBarrier();
+    }
+    if (lid == 0u && k < arrayLength(&bodies)) {
+        out[k] = red[0];
+    }
+}
