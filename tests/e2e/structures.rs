@@ -133,3 +133,32 @@ geometry:
         "{counted} vs {behind}"
     );
 }
+
+/// The shipped structure cases generate: the caisson with its body and moment point, the dike
+/// with its overtopping section.
+#[test]
+fn the_caisson_and_overtopping_cases_generate() {
+    let tmp = tempfile::tempdir().unwrap();
+    for (case, expect) in [
+        ("caisson", ["name: caisson", "moment_about:"]),
+        ("overtopping", ["overtopping:", "z_min: 0.6667"]),
+    ] {
+        let out = tmp.path().join(case);
+        let file = crate::harness::repo().join(format!("cases/{case}.yaml"));
+        let stdout = run_ok(
+            "gencase",
+            &[file.to_str().unwrap(), "--out", out.to_str().unwrap()],
+            tmp.path(),
+        );
+        let text = std::fs::read_to_string(out.join("case.yaml")).unwrap();
+        for e in expect {
+            assert!(text.contains(e), "{case}: no `{e}` in case.yaml");
+        }
+        if case == "caisson" {
+            assert!(
+                stdout.contains("body `caisson`: 5000 particles"),
+                "{stdout}"
+            );
+        }
+    }
+}
