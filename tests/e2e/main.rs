@@ -6,6 +6,7 @@
 
 mod harness;
 
+mod absorption;
 mod cli_edges;
 
 mod damping;
@@ -14,6 +15,7 @@ mod mdbc;
 mod paraview;
 mod post;
 mod reliability;
+mod sea_states;
 mod shipped;
 mod solver;
 mod structures;

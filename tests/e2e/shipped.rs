@@ -274,3 +274,29 @@ fn the_flap_runs_briefly_and_post_reads_its_probes_file() {
         "{stderr}"
     );
 }
+
+#[test]
+fn the_focused_group_runs_briefly_and_post_reads_its_probes_file() {
+    let (_tmp, dir, out) = run_shipped("focused", "focused_lines.yaml", "0.03", "0.3");
+    let stderr = check_post(
+        &dir,
+        &out,
+        &[
+            "gauges.csv",
+            "surface.csv",
+            "focus_vertical.csv",
+            "summary.txt",
+        ],
+    );
+    assert!(!stderr.contains("error"), "{stderr}");
+    assert!(dir.join("paddle_signal.csv").is_file());
+}
+
+#[test]
+fn the_absorbing_paddle_runs_briefly_and_post_reads_its_probes_file() {
+    let (_tmp, dir, out) = run_shipped("absorption", "absorption_lines.yaml", "0.025", "0.3");
+    let stderr = check_post(&dir, &out, &["gauges.csv", "surface.csv", "summary.txt"]);
+    assert!(!stderr.contains("error"), "{stderr}");
+    let case = std::fs::read_to_string(dir.join("case.yaml")).unwrap();
+    assert!(case.contains("absorption:"), "{case}");
+}

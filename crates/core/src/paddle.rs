@@ -89,7 +89,7 @@ pub struct ComponentLaw {
 
 impl ComponentLaw {
     /// F(t) and F'(t).
-    fn envelope(&self, t: f64) -> (f64, f64) {
+    pub fn envelope(&self, t: f64) -> (f64, f64) {
         match self.duration {
             None => ramp(t, self.ramp_time),
             Some(d) => {
@@ -195,6 +195,177 @@ pub enum Drive {
     Solitary(GoringPaddle, f64),
     /// [`PaddleLaw::File`]: the interpolant and the ramp time.
     File(Hermite, f64),
+}
+
+/// Active absorption at a piston (AWAS-type, docs/physics.md §8.8), as gencase resolves it
+/// into `case.yaml`: the paddle's velocity is corrected by
+/// `sqrt(g/d) (eta_target - eta_measured)` with the elevation measured `offset` in front of
+/// its face, less a drift term `-x_c / drift` on the correction's own displacement x_c.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Absorption {
+    /// Distance of the measuring point in front of the paddle's face \[m\].
+    pub offset: f64,
+    /// Time between two measurements \[s\].
+    pub interval: f64,
+    /// Time constant of the first-order low-pass filter on the elevation error \[s\] (0: none).
+    pub filter: f64,
+    /// Time constant of the drift correction \[s\].
+    pub drift: f64,
+    /// The largest displacement of the correction either way \[m\].
+    pub max_stroke: f64,
+    /// The celerity with which a reflected wave travels from the measuring point to the
+    /// paddle \[m/s\] (the measurement is applied `offset / celerity` later, less the
+    /// filter's and the sampling's own delays).
+    pub celerity: f64,
+}
+
+impl Absorption {
+    /// Every number finite and positive (the filter may be 0): `Err((field, message))`, the
+    /// field relative to `paddle.absorption`.
+    pub fn check(&self) -> Result<(), (String, String)> {
+        for (name, v, zero_ok) in [
+            ("offset", self.offset, false),
+            ("interval", self.interval, false),
+            ("filter", self.filter, true),
+            ("drift", self.drift, false),
+            ("max_stroke", self.max_stroke, false),
+            ("celerity", self.celerity, false),
+        ] {
+            let ok = v.is_finite() && (v > 0.0 || (zero_ok && v == 0.0));
+            if !ok {
+                let bound = if zero_ok { ">= 0" } else { "> 0" };
+                return Err((
+                    name.to_string(),
+                    format!("must be a finite number {bound}, got {v}"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// How long after a measurement its correction acts \[s\]: the reflected wave's travel
+    /// time from the measuring point to the paddle, less the filter's time constant and half
+    /// a sampling interval (the delays the measurement already carries), at least 0.
+    pub fn delay(&self) -> f64 {
+        (self.offset / self.celerity - self.filter - 0.5 * self.interval).max(0.0)
+    }
+}
+
+/// The elevation a piston's law means to make, in linear (second-order for Madsen's
+/// second-order law) progressive-wave theory, for active absorption's target: the
+/// evanescent near field left out.
+#[derive(Debug, Clone, PartialEq)]
+pub enum TargetWave {
+    /// Madsen's law: height H = S0 m1(kd) and, for a second-order law, Stokes' bound
+    /// harmonic; `eta = f(t) (H/2 cos(theta) + a2 cos(2 theta))`, `theta = omega t + phase - k x`.
+    Regular {
+        /// The law.
+        law: PistonLaw,
+        /// Its linear wave.
+        wave: crate::waves::LinearWave,
+        /// Its height \[m\].
+        height: f64,
+    },
+    /// A sum of components: `eta = F(t) sum_i a_i cos(omega_i t + phi_i + pi/2 - k_i x)`,
+    /// `a_i = A_i m1(k_i d)`.
+    Components {
+        /// The law (its envelope).
+        law: ComponentLaw,
+        /// Per component: elevation amplitude a_i \[m\] and wavenumber k_i [1/m].
+        waves: Vec<(f64, f64)>,
+    },
+    /// Goring's solitary wave and its start time.
+    Solitary(GoringPaddle, f64),
+}
+
+impl TargetWave {
+    /// The target of `law` on still-water `depth` under gravity `g` (a flap's components
+    /// through Biesel's flap transfer function, its hinge at `depth - lever`); none for a
+    /// motion file (no wave theory behind it).
+    pub fn new(law: &PaddleLaw, depth: f64, g: f64) -> Option<Self> {
+        use crate::waves::{piston_transfer, wavenumber, LinearWave};
+        match law {
+            PaddleLaw::Regular(l) => {
+                let wave = LinearWave::new(2.0 * std::f64::consts::PI / l.omega, depth, g);
+                let height = l.stroke * piston_transfer(wave.kd());
+                Some(TargetWave::Regular {
+                    law: *l,
+                    wave,
+                    height,
+                })
+            }
+            PaddleLaw::Components(c) => {
+                let wm = match c.lever {
+                    None => crate::wavegen::Wavemaker::Piston,
+                    Some(l) => crate::wavegen::Wavemaker::Flap {
+                        hinge_height: depth - l,
+                    },
+                };
+                let waves = c
+                    .components
+                    .iter()
+                    .map(|s| {
+                        let k = wavenumber(s.omega, depth, g);
+                        (s.amplitude * wm.height_over_stroke(k, depth), k)
+                    })
+                    .collect();
+                Some(TargetWave::Components {
+                    law: c.clone(),
+                    waves,
+                })
+            }
+            PaddleLaw::Solitary(s) => s.paddle().ok().map(|p| TargetWave::Solitary(p, s.start)),
+            _ => None,
+        }
+    }
+
+    /// A component law's wave components: (angular frequency [rad/s], elevation amplitude
+    /// a_i \[m\]); none for the other laws.
+    pub fn components(&self) -> Option<Vec<(f64, f64)>> {
+        match self {
+            TargetWave::Components { law, waves } => Some(
+                law.components
+                    .iter()
+                    .zip(waves)
+                    .map(|(c, (a, _))| (c.omega, *a))
+                    .collect(),
+            ),
+            _ => None,
+        }
+    }
+
+    /// The target elevation at `x` \[m\] from the paddle's face at rest, time `t` \[s\].
+    pub fn eta(&self, x: f64, t: f64) -> f64 {
+        match self {
+            TargetWave::Regular { law, wave, height } => {
+                let f = ramp(t, law.ramp_time).0;
+                let th = law.omega * t + law.phase - wave.k * x;
+                let eta = if law.e2 == 0.0 {
+                    0.5 * height * th.cos()
+                } else {
+                    crate::waves::stokes2_eta(*height, wave, th)
+                };
+                f * eta
+            }
+            TargetWave::Components { law, waves } => {
+                let f = law.envelope(t).0;
+                if f == 0.0 {
+                    return 0.0;
+                }
+                let sum: f64 = law
+                    .components
+                    .iter()
+                    .zip(waves)
+                    .map(|(c, (a, k))| {
+                        a * (c.omega * t + c.phase + std::f64::consts::FRAC_PI_2 - k * x).cos()
+                    })
+                    .sum();
+                f * sum
+            }
+            TargetWave::Solitary(p, start) => p.eta(x, t - start),
+        }
+    }
 }
 
 impl Drive {
@@ -365,6 +536,74 @@ impl PaddleLaw {
 mod tests {
     use super::*;
     use crate::wavegen::{discretise, Jonswap, PaddleSignal, Spacing, Wavemaker};
+
+    #[test]
+    fn the_target_wave_is_the_generators_own() {
+        let (d, g) = (0.7, 9.81);
+        // components: wavegen's far-field elevation on the envelope's plateau
+        let s = Jonswap::new(0.1, 1.3, 3.3).unwrap();
+        let comps = discretise(&s, 0.4, 2.0, 40, Spacing::EqualFrequency, 7).unwrap();
+        for wm in [Wavemaker::Piston, Wavemaker::Flap { hinge_height: 0.1 }] {
+            let sig = PaddleSignal::new(&comps, wm, d, g, 30.0, 2.0).unwrap();
+            let lever = match wm {
+                Wavemaker::Piston => None,
+                Wavemaker::Flap { hinge_height } => Some(d - hinge_height),
+            };
+            let law = PaddleLaw::Components(ComponentLaw {
+                components: sig
+                    .components
+                    .iter()
+                    .map(|c| SignalComponent {
+                        amplitude: c.amplitude,
+                        omega: c.omega,
+                        phase: c.phase,
+                    })
+                    .collect(),
+                duration: Some(30.0),
+                ramp_time: 2.0,
+                lever,
+            });
+            let target = TargetWave::new(&law, d, g).unwrap();
+            for i in 0..100 {
+                let (x, t) = (0.05 * i as f64, 5.0 + 0.21 * i as f64);
+                let e = target.eta(x, t);
+                assert!((e - sig.eta(x, t)).abs() < 1e-12, "{wm:?} x {x} t {t}");
+            }
+            let amps = target.components().unwrap();
+            for (a, c) in amps.iter().zip(&sig.components) {
+                assert!((a.1 - c.wave_amplitude).abs() < 1e-12 && a.0 == c.omega);
+            }
+        }
+        // Madsen's law: Stokes' second-order wave, in phase with the paddle's velocity
+        let l = PistonLaw::madsen(0.1, 1.5, d, g, 2, 0.3, 1.0);
+        let target = TargetWave::new(&PaddleLaw::Regular(l), d, g).unwrap();
+        let wave = crate::waves::LinearWave::new(1.5, d, g);
+        let t = 4.1;
+        let th = l.omega * t + 0.3 - wave.k * 0.5;
+        let want = crate::waves::stokes2_eta(0.1, &wave, th);
+        assert!((target.eta(0.5, t) - want).abs() < 1e-12);
+        // the crest at the paddle comes with the paddle's forward velocity peak
+        let first = PistonLaw::madsen(0.1, 1.5, d, g, 1, 0.0, 0.0);
+        let tf = TargetWave::new(&PaddleLaw::Regular(first), d, g).unwrap();
+        assert!((tf.eta(0.0, 0.0) - 0.05).abs() < 1e-12 && first.velocity(0.0) > 0.0);
+        // Goring's wave
+        let sol = SolitaryLaw {
+            height: 0.1,
+            depth: d,
+            g,
+            xi_edge: 3.8,
+            start: 1.0,
+        };
+        let p = sol.paddle().unwrap();
+        let target = TargetWave::new(&PaddleLaw::Solitary(sol), d, g).unwrap();
+        assert_eq!(target.eta(0.3, 2.5), p.eta(0.3, 1.5));
+        // a motion file has no target
+        let file = PaddleLaw::File(FileLaw {
+            file: "s.csv".into(),
+            ramp_time: 0.0,
+        });
+        assert!(TargetWave::new(&file, d, g).is_none());
+    }
 
     #[test]
     fn regular_round_trips_with_its_tag() {

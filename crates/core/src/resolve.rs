@@ -96,6 +96,9 @@ pub struct PaddleMotion {
     pub wavelength: f64,
     /// Linear wavenumber at the period [1/m].
     pub k: f64,
+    /// Active absorption at the piston (none: the paddle follows its law).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub absorption: Option<crate::paddle::Absorption>,
 }
 
 impl PaddleMotion {
@@ -512,6 +515,17 @@ impl PaddleMotion {
             ("paddle.k", p.k),
         ] {
             positive(field, v)?;
+        }
+        if let Some(a) = &p.absorption {
+            if let Err((f, msg)) = a.check() {
+                return err(&format!("paddle.absorption.{f}"), msg);
+            }
+            if p.kind == PaddleKind::Flap || matches!(p.law, PaddleLaw::File(_)) {
+                return err(
+                    "paddle.absorption",
+                    "active absorption needs a piston driven by a generated wave".into(),
+                );
+            }
         }
         Ok(())
     }

@@ -7,7 +7,7 @@ use flume_core::case::{
     CaseError, FlumeSpec, MotionKind, PaddleKind, SpacingKind, SpectrumKind, WaveKind, WaveSpec,
 };
 use flume_core::paddle::{
-    ComponentLaw, FileLaw, MotionSource, PaddleLaw, SignalComponent, SolitaryLaw,
+    Absorption, ComponentLaw, FileLaw, MotionSource, PaddleLaw, SignalComponent, SolitaryLaw,
 };
 use flume_core::paddle_file::SignalTable;
 use flume_core::resolve::PaddleMotion;
@@ -143,6 +143,7 @@ impl Ctx<'_> {
             depth: self.f.depth,
             wavelength: wave.length,
             k: wave.k,
+            absorption: None,
         }
     }
 
@@ -178,7 +179,9 @@ impl Ctx<'_> {
         lk: &str,
     ) -> Result<(), CaseError> {
         let dp = self.dp;
-        if length < MIN_WAVELENGTH_DP * dp {
+        // a rounding's slack: H = 3 dp written as 0.075 at dp 0.025 passes
+        let dp_less = dp * (1.0 - 1e-9);
+        if length < MIN_WAVELENGTH_DP * dp_less {
             return Err(self.err(
                 lk,
                 format!(
@@ -187,7 +190,7 @@ impl Ctx<'_> {
                 ),
             ));
         }
-        if height < MIN_HEIGHT_DP * dp {
+        if height < MIN_HEIGHT_DP * dp_less {
             return Err(self.err(
                 k,
                 format!(
@@ -425,12 +428,52 @@ pub fn compile(
         return cx.file_motion();
     }
     let w: &WaveSpec = p.wave.as_ref().expect("validated: wave");
-    match w.kind {
-        WaveKind::Regular => Ok(cx.regular(w)),
-        WaveKind::Irregular => cx.irregular(w),
-        WaveKind::Focused => cx.focused(w),
-        WaveKind::Solitary => cx.solitary(w),
+    let mut m = match w.kind {
+        WaveKind::Regular => cx.regular(w),
+        WaveKind::Irregular => cx.irregular(w)?,
+        WaveKind::Focused => cx.focused(w)?,
+        WaveKind::Solitary => cx.solitary(w)?,
+    };
+    if let Some(a) = &p.absorption {
+        let period = m.paddle.period;
+        // the celerity of a wave coming back, and the default measuring interval: a fiftieth
+        // of the period, or a twentieth of a solitary wave's passage time 1 / (k c)
+        let (celerity, interval) = match &m.paddle.law {
+            PaddleLaw::Solitary(s) => {
+                let c = (g * (s.depth + s.height)).sqrt();
+                let k = (3.0 * s.height / (4.0 * s.depth.powi(3))).sqrt();
+                (c, 1.0 / (20.0 * k * c))
+            }
+            _ => (m.paddle.wavelength / period, period / 50.0),
+        };
+        let travel = m.range[1] - m.range[0];
+        let resolved = Absorption {
+            offset: a.offset.unwrap_or(0.5 * f.depth),
+            interval: a.interval.unwrap_or(interval),
+            filter: a.filter.unwrap_or(0.0),
+            drift: a.drift.unwrap_or(5.0 * period),
+            max_stroke: a.max_stroke.unwrap_or(travel),
+            celerity,
+        };
+        if resolved.offset >= f.flat_length {
+            return Err(CaseError::at_field(
+                file,
+                text,
+                "flume.paddle.absorption.offset",
+                format!(
+                    "the measuring point ({} m in front of the paddle) lies beyond the flat bed ({} m)",
+                    resolved.offset, f.flat_length
+                ),
+            ));
+        }
+        // the correction may take the paddle as far again either way
+        m.range = [
+            m.range[0] - resolved.max_stroke,
+            m.range[1] + resolved.max_stroke,
+        ];
+        m.paddle.absorption = Some(resolved);
     }
+    Ok(m)
 }
 
 /// How far the paddle's face reaches at its top, forward and back \[m\], for a law of range

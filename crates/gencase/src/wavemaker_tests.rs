@@ -363,3 +363,37 @@ fn focused_group_focuses_through_the_resolved_law() {
         .collect();
     assert!((row[1] - drive.position(row[0])).abs() < 1e-8, "{row:?}");
 }
+
+#[test]
+fn absorption_is_resolved_with_its_defaults_and_refused_where_it_cannot_work() {
+    let g = gen(&flume(
+        0.05,
+        "    wave: {height: 0.2, period: 2.0}\n    absorption: {filter: 0.05}\n",
+    ))
+    .unwrap();
+    let (_tmp, rc, _) = written(&g);
+    let p = rc.paddle.as_ref().unwrap();
+    let a = p.absorption.expect("resolved absorption");
+    assert_eq!(a.offset, 0.7);
+    assert!((a.interval - 2.0 / 50.0).abs() < 1e-12);
+    assert_eq!(a.filter, 0.05);
+    assert!((a.drift - 10.0).abs() < 1e-12);
+    // the travel of the law itself, and the linear celerity at its period
+    let travel = p.law.range(None)[1] - p.law.range(None)[0];
+    assert!((a.max_stroke - travel).abs() < 1e-12);
+    assert!((a.celerity - p.wavelength / 2.0).abs() < 1e-12);
+    // without the key: none
+    let g = gen(&flume(0.05, "    wave: {height: 0.2, period: 2.0}\n")).unwrap();
+    assert!(g.resolved.paddle.as_ref().unwrap().absorption.is_none());
+
+    let err = |paddle: &str| gen(&flume(0.05, paddle)).unwrap_err();
+    let e = err("    kind: flap\n    hinge: 0.2\n    wave: {height: 0.1, period: 1.3}\n    absorption: {}\n");
+    assert_eq!(e.field, "flume.paddle.absorption");
+    assert!(e.message.contains("piston only"), "{e}");
+    let e = err("    wave: {height: 0.2, period: 2.0}\n    absorption: {offset: -1}\n");
+    assert_eq!(e.field, "flume.paddle.absorption.offset");
+    let e = err("    wave: {height: 0.2, period: 2.0}\n    absorption: {offset: 20}\n");
+    assert_eq!(e.field, "flume.paddle.absorption.offset");
+    let e = err("    wave: {height: 0.2, period: 2.0}\n    absorption: {delay: 1}\n");
+    assert!(e.message.contains("delay"), "{e}");
+}

@@ -383,6 +383,35 @@ pub fn analyse(
     })
 }
 
+/// The target wave's spectrum at a gauge: the paddle law's linear elevation there
+/// ([`flume_core::paddle::TargetWave`]) sampled at the measured series' uniform times and
+/// analysed the same way, so measured and target are compared bin for bin.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TargetSpectrum {
+    /// The spectrum.
+    pub spectrum: Spectrum,
+    /// Its parameters.
+    pub params: SpectralParams,
+}
+
+/// The target's spectrum at gauge `x` (relative to the paddle's face at rest) over the
+/// measured analysis' window and step; none where the Welch estimate fails.
+pub fn target_spectrum(
+    target: &flume_core::paddle::TargetWave,
+    x: f64,
+    measured: &GaugeAnalysis,
+) -> Option<TargetSpectrum> {
+    let n = measured.spectrum.segment_len;
+    let [t0, t1] = measured.window;
+    let count = ((t1 - t0) / measured.dt + 1e-9).floor() as usize + 1;
+    let values: Vec<f64> = (0..count)
+        .map(|k| target.eta(x, t0 + k as f64 * measured.dt))
+        .collect();
+    let spectrum = welch(&values, measured.dt, n).ok()?;
+    let params = params(&spectrum);
+    Some(TargetSpectrum { spectrum, params })
+}
+
 /// A gauge's analysis in post's output.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GaugeSpectrum {
@@ -392,6 +421,8 @@ pub struct GaugeSpectrum {
     pub x: f64,
     /// The analysis.
     pub analysis: GaugeAnalysis,
+    /// The target wave's spectrum there, for an irregular or focused paddle signal.
+    pub target: Option<TargetSpectrum>,
 }
 
 fn gauge_label(g: &GaugeSpectrum, sets: usize) -> String {
@@ -404,9 +435,11 @@ fn gauge_label(g: &GaugeSpectrum, sets: usize) -> String {
 }
 
 /// Writes `waves_spectra.csv` (a row per gauge: window, spectral parameters, zero-crossing
-/// statistics), `waves_spectrum.csv` (f and S column pairs per gauge: the gauges' windows may
-/// differ, and so their bins) and, with `plots`, `plots/waves_spectrum.png` and `.svg` (S(f)
-/// per gauge up to 5 peak frequencies).
+/// statistics, and the target's Hm0 and Tp where the paddle's signal has one),
+/// `waves_spectrum.csv` (f and S column pairs per gauge, and the target's S beside them: the
+/// gauges' windows may differ, and so their bins) and, with `plots`,
+/// `plots/waves_spectrum.png` and `.svg` (S(f) per gauge and its target up to 5 peak
+/// frequencies).
 pub fn write(
     out: &Path,
     gauges: &[GaugeSpectrum],
@@ -427,6 +460,11 @@ pub fn write(
     .iter()
     .map(|s| s.to_string())
     .collect();
+    let targets = gauges.iter().any(|g| g.target.is_some());
+    let mut header = header;
+    if targets {
+        header.extend(["target Hm0 [m]", "target Tp [s]", "Hm0 / target [-]"].map(String::from));
+    }
     let rows: Vec<Vec<String>> = gauges
         .iter()
         .map(|g| {
@@ -449,6 +487,9 @@ pub fn write(
                 fmt_value(a.zc.hrms),
                 a.zc.waves.to_string(),
             ]
+            .into_iter()
+            .chain(targets.then(|| target_cells(g)).into_iter().flatten())
+            .collect()
         })
         .collect();
     let p = out.join("waves_spectra.csv");
@@ -460,6 +501,9 @@ pub fn write(
         let l = gauge_label(g, sets);
         header.push(format!("f at {l} [Hz]"));
         header.push(format!("S at {l} [m^2/Hz]"));
+        if targets {
+            header.push(format!("target S at {l} [m^2/Hz]"));
+        }
     }
     let len = gauges
         .iter()
@@ -472,10 +516,15 @@ pub fn write(
                 .iter()
                 .flat_map(|g| {
                     let sp = &g.analysis.spectrum;
-                    match (sp.f.get(i), sp.s.get(i)) {
-                        (Some(f), Some(s)) => [fmt_coord(*f), fmt_value(*s)],
-                        _ => [String::new(), String::new()],
+                    let mut cells = match (sp.f.get(i), sp.s.get(i)) {
+                        (Some(f), Some(s)) => vec![fmt_coord(*f), fmt_value(*s)],
+                        _ => vec![String::new(), String::new()],
+                    };
+                    if targets {
+                        let t = g.target.as_ref().and_then(|t| t.spectrum.s.get(i));
+                        cells.push(t.map_or_else(String::new, |v| fmt_value(*v)));
                     }
+                    cells
                 })
                 .collect()
         })
@@ -491,22 +540,27 @@ pub fn write(
                 .map(|g| g.analysis.params.f_peak)
                 .filter(|f| f.is_finite())
                 .fold(0.0, f64::max);
-        let curves: Vec<Curve> = gauges
+        let curve = |label: String, sp: &Spectrum| Curve {
+            label,
+            points: sp
+                .f
+                .iter()
+                .zip(&sp.s)
+                .filter(|(f, _)| f_max <= 0.0 || **f <= f_max)
+                .map(|(f, s)| (*f, *s))
+                .collect(),
+        };
+        let mut curves: Vec<Curve> = gauges
             .iter()
-            .map(|g| {
-                let sp = &g.analysis.spectrum;
-                Curve {
-                    label: gauge_label(g, sets),
-                    points: sp
-                        .f
-                        .iter()
-                        .zip(&sp.s)
-                        .filter(|(f, _)| f_max <= 0.0 || **f <= f_max)
-                        .map(|(f, s)| (*f, *s))
-                        .collect(),
-                }
-            })
+            .map(|g| curve(gauge_label(g, sets), &g.analysis.spectrum))
             .collect();
+        curves.extend(gauges.iter().filter_map(|g| {
+            let t = g.target.as_ref()?;
+            Some(curve(
+                format!("target {}", gauge_label(g, sets)),
+                &t.spectrum,
+            ))
+        }));
         files.extend(plot::write(
             &out.join("plots").join("waves_spectrum"),
             &Chart {
@@ -519,6 +573,19 @@ pub fn write(
         )?);
     }
     Ok(files)
+}
+
+/// The target's cells of a gauge's row: Hm0, Tp and the measured Hm0 over the target's (empty
+/// without a target).
+fn target_cells(g: &GaugeSpectrum) -> Vec<String> {
+    match &g.target {
+        Some(t) => vec![
+            fmt_value(t.params.hm0),
+            fmt_value(t.params.tp),
+            fmt_value(g.analysis.params.hm0 / t.params.hm0),
+        ],
+        None => vec![String::new(); 3],
+    }
 }
 
 /// The summary's lines: a header and a line per gauge.
@@ -551,6 +618,31 @@ pub fn summary(gauges: &[GaugeSpectrum]) -> String {
             "{:>9.3} {:>9.5} {:>8.4} {:>8.4} {:>8.4} {:>9.5} {:>9.5} {:>8.4} {:>6}",
             g.x, p.hm0, p.tp, p.tm01, p.tm02, z.h13, z.hmax, z.tz, z.waves
         );
+    }
+    if gauges.iter().any(|g| g.target.is_some()) {
+        let _ = writeln!(
+            s,
+            "the paddle's target wave at the gauges (its linear elevation, same window and analysis):"
+        );
+        let _ = writeln!(
+            s,
+            "{:>9} {:>9} {:>8} {:>12} {:>12}",
+            "x [m]", "Hm0 [m]", "Tp [s]", "Hm0/target", "Tp/target"
+        );
+        for g in gauges {
+            if let Some(t) = &g.target {
+                let p = &g.analysis.params;
+                let _ = writeln!(
+                    s,
+                    "{:>9.3} {:>9.5} {:>8.4} {:>12.4} {:>12.4}",
+                    g.x,
+                    t.params.hm0,
+                    t.params.tp,
+                    p.hm0 / t.params.hm0,
+                    p.tp / t.params.tp
+                );
+            }
+        }
     }
     s
 }
@@ -715,5 +807,41 @@ mod tests {
         let e = analyse(&t, &y, None, ZeroCrossing::Down).unwrap_err();
         assert!(matches!(e, SpectrumError::WindowTooShort { .. }), "{e}");
         assert!(e.to_string().contains("fewer than 2 peak periods"), "{e}");
+    }
+
+    #[test]
+    fn the_target_spectrum_is_the_measured_ones_twin() {
+        use flume_core::paddle::{ComponentLaw, PaddleLaw, SignalComponent, TargetWave};
+        // one component of elevation amplitude a: Hm0 = 4 a / sqrt(2)
+        let (d, g, a) = (0.5, 9.81, 0.03);
+        let omega = 2.0 * std::f64::consts::PI / 1.25;
+        let k = flume_core::waves::wavenumber(omega, d, g);
+        let m1 = flume_core::waves::piston_transfer(k * d);
+        let law = PaddleLaw::Components(ComponentLaw {
+            components: vec![SignalComponent {
+                amplitude: a / m1,
+                omega,
+                phase: 0.4,
+            }],
+            duration: None,
+            ramp_time: 0.0,
+            lever: None,
+        });
+        let target = TargetWave::new(&law, d, g).unwrap();
+        let x = 2.0;
+        let t: Vec<f64> = (0..4000).map(|i| i as f64 * 0.01).collect();
+        let y: Vec<f64> = t.iter().map(|&t| target.eta(x, t)).collect();
+        let measured = analyse(&t, &y, Some([5.0, 35.0]), ZeroCrossing::Down).unwrap();
+        let ts = target_spectrum(&target, x, &measured).unwrap();
+        // the same series through the same analysis
+        assert!((ts.params.hm0 - measured.params.hm0).abs() < 1e-12);
+        assert!((ts.params.tp - measured.params.tp).abs() < 1e-12);
+        let want = 4.0 * a / 2f64.sqrt();
+        assert!(
+            (ts.params.hm0 / want - 1.0).abs() < 0.03,
+            "{} vs {want}",
+            ts.params.hm0
+        );
+        assert!((ts.params.tp / 1.25 - 1.0).abs() < 0.02, "{}", ts.params.tp);
     }
 }

@@ -36,6 +36,7 @@ macro_rules! shader {
     };
 }
 
+pub mod absorption;
 pub mod bench;
 pub mod checkpoint;
 pub mod console;

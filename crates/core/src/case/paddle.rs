@@ -33,6 +33,30 @@ pub struct PaddleSpec {
     /// The start ramp of a motion file [s] (default 0: none).
     #[serde(default)]
     pub ramp: Option<f64>,
+    /// Active absorption at the piston (`absorption: {}` for the defaults).
+    #[serde(default)]
+    pub absorption: Option<AbsorptionSpec>,
+}
+
+/// Active absorption at a piston (AWAS-type, docs/physics.md §8.8): every key has a default.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AbsorptionSpec {
+    /// Distance of the measuring point in front of the paddle's face [m] (default d/2).
+    #[serde(default)]
+    pub offset: Option<f64>,
+    /// Time between measurements [s] (default T/50, T the wave's period).
+    #[serde(default)]
+    pub interval: Option<f64>,
+    /// Time constant of the low-pass filter on the measured error [s] (default 0: none).
+    #[serde(default)]
+    pub filter: Option<f64>,
+    /// Time constant of the drift correction [s] (default 5 T).
+    #[serde(default)]
+    pub drift: Option<f64>,
+    /// The correction's largest displacement either way [m] (default: the law's own travel).
+    #[serde(default)]
+    pub max_stroke: Option<f64>,
 }
 
 /// What drives the paddle.
@@ -272,6 +296,9 @@ impl PaddleSpec {
             }
             _ => {}
         }
+        if let Some(a) = &self.absorption {
+            self.validate_absorption(a, file, text)?;
+        }
         match self.motion {
             MotionKind::File => {
                 if self.file.is_none() {
@@ -310,6 +337,43 @@ impl PaddleSpec {
                 self.validate_wave(w, file, text)
             }
         }
+    }
+
+    fn validate_absorption(
+        &self,
+        a: &AbsorptionSpec,
+        file: &Path,
+        text: &str,
+    ) -> Result<(), CaseError> {
+        let err = |msg: &str| {
+            Err(CaseError::at_field(
+                file,
+                text,
+                "flume.paddle.absorption",
+                msg.to_string(),
+            ))
+        };
+        if self.kind == PaddleKind::Flap {
+            return err("active absorption is implemented for a piston only: use `kind: piston`, or a damping zone (`damping:`)");
+        }
+        if self.motion == MotionKind::File {
+            return err("active absorption needs the target wave of a generated wave: a motion file has none (use `motion: wave`)");
+        }
+        let f = |k: &str| format!("flume.paddle.absorption.{k}");
+        for (k, v) in [
+            ("offset", a.offset),
+            ("interval", a.interval),
+            ("drift", a.drift),
+            ("max_stroke", a.max_stroke),
+        ] {
+            if let Some(v) = v {
+                super::check_positive(file, text, &f(k), v)?;
+            }
+        }
+        if let Some(v) = a.filter {
+            super::check_non_negative(file, text, &f("filter"), v)?;
+        }
+        Ok(())
     }
 
     fn validate_wave(&self, w: &WaveSpec, file: &Path, text: &str) -> Result<(), CaseError> {

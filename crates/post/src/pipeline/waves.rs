@@ -2,6 +2,7 @@
 
 use super::*;
 use crate::reflection_irregular::IrregularReflection;
+use flume_core::paddle::{MotionSource, TargetWave};
 
 pub(super) fn write_waves(
     out: &Path,
@@ -179,11 +180,26 @@ pub(super) fn wave_stats(
     if let Some(m) = no_spectrum_warning(&spectra) {
         notes.warnings.push(m);
     }
+    // the paddle's target wave, for a signal made of components (irregular, focused): its
+    // spectrum at each gauge beside the measured one
+    let target = inp.case.paddle.as_ref().and_then(|p| {
+        let components = matches!(p.source, MotionSource::Irregular | MotionSource::Focused);
+        components
+            .then(|| TargetWave::new(&p.law, p.depth, inp.case.constants.g))
+            .flatten()
+            .map(|t| (t, p.x0))
+    });
     let spectra = spectra
         .into_iter()
         .filter_map(|(set, x, r)| {
-            r.ok()
-                .map(|analysis| spectrum::GaugeSpectrum { set, x, analysis })
+            r.ok().map(|analysis| spectrum::GaugeSpectrum {
+                target: target
+                    .as_ref()
+                    .and_then(|(t, x0)| spectrum::target_spectrum(t, x - x0, &analysis)),
+                set,
+                x,
+                analysis,
+            })
         })
         .collect();
     Ok(WaveResults {

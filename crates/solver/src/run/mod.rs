@@ -13,6 +13,7 @@ mod progress;
 
 pub use checkpointing::is_disk_full;
 
+use crate::absorption::ActiveAbsorption;
 use crate::checkpoint::{self, CaseStamp, Checkpoint};
 use crate::console::RunLog;
 use crate::gauges::{Gauges, SamplerParams};
@@ -265,6 +266,11 @@ impl RunOutputs {
             case.still_water_level,
             &case.run.csv,
         );
+        if resume.is_some() && case.paddle.as_ref().is_some_and(|p| p.absorption.is_some()) {
+            return Err(SolverError::BadOption(
+                "a case with active absorption cannot be restarted yet (the absorbing paddle's state is not in the checkpoint): run without --restart".into(),
+            ));
+        }
         if resume.is_some() && (!case.bodies.is_empty() || !case.gauges.overtopping.is_empty()) {
             return Err(SolverError::BadOption(
                 "a case with bodies or overtopping sections cannot be restarted yet (its forces.csv and overtopping.csv are not in the checkpoint): run without --restart".into(),
@@ -322,6 +328,10 @@ struct Run<'a> {
     log: &'a RunLog,
     start: Instant,
     paddle: Paddle,
+    /// Active absorption at the piston, if the case has it.
+    awas: Option<ActiveAbsorption>,
+    /// The gauges' interpolation settings (the absorbing paddle measures with them).
+    interp: flume_core::interp::InterpSettings,
     ts: TimeStep,
     st: LoopState,
     ck: Checkpointing,
@@ -408,6 +418,8 @@ impl<'a> Run<'a> {
             log,
             start,
             paddle: Paddle::from_case(case, &dir.root)?,
+            awas: ActiveAbsorption::from_case(case, params.g),
+            interp: case.gauges.interp,
             ts,
             st,
             ck,
@@ -471,7 +483,14 @@ impl<'a> Run<'a> {
         let dt = self.ts.dt;
         let fluid_before = backend.fluid_count();
         self.st.particle_steps += backend.total_count() as u64;
-        let step = backend.step(dt, &self.paddle.step(self.st.t, dt));
+        let mut kin = self.paddle.step(self.st.t, dt);
+        if let Some(a) = &mut self.awas {
+            a.apply(self.st.t, dt, &mut kin);
+        }
+        let step = backend.step(dt, &kin);
+        if let Some(a) = &mut self.awas {
+            a.advance(dt);
+        }
         self.st.t += dt;
         self.st.steps += 1;
         self.removed.clear();
@@ -524,8 +543,25 @@ impl<'a> Run<'a> {
     /// Gauges, a frame and a checkpoint where due; stops the run on a signal.
     fn after_step(&mut self, backend: &mut dyn Backend) -> Result<(), SolverError> {
         let t = self.st.t;
-        if self.io.gauges.due(t) {
+        let gauges_due = self.io.gauges.due(t);
+        if gauges_due || self.awas.as_ref().is_some_and(|a| a.due(t)) {
             backend.download(Selection::Fluid, &mut self.scratch.fluid);
+        }
+        if let Some(a) = self.awas.as_mut().filter(|a| a.due(t)) {
+            let s = &self.scratch.fluid.set;
+            let p = self.params;
+            a.measure(
+                t,
+                self.paddle.at(t).displacement,
+                &s.pos,
+                &s.rho,
+                p.mass,
+                p.h,
+                p.dp,
+                self.interp,
+            );
+        }
+        if gauges_due {
             let loads = backend.body_loads(self.io.gauges.load_bodies());
             self.io
                 .gauges
