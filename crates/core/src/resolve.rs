@@ -153,6 +153,10 @@ pub struct ResolvedBody {
     /// The point the moment is taken about [x, z] [m] (the centre unless `gauges.moments`
     /// names another).
     pub moment_about: [f64; 2],
+    /// A floating body's rigid-body constants (absent for a fixed body; its particles are then
+    /// moving boundary particles after the fixed ones).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub floating: Option<crate::case::RigidSpec>,
 }
 
 /// Resource estimates for the run.
@@ -344,15 +348,31 @@ impl ResolvedCase {
     /// The bodies' particle ranges lie among the fixed particles, one after another without
     /// overlap, and every moment point names a body.
     fn check_bodies(&self, path: &Path, text: &str) -> Result<(), CaseError> {
-        let mut end = 0u64;
+        // fixed bodies among the fixed particles, floating ones among the moving particles
+        // (after the paddle's), each kind's ranges one after another without overlap
+        let (fixed, moving) = (self.counts.fixed as u64, self.counts.moving as u64);
+        let (mut end_fixed, mut end_moving) = (0u64, fixed);
         for (i, b) in self.bodies.iter().enumerate() {
             let first = b.first_id as u64;
             let last = first + b.count as u64;
+            let (end, top, what) = match &b.floating {
+                None => (&mut end_fixed, fixed, "fixed"),
+                Some(_) => (&mut end_moving, fixed + moving, "moving"),
+            };
+            let rigid_ok = b.floating.as_ref().map_or(true, |r| {
+                r.mass.is_finite()
+                    && r.mass > 0.0
+                    && r.inertia.is_finite()
+                    && r.inertia > 0.0
+                    && r.centre.iter().all(|v| v.is_finite())
+                    && !r.dofs.is_empty()
+            });
             let ok = b.count > 0
-                && first >= end
-                && last <= self.counts.fixed as u64
+                && first >= *end
+                && last <= top
                 && b.area.is_finite()
                 && b.area >= 0.0
+                && rigid_ok
                 && b.centre
                     .iter()
                     .chain(&b.moment_about)
@@ -363,14 +383,13 @@ impl ResolvedCase {
                     text,
                     "bodies",
                     format!(
-                        "body {} (`{}`): ids {first}..{last} are not a range of the {} fixed particles after the previous body's, or its numbers are not finite: run gencase again",
+                        "body {} (`{}`): ids {first}..{last} are not a range of the {what} particles after the previous such body's, or its numbers are not finite and positive: run gencase again",
                         i + 1,
                         b.name,
-                        self.counts.fixed
                     ),
                 ));
             }
-            end = last;
+            *end = last;
         }
         let names: Vec<&str> = self.bodies.iter().map(|b| b.name.as_str()).collect();
         crate::case::check_moments(path, text, &self.gauges.moments, &names)

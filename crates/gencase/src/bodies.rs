@@ -4,7 +4,8 @@
 //! of a `geometry:` case nor the walls nor another body), and what `case.yaml` records of each.
 
 use crate::fill::{Filled, Region, Scene, Wall};
-use flume_core::case::{BodySpec, BoxSpec, CaseError, CaseFile};
+use flume_core::case::{BodyMotion, BodySpec, BoxSpec, CaseError, CaseFile};
+use flume_core::particles::Kind;
 use flume_core::resolve::ResolvedBody;
 use std::path::Path;
 
@@ -55,7 +56,11 @@ pub fn add(case: &CaseFile, scene: &mut Scene, file: &Path, text: &str) -> Resul
                 }
             }
         }
-        scene.walls.push(Wall::Body(r, i));
+        let kind = match b.motion {
+            BodyMotion::Fixed => Kind::Fixed,
+            BodyMotion::Floating => Kind::Moving,
+        };
+        scene.walls.push(Wall::Body(r, i, kind));
     }
     Ok(())
 }
@@ -131,6 +136,7 @@ pub fn resolve(
             area,
             centre,
             moment_about: about,
+            floating: b.rigid(),
         });
     }
     Ok(out)
@@ -152,6 +158,17 @@ pub fn summary(bodies: &[ResolvedBody]) -> String {
             b.moment_about[0],
             b.moment_about[1]
         );
+        if let Some(r) = &b.floating {
+            let dofs: Vec<String> = r.dofs.iter().map(|d| format!("{d:?}").to_lowercase()).collect();
+            s += &format!(
+                "    floating: mass {:.4} kg/m, inertia {:.5} kg m^2/m about centre ({:.4}, {:.4}) m, free: {}\n",
+                r.mass,
+                r.inertia,
+                r.centre[0],
+                r.centre[1],
+                dofs.join(", ")
+            );
+        }
     }
     s
 }
@@ -202,6 +219,35 @@ mod tests {
         );
     }
 
+    /// A floating box: moving particles after the fixed ones, its mass from the density, the
+    /// inertia of a uniform box (m (a^2 + b^2) / 12), the dofs recorded; a polygon's polar moment
+    /// about a point off its centroid follows the parallel-axis rule.
+    #[test]
+    fn a_floating_body_is_recorded_with_its_rigid_constants() {
+        let raft = "    - name: raft\n      box: {min: [0.4, 0.1], max: [0.5, 0.3]}\n      motion: floating\n      density: 500.0\n      dofs: [heave, pitch]\n";
+        let g = gen(&tank(raft, "")).unwrap();
+        let b = &g.resolved.bodies[0];
+        let r = b.floating.as_ref().unwrap();
+        assert!((r.mass - 10.0).abs() < 1e-9, "{r:?}");
+        assert!((r.inertia - 10.0 * (0.01 + 0.04) / 12.0).abs() < 1e-9, "{r:?}");
+        assert!((r.centre[0] - 0.45).abs() < 1e-12 && (r.centre[1] - 0.2).abs() < 1e-12);
+        assert_eq!(r.dofs, [flume_core::case::Dof::Heave, flume_core::case::Dof::Pitch]);
+        assert_eq!(b.first_id as usize, g.resolved.counts.fixed);
+        assert_eq!(g.resolved.counts.moving, b.count as usize);
+        for i in 0..g.particles.len() {
+            let id = g.particles.id[i];
+            let ours = id >= b.first_id && id < b.first_id + b.count;
+            assert_eq!(ours, g.particles.kind[i] == flume_core::particles::Kind::Moving);
+        }
+        let square = [[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]];
+        let j0 = flume_core::case::polar_moment(&square, [1.0, 1.0]);
+        assert!((j0 - 16.0 * 2.0 / 12.0).abs() < 1e-12, "{j0}");
+        let j1 = flume_core::case::polar_moment(&square, [0.0, 0.0]);
+        assert!((j1 - (j0 + 4.0 * 2.0)).abs() < 1e-12, "{j1}");
+        // the summary reports it
+        assert!(crate::bodies::summary(&g.resolved.bodies).contains("mass 10.0000 kg/m"));
+    }
+
     /// Each bad input names its field and says what is wrong.
     #[test]
     fn bad_bodies_are_refused_with_their_field() {
@@ -224,7 +270,35 @@ mod tests {
             (
                 tank(floating, ""),
                 "geometry.bodies.motion",
-                "not yet supported",
+                "needs `mass` [kg/m] or `density`",
+            ),
+            (
+                tank(&format!("{floating}      mass: 10.0\n      density: 500.0\n"), ""),
+                "geometry.bodies.mass",
+                "not both",
+            ),
+            (
+                tank(&format!("{floating}      density: -5.0\n"), ""),
+                "geometry.bodies.density",
+                "positive number",
+            ),
+            (
+                tank(&format!("{floating}      mass: 1.0\n      dofs: [heave, heave]\n"), ""),
+                "geometry.bodies.dofs",
+                "twice",
+            ),
+            (
+                tank(&format!("{BLOCK}      inertia: 1.0\n"), ""),
+                "geometry.bodies.inertia",
+                "floating` only",
+            ),
+            (
+                tank(
+                    &format!("{floating}      mass: 1.0\n"),
+                    "constants: {boundary: mdbc}\n",
+                ),
+                "geometry.bodies.motion",
+                "boundary: dbc",
             ),
             (tank(in_wall, ""), "geometry.bodies.box", "overlaps a wall"),
             (

@@ -86,7 +86,7 @@ impl Estimate {
         }
         for w in &scene.walls {
             match w {
-                Wall::Solid(r, _, _) | Wall::Body(r, _) => {
+                Wall::Solid(r, _, _) | Wall::Body(r, _, _) => {
                     let (n, v, a, b) = region(r);
                     particles += n;
                     visits += v;

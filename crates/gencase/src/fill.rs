@@ -59,10 +59,11 @@ pub enum Wall {
     Solid(Region, Kind, Option<[f64; 2]>),
     /// A fixed wall behind an interface polyline, `layers` particles thick.
     Line(WallLine, u32),
-    /// A named body (its index among the scene's bodies): a region filled with fixed
-    /// boundary particles whose normals point to the nearest point of its outline. Bodies
-    /// come after the other walls, so each body's particles are one run of ids.
-    Body(Region, usize),
+    /// A named body (its index among the scene's bodies): a region filled with boundary
+    /// particles of its kind (fixed, or moving for a floating body) whose normals point to the
+    /// nearest point of its outline. Bodies come after the other walls, so each body's
+    /// particles are one run of ids (among the fixed, or the moving after the paddle's).
+    Body(Region, usize, Kind),
 }
 
 /// Everything to fill.
@@ -117,7 +118,7 @@ pub fn fill(scene: &Scene, law: DensityLaw) -> Filled {
     let mut nbodies = 0;
     for wall in &scene.walls {
         match wall {
-            Wall::Body(region, b) => {
+            Wall::Body(region, b, kind) => {
                 nbodies = nbodies.max(b + 1);
                 let (lo, hi) = region.bounds();
                 for k in lattice_in(lo, hi, dp) {
@@ -130,7 +131,7 @@ pub fn fill(scene: &Scene, law: DensityLaw) -> Filled {
                                 [c[0] - p[0], c[1] - p[1]]
                             }
                         };
-                        walls.push((k, Kind::Fixed, n, *b as u32));
+                        walls.push((k, *kind, n, *b as u32));
                     }
                 }
             }
@@ -292,7 +293,7 @@ fn box_normal(lo: [f64; 2], hi: [f64; 2], p: [f64; 2], facing: Option<[f64; 2]>)
 /// (on or behind its interface, up to its thickness and half a dp more).
 fn inside_a_wall(scene: &Scene, p: [f64; 2]) -> bool {
     scene.walls.iter().any(|w| match w {
-        Wall::Solid(region, _, _) | Wall::Body(region, _) => region.contains(p),
+        Wall::Solid(region, _, _) | Wall::Body(region, _, _) => region.contains(p),
         Wall::Line(line, layers) => {
             let d = line.signed_distance(p);
             d > -EPS * scene.dp && d <= (*layers as f64 + 0.5) * scene.dp

@@ -1,7 +1,8 @@
 //! Named structures in the flow (`geometry.bodies`, `flume.bodies`): a name, a box or a
-//! polygon, and how the body moves (only `fixed` today). gencase fills each with boundary
-//! particles (docs/case_format.md); the solver writes the loads on each to
-//! `gauges/forces.csv` (docs/physics.md §6.6).
+//! polygon, and how the body moves (`fixed`, or `floating` with its mass, inertia, centre and
+//! free degrees of freedom). gencase fills each with boundary particles (docs/case_format.md);
+//! the solver writes the loads on each to `gauges/forces.csv` (docs/physics.md §6.6) and moves
+//! the floating ones as rigid bodies (§6.7).
 
 use super::checks::{check_box, check_polygon, finite2};
 use super::geometry::BoxSpec;
@@ -16,8 +17,37 @@ pub enum BodyMotion {
     /// Held in place: a structure whose loads are measured.
     #[default]
     Fixed,
-    /// Moved by the fluid's forces (not yet supported: refused with a message).
+    /// Moved by the fluid's forces and gravity as a rigid body (docs/physics.md §6.7).
     Floating,
+}
+
+/// A rigid body's degree of freedom in the x-z plane.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Dof {
+    /// Translation along x.
+    Surge,
+    /// Translation along z.
+    Heave,
+    /// Rotation about the y axis through the centre (counter-clockwise positive).
+    Pitch,
+}
+
+/// Every degree of freedom, the default of `dofs`.
+pub const ALL_DOFS: [Dof; 3] = [Dof::Surge, Dof::Heave, Dof::Pitch];
+
+/// A floating body's rigid-body constants, per metre width, as gencase records them.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RigidSpec {
+    /// Mass [kg/m].
+    pub mass: f64,
+    /// Moment of inertia about `centre` [kg m^2/m].
+    pub inertia: f64,
+    /// The centre the body turns about and whose motion is reported [x, z] [m].
+    pub centre: [f64; 2],
+    /// The free degrees of freedom (the others are held at their initial value).
+    pub dofs: Vec<Dof>,
 }
 
 /// A named body: exactly one of `box` or `polygon`.
@@ -31,8 +61,19 @@ pub struct BodySpec {
     pub box_: Option<BoxSpec>,
     /// A closed polygon [x, z] filled with boundary particles.
     pub polygon: Option<Vec<[f64; 2]>>,
-    /// How it moves: `fixed` (the default; `floating` is not yet supported).
+    /// How it moves: `fixed` (the default) or `floating`.
     pub motion: BodyMotion,
+    /// Floating: its mass per metre width [kg/m] (or give `density`).
+    pub mass: Option<f64>,
+    /// Floating: its uniform density [kg/m^3] (or give `mass`).
+    pub density: Option<f64>,
+    /// Floating: its moment of inertia about `centre` [kg m^2/m] (default: the mass spread
+    /// uniformly over the outline).
+    pub inertia: Option<f64>,
+    /// Floating: the centre [x, z] [m] it turns about (default: the outline's centroid).
+    pub centre: Option<[f64; 2]>,
+    /// Floating: the free degrees of freedom (default: all three, `[surge, heave, pitch]`).
+    pub dofs: Option<Vec<Dof>>,
 }
 
 impl BodySpec {
@@ -49,6 +90,50 @@ impl BodySpec {
     pub fn area_centre(&self) -> (f64, [f64; 2]) {
         area_centre(&self.outline())
     }
+
+    /// A floating body's rigid-body constants (None for a fixed one): the mass from `mass` or
+    /// `density` x area, the centre given or the centroid, the inertia given or that of the
+    /// mass spread uniformly over the outline about the centre (docs/physics.md §6.7).
+    pub fn rigid(&self) -> Option<RigidSpec> {
+        if self.motion != BodyMotion::Floating {
+            return None;
+        }
+        let outline = self.outline();
+        let (area, centroid) = area_centre(&outline);
+        let mass = match (self.mass, self.density) {
+            (Some(m), _) => m,
+            (None, Some(d)) => d * area,
+            (None, None) => f64::NAN,
+        };
+        let centre = self.centre.unwrap_or(centroid);
+        let inertia = self.inertia.unwrap_or_else(|| {
+            let per_area = if area > 0.0 { mass / area } else { 0.0 };
+            per_area * polar_moment(&outline, centre)
+        });
+        Some(RigidSpec {
+            mass,
+            inertia,
+            centre,
+            dofs: self.dofs.clone().unwrap_or_else(|| ALL_DOFS.to_vec()),
+        })
+    }
+}
+
+/// The polar second moment of area of a closed polygon about `about`, `int (x^2 + z^2) dA`
+/// over it with x, z from `about` [m^4 per metre width] (the shoelace form of Green's theorem,
+/// the sign of the orientation dropped).
+pub fn polar_moment(p: &[[f64; 2]], about: [f64; 2]) -> f64 {
+    let n = p.len();
+    let mut s = 0.0;
+    let mut a2 = 0.0;
+    for i in 0..n {
+        let (x0, z0) = (p[i][0] - about[0], p[i][1] - about[1]);
+        let (x1, z1) = (p[(i + 1) % n][0] - about[0], p[(i + 1) % n][1] - about[1]);
+        let c = x0 * z1 - x1 * z0;
+        a2 += c;
+        s += c * (x0 * x0 + x0 * x1 + x1 * x1 + z0 * z0 + z0 * z1 + z1 * z1);
+    }
+    (s / 12.0).abs() * if a2 == 0.0 { 0.0 } else { 1.0 }
 }
 
 /// Area and centroid of a closed polygon (shoelace; the area's sign dropped). A degenerate
@@ -104,7 +189,8 @@ fn name_ok(name: &str) -> bool {
 }
 
 /// Checks a body list (`list`: its field, `geometry.bodies` or `flume.bodies`): names valid
-/// and distinct, exactly one valid shape each, a polygon with an area, motion `fixed`.
+/// and distinct, exactly one valid shape each, a polygon with an area, and the floating keys
+/// (`check_rigid`).
 pub fn check_bodies(
     file: &Path,
     text: &str,
@@ -158,14 +244,85 @@ pub fn check_bodies(
                 )
             }
         }
-        if b.motion == BodyMotion::Floating {
+        check_rigid(&err, i, b)?;
+    }
+    Ok(())
+}
+
+/// Checks a body's floating keys: with `motion: floating` exactly one of `mass` or `density`,
+/// each positive and finite, an optional positive `inertia`, a finite `centre`, and `dofs`
+/// naming each degree of freedom at most once; with `motion: fixed` none of them.
+fn check_rigid(
+    err: &dyn Fn(&str, String) -> Result<(), CaseError>,
+    i: usize,
+    b: &BodySpec,
+) -> Result<(), CaseError> {
+    let who = format!("body {} (`{}`)", i + 1, b.name);
+    if b.motion == BodyMotion::Fixed {
+        for (key, given) in [
+            ("mass", b.mass.is_some()),
+            ("density", b.density.is_some()),
+            ("inertia", b.inertia.is_some()),
+            ("centre", b.centre.is_some()),
+            ("dofs", b.dofs.is_some()),
+        ] {
+            if given {
+                return err(
+                    key,
+                    format!("{who}: `{key}` applies to `motion: floating` only (this body is fixed)"),
+                );
+            }
+        }
+        return Ok(());
+    }
+    match (b.mass, b.density) {
+        (Some(_), Some(_)) => {
+            return err(
+                "mass",
+                format!("{who}: give one of `mass` [kg/m] or `density` [kg/m^3], not both"),
+            )
+        }
+        (None, None) => {
             return err(
                 "motion",
-                format!(
-                    "body {} (`{}`): floating bodies are not yet supported: use `motion: fixed`",
-                    i + 1,
-                    b.name
-                ),
+                format!("{who}: a floating body needs `mass` [kg/m] or `density` [kg/m^3]"),
+            )
+        }
+        _ => {}
+    }
+    for (key, v, unit) in [
+        ("mass", b.mass, "kg/m"),
+        ("density", b.density, "kg/m^3"),
+        ("inertia", b.inertia, "kg m^2/m"),
+    ] {
+        if let Some(v) = v {
+            if !(v.is_finite() && v > 0.0) {
+                return err(
+                    key,
+                    format!("{who}: `{key}` must be a positive number [{unit}], got {v}"),
+                );
+            }
+        }
+    }
+    if let Some(c) = &b.centre {
+        if !finite2(c) {
+            return err(
+                "centre",
+                format!("{who}: `centre` must be finite numbers [x, z] [m]"),
+            );
+        }
+    }
+    if let Some(d) = &b.dofs {
+        if d.is_empty() {
+            return err(
+                "dofs",
+                format!("{who}: `dofs` frees none of surge, heave, pitch: use `motion: fixed` for a body that does not move"),
+            );
+        }
+        if let Some(k) = (1..d.len()).find(|&k| d[..k].contains(&d[k])) {
+            return err(
+                "dofs",
+                format!("{who}: `dofs` names {:?} twice", d[k]),
             );
         }
     }

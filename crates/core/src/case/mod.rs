@@ -204,6 +204,24 @@ impl CaseFile {
         }
         let (list, bodies) = self.bodies();
         check_bodies(file, text, list, bodies)?;
+        if let Some((i, b)) = bodies
+            .iter()
+            .enumerate()
+            .find(|(_, b)| b.motion == BodyMotion::Floating)
+        {
+            if self.constants.boundary == BoundaryCondition::Mdbc {
+                return Err(CaseError::at_field(
+                    file,
+                    text,
+                    &format!("{list}.motion"),
+                    format!(
+                        "body {} (`{}`): floating bodies need `constants.boundary: dbc` (mDBC's wall velocity is the paddle's only)",
+                        i + 1,
+                        b.name
+                    ),
+                ));
+            }
+        }
         let names: Vec<&str> = bodies.iter().map(|b| b.name.as_str()).collect();
         check_moments(file, text, &self.gauges.moments, &names)?;
         if let Some(d) = &self.domain {
