@@ -159,7 +159,11 @@ pub fn summary(bodies: &[ResolvedBody]) -> String {
             b.moment_about[1]
         );
         if let Some(r) = &b.floating {
-            let dofs: Vec<String> = r.dofs.iter().map(|d| format!("{d:?}").to_lowercase()).collect();
+            let dofs: Vec<String> = r
+                .dofs
+                .iter()
+                .map(|d| format!("{d:?}").to_lowercase())
+                .collect();
             s += &format!(
                 "    floating: mass {:.4} kg/m, inertia {:.5} kg m^2/m about centre ({:.4}, {:.4}) m, free: {}\n",
                 r.mass,
@@ -229,15 +233,24 @@ mod tests {
         let b = &g.resolved.bodies[0];
         let r = b.floating.as_ref().unwrap();
         assert!((r.mass - 10.0).abs() < 1e-9, "{r:?}");
-        assert!((r.inertia - 10.0 * (0.01 + 0.04) / 12.0).abs() < 1e-9, "{r:?}");
+        assert!(
+            (r.inertia - 10.0 * (0.01 + 0.04) / 12.0).abs() < 1e-9,
+            "{r:?}"
+        );
         assert!((r.centre[0] - 0.45).abs() < 1e-12 && (r.centre[1] - 0.2).abs() < 1e-12);
-        assert_eq!(r.dofs, [flume_core::case::Dof::Heave, flume_core::case::Dof::Pitch]);
+        assert_eq!(
+            r.dofs,
+            [flume_core::case::Dof::Heave, flume_core::case::Dof::Pitch]
+        );
         assert_eq!(b.first_id as usize, g.resolved.counts.fixed);
         assert_eq!(g.resolved.counts.moving, b.count as usize);
         for i in 0..g.particles.len() {
             let id = g.particles.id[i];
             let ours = id >= b.first_id && id < b.first_id + b.count;
-            assert_eq!(ours, g.particles.kind[i] == flume_core::particles::Kind::Moving);
+            assert_eq!(
+                ours,
+                g.particles.kind[i] == flume_core::particles::Kind::Moving
+            );
         }
         let square = [[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]];
         let j0 = flume_core::case::polar_moment(&square, [1.0, 1.0]);
@@ -273,7 +286,10 @@ mod tests {
                 "needs `mass` [kg/m] or `density`",
             ),
             (
-                tank(&format!("{floating}      mass: 10.0\n      density: 500.0\n"), ""),
+                tank(
+                    &format!("{floating}      mass: 10.0\n      density: 500.0\n"),
+                    "",
+                ),
                 "geometry.bodies.mass",
                 "not both",
             ),
@@ -283,7 +299,10 @@ mod tests {
                 "positive number",
             ),
             (
-                tank(&format!("{floating}      mass: 1.0\n      dofs: [heave, heave]\n"), ""),
+                tank(
+                    &format!("{floating}      mass: 1.0\n      dofs: [heave, heave]\n"),
+                    "",
+                ),
                 "geometry.bodies.dofs",
                 "twice",
             ),

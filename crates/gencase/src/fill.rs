@@ -179,14 +179,28 @@ pub fn fill(scene: &Scene, law: DensityLaw) -> Filled {
     let mut normals = Vec::with_capacity(walls.len() + fluid.len());
     let rho0 = law.rho0 as f32;
     let mut bodies = vec![(u32::MAX, 0u32); nbodies];
+    // A floating body's particles start at the hydrostatic density of their depth under the
+    // highest still surface (DBC particles change density only as the fluid moves against
+    // them: at rho0 the body would first sink until the water compressed them, docs/physics.md
+    // §6.7); every other boundary particle at rho0.
+    let surface = scene
+        .fluid
+        .iter()
+        .map(|f| f.surface)
+        .fold(f64::NEG_INFINITY, f64::max);
     for kind in [Kind::Fixed, Kind::Moving] {
         for (k, _, n, b) in walls.iter().filter(|(_, kk, _, _)| *kk == kind) {
+            let mut rho = rho0;
             if *b != NO_BODY {
                 let e = &mut bodies[*b as usize];
                 e.0 = e.0.min(set.len() as u32);
                 e.1 += 1;
+                if kind == Kind::Moving && surface.is_finite() {
+                    let z = point(*k, dp)[1];
+                    rho = hydrostatic_density(z, surface, law.rho0, law.g, law.b, law.gamma) as f32;
+                }
             }
-            set.push(point(*k, dp), rho0, kind);
+            set.push(point(*k, dp), rho, kind);
             normals.push([n[0] as f32, n[1] as f32]);
         }
     }

@@ -9,6 +9,7 @@
 //! `gauges/<name>.csv` when the run ends, so a file under the final name is always whole.
 //! A point without fluid (Shepard sum below the threshold) is written as an empty cell.
 
+use crate::equations::floating::RigidState;
 use crate::overtopping::Section;
 use crate::step::backend::{HostParticles, Load, LoadBody};
 use crate::SolverError;
@@ -151,6 +152,8 @@ pub struct Gauges {
     /// The bodies whose loads go to `forces.csv` (docs/physics.md §6.6).
     bodies: Vec<LoadBody>,
     forces: Option<GaugeFile>,
+    /// The floating bodies' motion, `bodies.csv` (docs/physics.md §6.7).
+    rigid: Option<GaugeFile>,
     /// The overtopping sections and their file (§9.8).
     sections: Vec<Section>,
     overtopping: Option<GaugeFile>,
@@ -170,6 +173,29 @@ fn forces_columns(bodies: &[ResolvedBody]) -> Vec<Column> {
             format!("M {n} about (x={x} z={z}) m [N m/m]"),
             NumFormat::Fixed(4),
         ));
+    }
+    c
+}
+
+/// The columns of `bodies.csv`: time, then each floating body's centre x, z and angle, and
+/// their rates u, w, omega (6 decimals; the angle 7).
+fn bodies_columns(bodies: &[ResolvedBody]) -> Vec<Column> {
+    let mut c = vec![Column::new("time [s]", NumFormat::Fixed(6))];
+    for b in bodies.iter().filter(|b| b.floating.is_some()) {
+        let n = &b.name;
+        for (q, unit, d) in [
+            ("x", "m", 6),
+            ("z", "m", 6),
+            ("angle", "rad", 7),
+            ("u", "m/s", 6),
+            ("w", "m/s", 6),
+            ("omega", "rad/s", 6),
+        ] {
+            c.push(Column::new(
+                format!("{q} {n} [{unit}]"),
+                NumFormat::Fixed(d),
+            ));
+        }
     }
     c
 }
@@ -260,6 +286,7 @@ impl Gauges {
             row: Vec::new(),
             bodies: Vec::new(),
             forces: None,
+            rigid: None,
             sections: Vec::new(),
             overtopping: None,
             last_t: None,
@@ -293,6 +320,13 @@ impl Gauges {
             self.forces = Some(GaugeFile::create(
                 gdir.join("forces.csv"),
                 forces_columns(bodies),
+                csv.format(),
+            )?);
+        }
+        if bodies.iter().any(|b| b.floating.is_some()) {
+            self.rigid = Some(GaugeFile::create(
+                gdir.join("bodies.csv"),
+                bodies_columns(bodies),
                 csv.format(),
             )?);
         }
@@ -369,6 +403,7 @@ impl Gauges {
             row: Vec::new(),
             bodies: Vec::new(),
             forces: None,
+            rigid: None,
             sections: Vec::new(),
             overtopping: None,
             last_t: None,
@@ -398,6 +433,7 @@ impl Gauges {
         self.elevation.is_some()
             || self.points.is_some()
             || self.forces.is_some()
+            || self.rigid.is_some()
             || self.overtopping.is_some()
     }
 
@@ -406,15 +442,26 @@ impl Gauges {
         self.any() && t >= self.next
     }
 
-    /// Samples at time `t` from the fluid particles `fluid` and the bodies' `loads` (in the
-    /// order of [`Gauges::load_bodies`]), and schedules the next sample at the first multiple
-    /// of the interval after `t`.
+    /// Samples at time `t` from the fluid particles `fluid`, the bodies' `loads` (in the
+    /// order of [`Gauges::load_bodies`]) and the floating bodies' states `rigid` (in the case's
+    /// order), and schedules the next sample at the first multiple of the interval after `t`.
     pub fn sample(
         &mut self,
         t: f64,
         fluid: &HostParticles,
         loads: &[Load],
+        rigid: &[RigidState],
     ) -> Result<(), SolverError> {
+        if let Some(f) = &mut self.rigid {
+            self.row.clear();
+            self.row.push(Cell::Num(t));
+            for r in rigid {
+                self.row.extend(
+                    [r.pos[0], r.pos[1], r.angle, r.vel[0], r.vel[1], r.omega].map(Cell::Num),
+                );
+            }
+            f.row(&self.row)?;
+        }
         if let Some(f) = &mut self.forces {
             self.row.clear();
             self.row.push(Cell::Num(t));
@@ -482,6 +529,7 @@ impl Gauges {
             &mut self.elevation,
             &mut self.points,
             &mut self.forces,
+            &mut self.rigid,
             &mut self.overtopping,
         ]
         .into_iter()
@@ -499,6 +547,7 @@ impl Gauges {
             self.elevation.take(),
             self.points.take(),
             self.forces.take(),
+            self.rigid.take(),
             self.overtopping.take(),
         ]
         .into_iter()

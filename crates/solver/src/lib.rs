@@ -522,6 +522,7 @@ fn prepare_and_run(
     pool.install(|| {
         let mut backend = make_backend(opts, use_gpu, &frame, &ppath, params, paddle, log)?;
         let backend = backend.as_mut();
+        backend.set_floating(equations::floating::floating_bodies(&case.bodies))?;
         if let Some(steps) = opts.bench {
             let r = bench::bench(backend, &case, &params, steps, &dir.root)?;
             if use_gpu && opts.bench_allow_cpu_adapter {

@@ -269,7 +269,9 @@ fn check_rigid(
             if given {
                 return err(
                     key,
-                    format!("{who}: `{key}` applies to `motion: floating` only (this body is fixed)"),
+                    format!(
+                        "{who}: `{key}` applies to `motion: floating` only (this body is fixed)"
+                    ),
                 );
             }
         }
@@ -320,10 +322,7 @@ fn check_rigid(
             );
         }
         if let Some(k) = (1..d.len()).find(|&k| d[..k].contains(&d[k])) {
-            return err(
-                "dofs",
-                format!("{who}: `dofs` names {:?} twice", d[k]),
-            );
+            return err("dofs", format!("{who}: `dofs` names {:?} twice", d[k]));
         }
     }
     Ok(())

@@ -6,6 +6,7 @@
 pub use crate::equations::Particle;
 pub use crate::equations::{integration as integrate, interaction as interact, neighbours};
 
+use crate::equations::floating::{self, RigidBody};
 use crate::equations::integration::{Update, ALIVE, BAD_DENSITY, OUT_OF_DOMAIN};
 use crate::equations::interaction::{Consts, Hot, PassStats};
 use crate::equations::neighbours::CellList;
@@ -43,6 +44,8 @@ pub struct CpuBackend {
     times: PhaseTimes,
     /// mDBC state (None with DBC).
     mdbc: Option<Mdbc>,
+    /// The floating bodies (docs/physics.md §6.7), their state in f64.
+    floating: Vec<RigidBody>,
     /// The hot data and cell list hold an interaction pass's inputs (a step or
     /// [`CpuBackend::compute_rates`] ran since the state was set).
     prepared: bool,
@@ -146,6 +149,7 @@ impl CpuBackend {
             fluid: 0,
             times: PhaseTimes::default(),
             mdbc,
+            floating: Vec::new(),
             prepared: false,
         };
         let d = params.domain;
@@ -313,6 +317,33 @@ impl CpuBackend {
         st
     }
 
+    /// The floating bodies' predictor (`predictor`) or corrector from the loads of the pass
+    /// just run (its inputs: the particles in sorted order at the pass's time, each body's
+    /// moment about its centre then).
+    fn move_floating(&mut self, dt: f64, predictor: bool) {
+        if self.floating.is_empty() {
+            return;
+        }
+        let at: Vec<LoadBody> = self.floating.iter().map(RigidBody::load_body).collect();
+        let parts = &self.parts;
+        let loads = crate::equations::loads::body_loads(
+            &self.cells,
+            &self.hot,
+            &self.consts,
+            |i| parts[i].id,
+            |i| parts[i].pos,
+            &at,
+        );
+        let g = self.params.g;
+        for (b, l) in self.floating.iter_mut().zip(&loads) {
+            if predictor {
+                b.predictor(l, g, dt);
+            } else {
+                b.corrector(l, g, dt);
+            }
+        }
+    }
+
     /// The particles (for tests).
     pub fn particles(&self) -> &[Particle] {
         &self.parts
@@ -381,13 +412,16 @@ impl Backend for CpuBackend {
         }
         let pre = self.interact(false);
         let t0 = Instant::now();
+        self.move_floating(dt, true);
         integrate::predictor(&mut self.parts, &self.ace, &self.drho, &update(paddle.half));
+        floating::place_particles(&mut self.parts, &self.floating);
         self.times.integration += t0.elapsed();
         self.refresh_hot();
         self.apply_mdbc(paddle.half);
         let shifting = self.consts.shift_a != 0.0;
         let cor = self.interact(shifting);
         let t0 = Instant::now();
+        self.move_floating(dt, false);
         let n_removed = integrate::corrector(
             &mut self.parts,
             &self.ace,
@@ -396,6 +430,7 @@ impl Backend for CpuBackend {
             &p.domain,
             (p.rho_min, p.rho_max),
         );
+        floating::place_particles(&mut self.parts, &self.floating);
         if shifting {
             crate::equations::shifting::shift(&mut self.parts, &self.shift, &self.consts, &p, dt);
         }
@@ -417,6 +452,20 @@ impl Backend for CpuBackend {
             removed: n_removed,
             blow_up: pre.nonfinite || cor.nonfinite || self.fluid == 0,
         }
+    }
+
+    fn set_floating(&mut self, bodies: Vec<RigidBody>) -> Result<(), StateError> {
+        self.floating = bodies;
+        floating::place_particles(&mut self.parts, &self.floating);
+        for p in &mut self.parts {
+            (p.pos_pre, p.vel_pre) = (p.pos, p.vel);
+        }
+        self.prepared = false;
+        Ok(())
+    }
+
+    fn floating(&self) -> &[RigidBody] {
+        &self.floating
     }
 
     fn body_loads(&mut self, bodies: &[LoadBody]) -> Vec<Load> {

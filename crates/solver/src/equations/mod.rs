@@ -11,7 +11,8 @@
 //! | [`integration`] | predictor, corrector, DBC, paddle, removal | `shaders/predictor.wgsl`, `corrector.wgsl`, `paddle.wgsl`, `remove.wgsl` | §5.1, §6.1, §7.1 |
 //! | [`shifting`] | Fickian particle shifting (its sums come from the interaction pass) | `shaders/shift.wgsl` | §5.3 |
 //! | [`damping`] | the passive damping zone (velocities relaxed towards zero) | `shaders/damping.wgsl` | §8.7 |
-//! | [`loads`] | force and moment on named bodies (at gauge times) | `shaders/loads.wgsl` | §6.6 |
+//! | [`loads`] | force and moment on named bodies (at gauge times, and each half step for floating ones) | `shaders/loads.wgsl` | §6.6 |
+//! | [`floating`] | rigid-body motion of floating bodies, their particles moved rigidly | `shaders/floating.wgsl` | §6.7 |
 //!
 //! A change to an equation touches its folder and its `.wgsl` file together; its parity test
 //! in the folder fails if one side moves without the other. The backends (`crate::cpu`,
@@ -20,6 +21,7 @@
 //! `crate::device` (device helpers, WGSL struct mirrors).
 
 pub mod damping;
+pub mod floating;
 pub mod integration;
 pub mod interaction;
 pub mod loads;

@@ -27,6 +27,7 @@ pub use crate::device::{auto_choice, bench_guard, probe_adapter, AdapterSummary,
 
 use crate::device::layout::{self as types, Particle, Record, StepUniform};
 use crate::device::{compute_pass, StagedPass};
+use crate::equations::floating::RigidBody;
 use crate::equations::{integration, mdbc, neighbours};
 use crate::motion::{PaddleKinematics, PaddleState};
 use crate::step::backend::{
@@ -107,6 +108,8 @@ pub struct GpuBackend {
     paddle_acc: f64,
     /// The loads pass, built at the first gauge sample of a case with bodies.
     loads: Option<crate::equations::loads::gpu::Loads>,
+    /// The floating bodies (docs/physics.md §6.7), where the case has them.
+    floating: Option<crate::equations::floating::gpu::Floating>,
     /// The hot buffers and buffer A's order hold an interaction pass's inputs.
     prepared: bool,
 }
@@ -219,6 +222,7 @@ impl GpuBackend {
             paddle_vel: paddle.velocity,
             paddle_acc: paddle.acceleration,
             loads: None,
+            floating: None,
             prepared: false,
         })
     }
@@ -370,9 +374,12 @@ impl GpuBackend {
             (Phase::Interaction, |s, e| s.encode_interact(e, 1)),
             (Phase::Integration, |s, e| s.encode_corrector(e)),
         ];
-        for (phase, f) in phases {
+        for (k, (phase, f)) in phases.into_iter().enumerate() {
             let t0 = Instant::now();
             f(self, &mut enc);
+            if self.floating.is_some() {
+                enc = self.floating_phase(k, enc, dt)?;
+            }
             if self.phase_timing {
                 self.gpu.queue.submit([enc.finish()]);
                 self.wait()?;
@@ -413,6 +420,41 @@ impl GpuBackend {
             self.times.interaction += t_step.elapsed();
         }
         Ok(out)
+    }
+
+    /// The floating bodies' share of phase `k` of a step (just encoded into `enc`): after an
+    /// interaction pass, submits, reads the bodies' loads back and integrates them (predictor
+    /// or corrector, on the host in f64); after the predictor or the corrector, places their
+    /// particles. Returns the encoder to go on with.
+    fn floating_phase(
+        &mut self,
+        k: usize,
+        mut enc: wgpu::CommandEncoder,
+        dt: f64,
+    ) -> Result<wgpu::CommandEncoder, GpuError> {
+        let Some(fl) = self.floating.as_mut() else {
+            return Ok(enc);
+        };
+        match k {
+            1 | 4 => {
+                let s = usize::from(k == 4);
+                self.gpu.queue.submit([enc.finish()]);
+                let t0 = Instant::now();
+                let loads = fl.loads(&self.gpu, s, &self.grid, self.alive)?;
+                self.read_wait += t0.elapsed();
+                fl.advance(s, &loads, self.params.g, dt);
+                fl.write(&self.gpu, &self.grid);
+                enc = self
+                    .gpu
+                    .device
+                    .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                        label: Some("step"),
+                    });
+            }
+            2 | 5 => fl.encode_place(&self.gpu, &mut enc, usize::from(k == 5), self.alive),
+            _ => {}
+        }
+        Ok(enc)
     }
 
     /// Takes the step's raw stats into the bookkeeping and the reported maxima.
@@ -715,6 +757,43 @@ impl Backend for GpuBackend {
             let pos = self.grid.to_pos(q.cell, q.off);
             out.push(pos, q.vel, rho as f32, kind, q.tag & types::ID_MASK, press);
         }
+    }
+
+    fn set_floating(&mut self, bodies: Vec<RigidBody>) -> Result<(), StateError> {
+        if bodies.is_empty() {
+            self.floating = None;
+            return Ok(());
+        }
+        let b = &self.bufs;
+        let sorted = neighbours::gpu::Sorted {
+            starts: &b.starts,
+            hot0: &b.hot0,
+            hot1: &b.hot1,
+            skey: &b.skey,
+        };
+        let mut fl = crate::equations::floating::gpu::Floating::new(
+            &self.gpu,
+            &b.consts,
+            &b.step,
+            sorted,
+            [&b.parts[0], &b.parts[1]],
+            bodies,
+            &self.grid,
+        );
+        // the particles at the bodies' state (buffer A between steps)
+        self.write_step(0.0, &PaddleState::default());
+        fl.write(&self.gpu, &self.grid);
+        let mut enc = self.encoder();
+        fl.encode_place(&self.gpu, &mut enc, 1, self.alive);
+        self.gpu.queue.submit([enc.finish()]);
+        self.wait().map_err(|e| StateError::Device(Box::new(e)))?;
+        self.floating = Some(fl);
+        self.prepared = false;
+        Ok(())
+    }
+
+    fn floating(&self) -> &[RigidBody] {
+        self.floating.as_ref().map_or(&[], |f| &f.bodies)
     }
 
     fn body_loads(&mut self, bodies: &[LoadBody]) -> Vec<Load> {

@@ -38,6 +38,7 @@ mod validate {
             ("shift", crate::equations::shifting::gpu::SOURCE),
             ("damping", crate::equations::damping::gpu::SOURCE),
             ("loads", crate::equations::loads::gpu::SOURCE),
+            ("floating", crate::equations::floating::gpu::SOURCE),
             ("eos probe", super::EOS_PROBE),
         ] {
             check(name, src);

@@ -457,7 +457,10 @@ impl<'a> Run<'a> {
             if self.io.gauges.due(0.0) {
                 backend.download(Selection::Fluid, &mut self.scratch.fluid);
                 let loads = backend.body_loads(self.io.gauges.load_bodies());
-                self.io.gauges.sample(0.0, &self.scratch.fluid, &loads)?;
+                let rigid: Vec<_> = backend.floating().iter().map(|b| b.state).collect();
+                self.io
+                    .gauges
+                    .sample(0.0, &self.scratch.fluid, &loads, &rigid)?;
             }
             self.write_output(backend)
                 .map_err(|e| disk_error(e, None))?;
@@ -527,9 +530,10 @@ impl<'a> Run<'a> {
         if self.io.gauges.due(t) {
             backend.download(Selection::Fluid, &mut self.scratch.fluid);
             let loads = backend.body_loads(self.io.gauges.load_bodies());
+            let rigid: Vec<_> = backend.floating().iter().map(|b| b.state).collect();
             self.io
                 .gauges
-                .sample(t, &self.scratch.fluid, &loads)
+                .sample(t, &self.scratch.fluid, &loads, &rigid)
                 .map_err(|e| disk_error(e, self.ck.last.as_deref()))?;
         }
         if t >= self.st.next_out - self.eps {

@@ -2,6 +2,7 @@
 //! the particles live. A backend is built from the initial state (upload), advances one
 //! symplectic step at a time, and copies particles back to the host on request.
 
+use crate::equations::floating::RigidBody;
 use crate::motion::PaddleState;
 use flume_core::particles::{Kind, ParticleSet};
 use std::time::Duration;
@@ -196,6 +197,9 @@ pub enum StateError {
         /// Its kind in the case.
         case: Kind,
     },
+    /// The backend cannot move floating bodies.
+    #[error("floating bodies are not supported on the {0} backend yet (use --device cpu)")]
+    FloatingUnsupported(&'static str),
     /// An id the backend cannot hold.
     #[error("particle id {0} is too large for the GPU backend")]
     IdTooLarge(u32),
@@ -232,6 +236,21 @@ pub trait Backend {
     /// without the pass.
     fn body_loads(&mut self, bodies: &[LoadBody]) -> Vec<Load> {
         vec![Load::default(); bodies.len()]
+    }
+
+    /// Hands the backend the case's floating bodies (docs/physics.md §6.7), at the state's
+    /// time; their particles are placed where the bodies' states say. A backend without them
+    /// refuses.
+    fn set_floating(&mut self, bodies: Vec<RigidBody>) -> Result<(), StateError> {
+        if bodies.is_empty() {
+            return Ok(());
+        }
+        Err(StateError::FloatingUnsupported(self.name()))
+    }
+
+    /// The floating bodies and their states now (empty without them).
+    fn floating(&self) -> &[RigidBody] {
+        &[]
     }
 
     /// The backend's name for messages ("cpu").

@@ -50,7 +50,8 @@ pub struct Loads {
     reduce: Pass,
     bind: [wgpu::BindGroup; 2],
     out: wgpu::Buffer,
-    _table: wgpu::Buffer,
+    table: wgpu::Buffer,
+    rows: Vec<BodyUniform>,
     _per: wgpu::Buffer,
     staging: wgpu::Buffer,
     bodies: u32,
@@ -99,11 +100,22 @@ impl Loads {
             reduce,
             bind,
             out,
-            _table: table_buf,
+            table: table_buf,
+            rows: table,
             _per: per,
             staging,
             bodies: bodies.len() as u32,
         }
+    }
+
+    /// Moves the bodies' moment points to `about` (one per body, from the grid's `origin`):
+    /// a floating body's moment is taken about its centre at the pass's time.
+    pub fn set_about(&mut self, gpu: &Gpu, about: &[[f64; 2]], origin: [f64; 2]) {
+        for (r, a) in self.rows.iter_mut().zip(about) {
+            r.about = [(a[0] - origin[0]) as f32, (a[1] - origin[1]) as f32];
+        }
+        gpu.queue
+            .write_buffer(&self.table, 0, bytemuck::cast_slice(&self.rows));
     }
 
     /// Runs both passes over the `alive` particles and reads the loads back.
