@@ -9,6 +9,7 @@ mod harness;
 mod cli_edges;
 
 mod damping;
+mod floating;
 mod gencase;
 mod mdbc;
 mod paraview;
