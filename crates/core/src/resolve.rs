@@ -359,14 +359,17 @@ impl ResolvedCase {
                 None => (&mut end_fixed, fixed, "fixed"),
                 Some(_) => (&mut end_moving, fixed + moving, "moving"),
             };
-            let rigid_ok = b.floating.as_ref().map_or(true, |r| {
-                r.mass.is_finite()
-                    && r.mass > 0.0
-                    && r.inertia.is_finite()
-                    && r.inertia > 0.0
-                    && r.centre.iter().all(|v| v.is_finite())
-                    && !r.dofs.is_empty()
-            });
+            let rigid_ok = match &b.floating {
+                None => true,
+                Some(r) => {
+                    r.mass.is_finite()
+                        && r.mass > 0.0
+                        && r.inertia.is_finite()
+                        && r.inertia > 0.0
+                        && r.centre.iter().all(|v| v.is_finite())
+                        && !r.dofs.is_empty()
+                }
+            };
             let ok = b.count > 0
                 && first >= *end
                 && last <= top

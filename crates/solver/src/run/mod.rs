@@ -267,7 +267,7 @@ impl RunOutputs {
         );
         if resume.is_some() && (!case.bodies.is_empty() || !case.gauges.overtopping.is_empty()) {
             return Err(SolverError::BadOption(
-                "a case with bodies or overtopping sections cannot be restarted yet (its forces.csv and overtopping.csv are not in the checkpoint): run without --restart".into(),
+                "a case with bodies or overtopping sections cannot be restarted yet (its forces.csv, bodies.csv and overtopping.csv, and a floating body's motion, are not in the checkpoint): run without --restart".into(),
             ));
         }
         let gauges = match resume {
