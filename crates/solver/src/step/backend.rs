@@ -2,7 +2,6 @@
 //! the particles live. A backend is built from the initial state (upload), advances one
 //! symplectic step at a time, and copies particles back to the host on request.
 
-use crate::equations::floating::RigidBody;
 use crate::motion::PaddleState;
 use flume_core::particles::{Kind, ParticleSet};
 use std::time::Duration;
@@ -29,6 +28,41 @@ pub struct Load {
     pub fz: f64,
     /// Moment about the body's moment point [N m/m], counter-clockwise positive.
     pub m: f64,
+}
+
+/// A rigid body's kinematic state: its centre, angle and their rates.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RigidState {
+    /// The centre [x, z] [m].
+    pub pos: [f64; 2],
+    /// The angle from the initial orientation [rad], counter-clockwise positive.
+    pub angle: f64,
+    /// The centre's velocity [u, w] [m/s].
+    pub vel: [f64; 2],
+    /// The angular velocity [rad/s], counter-clockwise positive.
+    pub omega: f64,
+}
+
+/// A floating body as the solver moves it (docs/physics.md §6.7; its equations are
+/// `crate::equations::floating`'s methods on it).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RigidBody {
+    /// The first particle id.
+    pub first_id: u32,
+    /// Its particle count.
+    pub count: u32,
+    /// Mass [kg/m].
+    pub mass: f64,
+    /// Moment of inertia about the centre [kg m^2/m].
+    pub inertia: f64,
+    /// Free degrees of freedom: surge, heave, pitch.
+    pub free: [bool; 3],
+    /// The centre at t = 0 [m] (the particles' rest positions are relative to it).
+    pub centre0: [f64; 2],
+    /// The state now.
+    pub state: RigidState,
+    /// The state at the start of the step (the predictor saves it).
+    pub pre: RigidState,
 }
 
 /// Maxima of one interaction pass, for the time step (docs/physics.md §5.2).

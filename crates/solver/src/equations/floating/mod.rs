@@ -21,44 +21,11 @@ mod gpu_tests;
 
 use super::Particle;
 use crate::step::backend::{Load, LoadBody};
+pub use crate::step::backend::{RigidBody, RigidState};
 use flume_core::case::Dof;
 use flume_core::particles::Kind;
 use flume_core::resolve::ResolvedBody;
 use rayon::prelude::*;
-
-/// A rigid body's kinematic state: its centre, angle and their rates.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct RigidState {
-    /// The centre [x, z] [m].
-    pub pos: [f64; 2],
-    /// The angle from the initial orientation [rad], counter-clockwise positive.
-    pub angle: f64,
-    /// The centre's velocity [u, w] [m/s].
-    pub vel: [f64; 2],
-    /// The angular velocity [rad/s], counter-clockwise positive.
-    pub omega: f64,
-}
-
-/// A floating body as the solver moves it.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RigidBody {
-    /// The first particle id.
-    pub first_id: u32,
-    /// Its particle count.
-    pub count: u32,
-    /// Mass [kg/m].
-    pub mass: f64,
-    /// Moment of inertia about the centre [kg m^2/m].
-    pub inertia: f64,
-    /// Free degrees of freedom: surge, heave, pitch.
-    pub free: [bool; 3],
-    /// The centre at t = 0 [m] (the particles' rest positions are relative to it).
-    pub centre0: [f64; 2],
-    /// The state now.
-    pub state: RigidState,
-    /// The state at the start of the step (the predictor saves it).
-    pub pre: RigidState,
-}
 
 impl RigidBody {
     /// The floating body of `b` at rest at its centre (None for a fixed body).
