@@ -217,3 +217,39 @@ fn the_floating_box_case_generates() {
         "{stdout}"
     );
 }
+
+/// The dropped box on both backends for 0.1 s (500 steps): the GPU's `bodies.csv` follows the
+/// CPU's, positions within 1e-3 dp and velocities within 1e-3 of the largest (measured: equal
+/// to the file's 6 decimals). Skips without an adapter (fails so under CI=true).
+#[test]
+fn the_dropped_box_moves_alike_on_the_gpu() {
+    if !crate::gpu::adapter_or_skip("the_dropped_box_moves_alike_on_the_gpu") {
+        return;
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let yaml = box_case("gdecay", 0.2, [0.2, 0.16], [0.4, 0.26], 500.0, 0.1);
+    let mut rows = Vec::new();
+    for device in ["cpu", "gpu"] {
+        let sub = tmp.path().join(device);
+        std::fs::create_dir_all(&sub).unwrap();
+        let dir = generate(&sub, "gdecay", &yaml);
+        run_ok(
+            "solver",
+            &[dir.root.to_str().unwrap(), "--quiet", "--device", device],
+            &sub,
+        );
+        rows.push(read_csv(&dir.gauges_dir().join("bodies.csv")).1);
+    }
+    let (c, g) = (&rows[0], &rows[1]);
+    assert_eq!(c.len(), g.len());
+    let vmax = c.iter().map(|r| r[5].abs()).fold(0.0f64, f64::max);
+    assert!(vmax > 0.01, "the box did not move: {vmax}");
+    let (mut dpos, mut dvel) = (0.0f64, 0.0f64);
+    for (a, b) in c.iter().zip(g) {
+        assert!((a[0] - b[0]).abs() < 1e-9, "times {a:?} {b:?}");
+        dpos = dpos.max((a[1] - b[1]).abs()).max((a[2] - b[2]).abs());
+        dvel = dvel.max((a[4] - b[4]).abs()).max((a[5] - b[5]).abs());
+    }
+    println!("dropped box, GPU vs CPU over 0.1 s: max |dx|, |dz| {dpos:.2e} m, max |du|, |dw| {dvel:.2e} m/s (max |w| {vmax:.4})");
+    assert!(dpos < 1e-5 && dvel < 1e-3 * vmax, "{dpos} m, {dvel} m/s");
+}

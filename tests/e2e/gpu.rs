@@ -10,7 +10,7 @@ use std::collections::HashMap;
 use std::path::Path;
 
 /// Whether a GPU adapter (any, lavapipe included) exists; panics in CI without one.
-fn adapter_or_skip(test: &str) -> bool {
+pub(crate) fn adapter_or_skip(test: &str) -> bool {
     match solver::device::probe_adapter() {
         Ok(a) => {
             eprintln!("{test}: adapter {a}");
