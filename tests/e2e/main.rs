@@ -10,6 +10,7 @@ mod absorption;
 mod cli_edges;
 
 mod damping;
+mod floating;
 mod gencase;
 mod mdbc;
 mod paraview;

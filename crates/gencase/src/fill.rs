@@ -59,10 +59,11 @@ pub enum Wall {
     Solid(Region, Kind, Option<[f64; 2]>),
     /// A fixed wall behind an interface polyline, `layers` particles thick.
     Line(WallLine, u32),
-    /// A named body (its index among the scene's bodies): a region filled with fixed
-    /// boundary particles whose normals point to the nearest point of its outline. Bodies
-    /// come after the other walls, so each body's particles are one run of ids.
-    Body(Region, usize),
+    /// A named body (its index among the scene's bodies): a region filled with boundary
+    /// particles of its kind (fixed, or moving for a floating body) whose normals point to the
+    /// nearest point of its outline. Bodies come after the other walls, so each body's
+    /// particles are one run of ids (among the fixed, or the moving after the paddle's).
+    Body(Region, usize, Kind),
 }
 
 /// Everything to fill.
@@ -117,7 +118,7 @@ pub fn fill(scene: &Scene, law: DensityLaw) -> Filled {
     let mut nbodies = 0;
     for wall in &scene.walls {
         match wall {
-            Wall::Body(region, b) => {
+            Wall::Body(region, b, kind) => {
                 nbodies = nbodies.max(b + 1);
                 let (lo, hi) = region.bounds();
                 for k in lattice_in(lo, hi, dp) {
@@ -130,7 +131,7 @@ pub fn fill(scene: &Scene, law: DensityLaw) -> Filled {
                                 [c[0] - p[0], c[1] - p[1]]
                             }
                         };
-                        walls.push((k, Kind::Fixed, n, *b as u32));
+                        walls.push((k, *kind, n, *b as u32));
                     }
                 }
             }
@@ -178,14 +179,28 @@ pub fn fill(scene: &Scene, law: DensityLaw) -> Filled {
     let mut normals = Vec::with_capacity(walls.len() + fluid.len());
     let rho0 = law.rho0 as f32;
     let mut bodies = vec![(u32::MAX, 0u32); nbodies];
+    // A floating body's particles start at the hydrostatic density of their depth under the
+    // highest still surface (DBC particles change density only as the fluid moves against
+    // them: at rho0 the body would first sink until the water compressed them, docs/physics.md
+    // §6.7); every other boundary particle at rho0.
+    let surface = scene
+        .fluid
+        .iter()
+        .map(|f| f.surface)
+        .fold(f64::NEG_INFINITY, f64::max);
     for kind in [Kind::Fixed, Kind::Moving] {
         for (k, _, n, b) in walls.iter().filter(|(_, kk, _, _)| *kk == kind) {
+            let mut rho = rho0;
             if *b != NO_BODY {
                 let e = &mut bodies[*b as usize];
                 e.0 = e.0.min(set.len() as u32);
                 e.1 += 1;
+                if kind == Kind::Moving && surface.is_finite() {
+                    let z = point(*k, dp)[1];
+                    rho = hydrostatic_density(z, surface, law.rho0, law.g, law.b, law.gamma) as f32;
+                }
             }
-            set.push(point(*k, dp), rho0, kind);
+            set.push(point(*k, dp), rho, kind);
             normals.push([n[0] as f32, n[1] as f32]);
         }
     }
@@ -292,7 +307,7 @@ fn box_normal(lo: [f64; 2], hi: [f64; 2], p: [f64; 2], facing: Option<[f64; 2]>)
 /// (on or behind its interface, up to its thickness and half a dp more).
 fn inside_a_wall(scene: &Scene, p: [f64; 2]) -> bool {
     scene.walls.iter().any(|w| match w {
-        Wall::Solid(region, _, _) | Wall::Body(region, _) => region.contains(p),
+        Wall::Solid(region, _, _) | Wall::Body(region, _, _) => region.contains(p),
         Wall::Line(line, layers) => {
             let d = line.signed_distance(p);
             d > -EPS * scene.dp && d <= (*layers as f64 + 0.5) * scene.dp

@@ -15,6 +15,7 @@
 //! Between steps the particles live in buffer A; the first sort moves them to B (predictor
 //! there), the second back to A (corrector there), so every bind group is built once.
 
+mod floating;
 mod setup;
 
 #[cfg(test)]
@@ -27,6 +28,7 @@ pub use crate::device::{auto_choice, bench_guard, probe_adapter, AdapterSummary,
 
 use crate::device::layout::{self as types, Particle, Record, StepUniform};
 use crate::device::{compute_pass, StagedPass};
+use crate::equations::floating::RigidBody;
 use crate::equations::{integration, mdbc, neighbours};
 use crate::motion::{PaddleKinematics, PaddleState};
 use crate::step::backend::{
@@ -107,6 +109,8 @@ pub struct GpuBackend {
     paddle_acc: f64,
     /// The loads pass, built at the first gauge sample of a case with bodies.
     loads: Option<crate::equations::loads::gpu::Loads>,
+    /// The floating bodies (docs/physics.md §6.7), where the case has them.
+    floating: Option<crate::equations::floating::gpu::Floating>,
     /// The hot buffers and buffer A's order hold an interaction pass's inputs.
     prepared: bool,
 }
@@ -219,6 +223,7 @@ impl GpuBackend {
             paddle_vel: paddle.velocity,
             paddle_acc: paddle.acceleration,
             loads: None,
+            floating: None,
             prepared: false,
         })
     }
@@ -370,9 +375,12 @@ impl GpuBackend {
             (Phase::Interaction, |s, e| s.encode_interact(e, 1)),
             (Phase::Integration, |s, e| s.encode_corrector(e)),
         ];
-        for (phase, f) in phases {
+        for (k, (phase, f)) in phases.into_iter().enumerate() {
             let t0 = Instant::now();
             f(self, &mut enc);
+            if self.floating.is_some() {
+                enc = self.floating_phase(k, enc, dt)?;
+            }
             if self.phase_timing {
                 self.gpu.queue.submit([enc.finish()]);
                 self.wait()?;
@@ -715,6 +723,14 @@ impl Backend for GpuBackend {
             let pos = self.grid.to_pos(q.cell, q.off);
             out.push(pos, q.vel, rho as f32, kind, q.tag & types::ID_MASK, press);
         }
+    }
+
+    fn set_floating(&mut self, bodies: Vec<RigidBody>) -> Result<(), StateError> {
+        self.install_floating(bodies)
+    }
+
+    fn floating(&self) -> &[RigidBody] {
+        self.floating.as_ref().map_or(&[], |f| &f.bodies)
     }
 
     fn body_loads(&mut self, bodies: &[LoadBody]) -> Vec<Load> {

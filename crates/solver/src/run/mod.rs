@@ -273,7 +273,7 @@ impl RunOutputs {
         }
         if resume.is_some() && (!case.bodies.is_empty() || !case.gauges.overtopping.is_empty()) {
             return Err(SolverError::BadOption(
-                "a case with bodies or overtopping sections cannot be restarted yet (its forces.csv and overtopping.csv are not in the checkpoint): run without --restart".into(),
+                "a case with bodies or overtopping sections cannot be restarted yet (its forces.csv, bodies.csv and overtopping.csv, and a floating body's motion, are not in the checkpoint): run without --restart".into(),
             ));
         }
         let gauges = match resume {
@@ -469,7 +469,10 @@ impl<'a> Run<'a> {
             if self.io.gauges.due(0.0) {
                 backend.download(Selection::Fluid, &mut self.scratch.fluid);
                 let loads = backend.body_loads(self.io.gauges.load_bodies());
-                self.io.gauges.sample(0.0, &self.scratch.fluid, &loads)?;
+                let rigid: Vec<_> = backend.floating().iter().map(|b| b.state).collect();
+                self.io
+                    .gauges
+                    .sample(0.0, &self.scratch.fluid, &loads, &rigid)?;
             }
             self.write_output(backend)
                 .map_err(|e| disk_error(e, None))?;
@@ -563,9 +566,10 @@ impl<'a> Run<'a> {
         }
         if gauges_due {
             let loads = backend.body_loads(self.io.gauges.load_bodies());
+            let rigid: Vec<_> = backend.floating().iter().map(|b| b.state).collect();
             self.io
                 .gauges
-                .sample(t, &self.scratch.fluid, &loads)
+                .sample(t, &self.scratch.fluid, &loads, &rigid)
                 .map_err(|e| disk_error(e, self.ck.last.as_deref()))?;
         }
         if t >= self.st.next_out - self.eps {

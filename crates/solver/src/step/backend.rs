@@ -30,6 +30,41 @@ pub struct Load {
     pub m: f64,
 }
 
+/// A rigid body's kinematic state: its centre, angle and their rates.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RigidState {
+    /// The centre [x, z] [m].
+    pub pos: [f64; 2],
+    /// The angle from the initial orientation [rad], counter-clockwise positive.
+    pub angle: f64,
+    /// The centre's velocity [u, w] [m/s].
+    pub vel: [f64; 2],
+    /// The angular velocity [rad/s], counter-clockwise positive.
+    pub omega: f64,
+}
+
+/// A floating body as the solver moves it (docs/physics.md §6.7; its equations are
+/// `crate::equations::floating`'s methods on it).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RigidBody {
+    /// The first particle id.
+    pub first_id: u32,
+    /// Its particle count.
+    pub count: u32,
+    /// Mass [kg/m].
+    pub mass: f64,
+    /// Moment of inertia about the centre [kg m^2/m].
+    pub inertia: f64,
+    /// Free degrees of freedom: surge, heave, pitch.
+    pub free: [bool; 3],
+    /// The centre at t = 0 [m] (the particles' rest positions are relative to it).
+    pub centre0: [f64; 2],
+    /// The state now.
+    pub state: RigidState,
+    /// The state at the start of the step (the predictor saves it).
+    pub pre: RigidState,
+}
+
 /// Maxima of one interaction pass, for the time step (docs/physics.md §5.2).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct StageStats {
@@ -196,6 +231,9 @@ pub enum StateError {
         /// Its kind in the case.
         case: Kind,
     },
+    /// The backend cannot move floating bodies.
+    #[error("floating bodies are not supported on the {0} backend yet (use --device cpu)")]
+    FloatingUnsupported(&'static str),
     /// An id the backend cannot hold.
     #[error("particle id {0} is too large for the GPU backend")]
     IdTooLarge(u32),
@@ -232,6 +270,21 @@ pub trait Backend {
     /// without the pass.
     fn body_loads(&mut self, bodies: &[LoadBody]) -> Vec<Load> {
         vec![Load::default(); bodies.len()]
+    }
+
+    /// Hands the backend the case's floating bodies (docs/physics.md §6.7), at the state's
+    /// time; their particles are placed where the bodies' states say. A backend without them
+    /// refuses.
+    fn set_floating(&mut self, bodies: Vec<RigidBody>) -> Result<(), StateError> {
+        if bodies.is_empty() {
+            return Ok(());
+        }
+        Err(StateError::FloatingUnsupported(self.name()))
+    }
+
+    /// The floating bodies and their states now (empty without them).
+    fn floating(&self) -> &[RigidBody] {
+        &[]
     }
 
     /// The backend's name for messages ("cpu").
