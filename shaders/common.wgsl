@@ -105,7 +105,7 @@ struct Step {
     hinge_cz: i32,
     hinge_ox: f32,
     hinge_oz: f32,
-    _p5: u32,
+    start_off: f32,    // a flap's angle at t (mDBC's normals before the predictor), 0 for a piston
     _p6: u32,
     _p7: u32,
     _p8: u32,

@@ -1,7 +1,8 @@
 // mDBC pass (modified dynamic boundary conditions; mirrors solver::equations::mdbc::cpu_pass), run before
 // each interaction pass on the freshly sorted particles: one invocation per boundary particle.
 // Its ghost node g = r_a + 2 n (n: the interface vector, gencase's Normal, indexed by id; a
-// piston paddle translates its particles, so their normals stay as they are) gets the density
+// piston paddle translates its particles, so their normals stay as they are, a flap's are
+// rotated with it, paddle_wall) gets the density
 // and its gradient by first-order corrected SPH interpolation over the fluid neighbours within
 // 2h of g, found in the 3 x 3 cells around g's own cell (g lies up to 7 dp from the particle,
 // beyond the particle's stencil). In 2-D the 3 x 3 system, with d = r_b - r_g,
@@ -13,7 +14,7 @@
 // interface: solver::equations::mdbc::beyond_support). Then rho_a is clamped to rho0 from below, and the
 // velocity set by the slip mode (solver::equations::mdbc::slip_velocity; the wall's velocity is 0 for
 // fixed particles, the paddle's at t before the predictor and at t + dt/2 before the corrector
-// for moving ones).
+// for moving ones, a flap's rigid velocity at the particle).
 //
 // f32 arithmetic on the deviation from rho0 (as the GPU stores densities): since the system's
 // first column is sum V row, its solution for the right-hand side sum m row is
@@ -62,6 +63,36 @@ fn slip_velocity(wall: vec2<f32>, has_ghost: bool, vg: vec2<f32>, n: vec2<f32>) 
     return vg + (vn - vn_g) * nh;
 }
 
+// A moving particle's interface vector and wall motion (mirrors
+// solver::equations::mdbc::paddle_wall): the paddle's velocity and acceleration at the stage's
+// time (t before the predictor, t + dt/2 before the corrector); a flap's rest normal rotated
+// by its angle, n' = R(theta) n, and its rigid velocity theta' (r'_z, -r'_x) and acceleration
+// theta'' (r'_z, -r'_x) - theta'^2 r' at r' = R(theta) (rest - hinge) (r from the cell
+// difference and the f32 offsets, as paddle.wgsl).
+struct Wall {
+    normal: vec2<f32>,
+    vel: vec2<f32>,
+    acc: vec2<f32>,
+}
+
+fn paddle_wall(rc: vec2<i32>, ro: vec2<f32>, n: vec2<f32>) -> Wall {
+    let first = G.stage == 0u;
+    let om = select(S.half_vel, S.start_vel, first);
+    let al = select(S.half_acc, S.start_acc, first);
+    if (S.flap == 0u) {
+        return Wall(n, vec2<f32>(om, 0.0), vec2<f32>(al, 0.0));
+    }
+    let th = select(S.half_off, S.start_off, first);
+    let c = cos(th);
+    let s = sin(th);
+    let hc = vec2<i32>(S.hinge_cx, S.hinge_cz);
+    let r = vec2<f32>(rc - hc) * K.cell + (ro - vec2<f32>(S.hinge_ox, S.hinge_oz));
+    let rp = vec2<f32>(r.x * c + r.y * s, -r.x * s + r.y * c);
+    let np = vec2<f32>(n.x * c + n.y * s, -n.x * s + n.y * c);
+    let w = vec2<f32>(rp.y, -rp.x);
+    return Wall(np, om * w, al * w - om * om * rp);
+}
+
 // det of the matrix with columns a, b, c.
 fn det3(a: vec3<f32>, b: vec3<f32>, c: vec3<f32>) -> f32 {
     return dot(a, cross(b, c));
@@ -81,7 +112,7 @@ fn inf_norm_rows(a: vec3<f32>, b: vec3<f32>, c: vec3<f32>) -> f32 {
 // (r_a - r_g) . n_hat = -2 |n|; the particle's density deviation from the Tait law (its
 // inverse by the series of hydrostatic_ratio_minus_one).
 fn clone_deviation(c0: vec3<f32>, c1: vec3<f32>, c2: vec3<f32>, rhs: vec3<f32>,
-                   n: vec2<f32>, wall_acc: f32) -> f32 {
+                   n: vec2<f32>, wall_acc: vec2<f32>) -> f32 {
     let shepard = c0.x;
     var dev_g = rhs.x / shepard;
     let det = det3(c0, c1, c2);
@@ -108,7 +139,7 @@ fn clone_deviation(c0: vec3<f32>, c1: vec3<f32>, c2: vec3<f32>, rhs: vec3<f32>,
     var carried = 0.0;
     if (len > 0.0) {
         let nh = n / len;
-        carried = K.rho0 * (-wall_acc * nh.x - K.g * nh.y) * (-2.0 * len);
+        carried = K.rho0 * (-wall_acc.x * nh.x - (K.g + wall_acc.y) * nh.y) * (-2.0 * len);
     }
     let p = tait_pressure_delta(dev_g) + carried;
     if (p <= -K.b) {
@@ -131,12 +162,14 @@ fn main(inv: Invocation) {
     if (kind != FIXED && kind != MOVING) {
         return;
     }
-    let nv = normals[tag & ID_MASK];
+    var nv = normals[tag & ID_MASK];
     var wall = vec2<f32>(0.0);
-    var wall_acc = 0.0;
+    var wall_acc = vec2<f32>(0.0);
     if (kind == MOVING) {
-        wall = vec2<f32>(select(S.half_vel, S.start_vel, G.stage == 0u), 0.0);
-        wall_acc = select(S.half_acc, S.start_acc, G.stage == 0u);
+        let w = paddle_wall(parts[i].rest_cell, parts[i].rest_off, nv);
+        nv = w.normal;
+        wall = w.vel;
+        wall_acc = w.acc;
     }
     if (dot(nv, nv) >= K.support2) {
         // deeper than the kernel's support behind its interface: no fluid within 2h; what a

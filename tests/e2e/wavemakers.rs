@@ -137,51 +137,82 @@ fn mean_height(cols: &[Vec<f64>], c: usize, window: [f64; 2]) -> (f64, Vec<f64>)
     (heights.iter().sum::<f64>() / heights.len() as f64, heights)
 }
 
-/// The first-order regular wave of a flap hinged at the bed (Biesel's transfer function) and of
-/// a piston (Madsen's law at order 1), H = 0.1 m, T = 1.2 s on d = 0.6 m (kd = 1.9) at
-/// dp = 0.025 m (4 dp over the height), under the same settings: the flap's height at
-/// x = 1.5 m over t in [3, 6] s within 5 % of the piston's (their transfer functions differ by a
-/// factor 1.7 here, H/S 0.95 against 1.58, so a wrong one shows), and within 10 % of the target (the coarse
-/// resolution's shortfall, as docs/results reports for the piston).
-#[test]
-fn a_flap_makes_its_first_order_wave() {
-    let tmp = tempfile::tempdir().unwrap();
-    let (hw, period) = (0.1, 1.2);
-    let case = |name: &str, paddle: &str| {
-        let dir = generate(
-            tmp.path(),
-            name,
-            &format!(
-                "
+/// The regular wave of the flap tests (H = 0.1 m, T = 1.2 s on d = 0.6 m, kd = 1.78, L = 2.1 m)
+/// in a 4 m flume with a 1:3 beach, dp = 0.03 m (3.3 dp over the height, 70 over the
+/// wavelength: the resolution rule's 3 and 20), to t = `TMAX`, gauges at x = 1, 1.5, 2 m; the
+/// paddle given by `paddle` (its `kind` and `hinge` lines), `constants` added to the constants'
+/// flow map. Returns the case's gauge columns.
+fn regular_wave(tmp: &Path, name: &str, paddle: &str, constants: &str, order: u8) -> Vec<Vec<f64>> {
+    let dir = generate(
+        tmp,
+        name,
+        &format!(
+            "
 name: {name}
-dp: 0.025
-constants: {{cfl: 0.2, density_diffusion: fourtakas}}
-run: {{tmax: 6.0, tout: 1.0}}
-gauges: {{interval: 0.01, elevation: [1.5]}}
+dp: 0.03
+constants: {{cfl: 0.2, density_diffusion: fourtakas{constants}}}
+run: {{tmax: {TMAX}, tout: 1.0}}
+gauges: {{interval: 0.01, elevation: [1.0, 1.5, 2.0]}}
 flume:
   depth: 0.6
   flat_length: 4
   beach: {{slope: 0.3333, length: 2.4}}
   paddle:
     height: 1.0
-{paddle}    wave: {{height: {hw}, period: {period}, order: 1, ramp_periods: 1}}
+{paddle}    wave: {{height: {H}, period: {T}, order: {order}, ramp_periods: 1}}
 "
-            ),
-        );
-        run_ok("solver", &[dir.root.to_str().unwrap(), "-q"], tmp.path());
-        mean_height(&gauge_columns(&dir), 1, [3.0, 6.0])
-    };
-    let (flap, fh) = case("flap", "    kind: flap\n    hinge: 0.0\n");
-    let (piston, ph) = case("piston", "");
+        ),
+    );
+    run_ok("solver", &[dir.root.to_str().unwrap(), "-q"], tmp);
+    gauge_columns(&dir)
+}
+
+/// The regular wave's height [m], period [s] and run length [s]; the heights are measured over
+/// [`WINDOW`] (the wave front passes x = 1.5 m, 1.5 s of travel at c_g = 1.0 m/s, within the
+/// one-period ramp; the beach's reflection is back there after 6 s).
+const H: f64 = 0.1;
+const T: f64 = 1.2;
+const TMAX: f64 = 5.0;
+const WINDOW: [f64; 2] = [2.5, 5.0];
+
+const FLAP: &str = "    kind: flap\n    hinge: 0.0\n";
+
+/// The first-order regular wave of a flap hinged at the bed (Biesel's transfer function) and of
+/// a piston (Madsen's law at order 1) under the same settings ([`regular_wave`]): the flap's
+/// height at x = 1.5 m over t in [`WINDOW`] within 5 % of the piston's (their transfer
+/// functions differ by a factor 1.7 here, H/S 0.94 against 1.57, so a wrong one shows), and
+/// within 10 % of the target (the coarse resolution's shortfall, as docs/results reports for
+/// the piston). Measured (docs/results/README.md): flap 0.0927 m, piston 0.0931 m at
+/// dp = 0.025 m to t = 6 s (before this test was made faster); see the commit for dp = 0.03 m.
+#[test]
+fn a_flap_makes_its_first_order_wave() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (flap, fh) = mean_height(&regular_wave(tmp.path(), "flap", FLAP, "", 1), 2, WINDOW);
+    let (piston, ph) = mean_height(&regular_wave(tmp.path(), "piston", "", "", 1), 2, WINDOW);
     eprintln!(
-        "flap: H at x = 1.5 m {flap:.4} m ({:+.1} % of {hw} m) {fh:.4?}; piston {piston:.4} m ({:+.1} %) {ph:.4?}; flap/piston {:+.1} %",
-        100.0 * (flap / hw - 1.0),
-        100.0 * (piston / hw - 1.0),
+        "flap: H at x = 1.5 m {flap:.4} m ({:+.1} % of {H} m) {fh:.4?}; piston {piston:.4} m ({:+.1} %) {ph:.4?}; flap/piston {:+.1} %",
+        100.0 * (flap / H - 1.0),
+        100.0 * (piston / H - 1.0),
         100.0 * (flap / piston - 1.0)
     );
     assert!(
         (flap / piston - 1.0).abs() < 0.05,
         "flap {flap} m, piston {piston} m"
     );
-    assert!((flap / hw - 1.0).abs() < 0.10, "flap wave height {flap} m");
+    assert!((flap / H - 1.0).abs() < 0.10, "flap wave height {flap} m");
+}
+
+/// The same flap with `boundary: mdbc` (docs/physics.md §6.5.1: its normals and wall
+/// velocities turn with it): the run completes and its height at
+/// x = 1.5 m within the DBC flap's tolerance, 10 %, of the target.
+#[test]
+fn a_flap_with_mdbc_makes_its_wave() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cols = regular_wave(tmp.path(), "flap_mdbc", FLAP, ", boundary: mdbc", 1);
+    let (flap, fh) = mean_height(&cols, 2, WINDOW);
+    eprintln!(
+        "flap with mdbc: H at x = 1.5 m {flap:.4} m ({:+.1} % of {H} m) {fh:.4?}",
+        100.0 * (flap / H - 1.0)
+    );
+    assert!((flap / H - 1.0).abs() < 0.10, "flap wave height {flap} m");
 }

@@ -299,12 +299,6 @@ impl ResolvedCase {
         self.gauges.check_in_domain(path, text, &self.domain)?;
         if let Some(p) = &self.paddle {
             p.validate(path, text)?;
-            if p.kind == PaddleKind::Flap && c.boundary == crate::case::BoundaryCondition::Mdbc {
-                return err(
-                    "constants.boundary",
-                    "mDBC with a flap is not supported yet: use `boundary: dbc`".into(),
-                );
-            }
         }
         if let Some(z) = self.still_water_level {
             if !z.is_finite() {

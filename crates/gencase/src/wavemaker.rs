@@ -274,14 +274,24 @@ impl Ctx<'_> {
                 w.phase(),
                 w.ramp_periods(),
             )),
-            // X = f(t) (S/2) sin(omega t + phase) at the still-water level,
-            // theta = atan(X / (d - l))
+            // X = f(t) ((S/2) sin(omega t + phase) + e2 sin(2 (omega t + phase))) at the
+            // still-water level (e2 = 0 at order 1), theta = atan(X / (d - l))
             Some(l) => PaddleLaw::Components(ComponentLaw {
-                components: vec![SignalComponent {
-                    amplitude: 0.5 * h / self.wm.height_over_stroke(wave.k, d),
-                    omega: wave.omega,
-                    phase: w.phase() - FRAC_PI_2,
-                }],
+                components: {
+                    let mut c = vec![SignalComponent {
+                        amplitude: 0.5 * h / self.wm.height_over_stroke(wave.k, d),
+                        omega: wave.omega,
+                        phase: w.phase() - FRAC_PI_2,
+                    }];
+                    if w.order_for(self.f.paddle.kind) >= 2 {
+                        c.push(SignalComponent {
+                            amplitude: self.wm.second_order_amplitude(wave.k, d, h),
+                            omega: 2.0 * wave.omega,
+                            phase: 2.0 * w.phase() - FRAC_PI_2,
+                        });
+                    }
+                    c
+                },
                 duration: None,
                 ramp_time: w.ramp_periods() * t,
                 lever: Some(l),

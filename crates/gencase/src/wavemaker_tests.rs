@@ -226,11 +226,6 @@ fn wave_keys_are_checked_by_kind() {
     );
     assert_eq!(e.field, "flume.paddle.kind");
     let e = bad(
-        "    kind: flap\n    hinge: 0.2\n    wave: {height: 0.1, period: 1.3, order: 2}\n",
-        0.05,
-    );
-    assert_eq!(e.field, "flume.paddle.wave.order");
-    let e = bad(
         "    kind: flap\n    hinge: 1.5\n    wave: {height: 0.1, period: 1.3}\n",
         0.05,
     );
@@ -247,13 +242,6 @@ fn wave_keys_are_checked_by_kind() {
     assert_eq!(e.field, "flume.paddle.hinge");
     let e = bad("    motion: file\n", 0.05);
     assert_eq!(e.field, "flume.paddle.motion");
-    let e = gen(&flume(
-        0.05,
-        "    kind: flap\n    hinge: 0.2\n    wave: {height: 0.1, period: 1.3}\n",
-    )
-    .replace("run:", "constants: {boundary: mdbc}\nrun:"))
-    .unwrap_err();
-    assert_eq!(e.field, "constants.boundary");
 }
 
 /// The flap: the plate below a hinge above the bed is fixed, the rest moves; the law is the
@@ -297,6 +285,26 @@ fn flap_geometry_and_law() {
         fixed_in_plate > 0,
         "the plate below the hinge is a fixed wall"
     );
+    // order 2: the second harmonic of docs/physics.md §8.6.2 (Wavemaker::second_order_amplitude)
+    // as a second component at 2 omega, sin(2 theta); with mDBC the flap is accepted
+    let g = gen(&flume(
+        0.05,
+        "    kind: flap\n    hinge: 0.3\n    wave: {height: 0.1, period: 1.3, order: 2}\n",
+    )
+    .replace("run:", "constants: {boundary: mdbc}\nrun:"))
+    .unwrap();
+    let p = g.resolved.paddle.as_ref().unwrap();
+    let PaddleLaw::Components(c2) = &p.law else {
+        panic!("a flap's regular wave is a component law")
+    };
+    assert_eq!(c2.components.len(), 2);
+    assert_eq!(c2.components[0], c.components[0]);
+    let e2 = flume_core::wavegen::Wavemaker::Flap { hinge_height: 0.3 }
+        .second_order_amplitude(wave.k, 1.4, 0.1);
+    let s2 = c2.components[1];
+    assert!(e2 != 0.0 && (s2.amplitude - e2).abs() < 1e-15, "{s2:?} vs {e2}");
+    assert!((s2.omega - 2.0 * wave.omega).abs() < 1e-12);
+    assert!((s2.phase + 0.5 * PI).abs() < 1e-12);
     // a hinge below the bed: all of the plate moves
     let g = gen(&flume(
         0.05,

@@ -162,14 +162,6 @@ impl CaseFile {
                 }
             }
             f.paddle.validate(file, text, f.depth)?;
-            if f.paddle.kind == PaddleKind::Flap
-                && self.constants.boundary == BoundaryCondition::Mdbc
-            {
-                return err(
-                    "constants.boundary",
-                    "mDBC with a flap is not supported yet (the flap's normals and wall velocities would have to rotate with it): use `boundary: dbc`".into(),
-                );
-            }
             if f.depth >= f.paddle.height {
                 return err(
                     "flume.depth",

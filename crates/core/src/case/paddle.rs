@@ -50,7 +50,7 @@ pub enum MotionKind {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum WaveKind {
-    /// A regular wave: Madsen's piston law or Biesel's first-order flap.
+    /// A regular wave: Madsen's piston law or Biesel's flap (to first or second order).
     #[default]
     Regular,
     /// An irregular sea state from a spectrum.
@@ -96,7 +96,8 @@ pub struct WaveSpec {
     /// Wave period T [s] (regular).
     #[serde(default)]
     pub period: Option<f64>,
-    /// 1 (linear) or 2 (second-order Madsen; the piston's default); a flap is first order.
+    /// 1 (linear) or 2 (second order: Madsen's law, or its flap form, docs/physics.md
+    /// §8.6.2); default 2 for a piston, 1 for a flap.
     #[serde(default)]
     pub order: Option<u8>,
     /// Phase [rad] (regular).
@@ -393,13 +394,6 @@ impl PaddleSpec {
             return err(&f("order"), format!("must be 1 or 2, got {order}"));
         }
         if self.kind == PaddleKind::Flap {
-            if order == 2 {
-                return err(
-                    &f("order"),
-                    "a flap is driven to first order (Biesel's transfer function): use order 1"
-                        .into(),
-                );
-            }
             if w.kind == WaveKind::Solitary {
                 return err(
                     &f("kind"),

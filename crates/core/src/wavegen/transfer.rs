@@ -92,6 +92,42 @@ impl Wavemaker {
         }
     }
 
+    /// The depth integral of the paddle's displacement shape, `D = ∫_{-d}^{0} shape(z) dz`
+    /// \[m\] (the shape is 1 at the still-water level): `d` for a piston; for a flap hinged at
+    /// `l` (shape `(d + z - l) / (d - l)` above the hinge, 0 below it) `(d - l) / 2` with the
+    /// hinge at or above the bed and `(d^2 / 2 - l d) / (d - l)` below it (-> d as l -> -inf).
+    /// The paddle's volume flux is `D X'` for a displacement X at the still-water level.
+    pub fn flux_depth(&self, d: f64) -> f64 {
+        match *self {
+            Wavemaker::Piston => d,
+            Wavemaker::Flap { hinge_height: l } if l >= 0.0 => 0.5 * (d - l),
+            Wavemaker::Flap { hinge_height: l } => (0.5 * d * d - l * d) / (d - l),
+        }
+    }
+
+    /// The second-order correction of a regular wave of height `height` (docs/physics.md
+    /// §8.6.2): the amplitude e2 \[m\] at the still-water level of the paddle's second
+    /// harmonic, `X = (S/2) sin(theta) + e2 sin(2 theta)`, `theta = omega t + phase`,
+    /// `S = H / (H/S)`, that cancels the free second harmonic in the sense of Madsen (1971):
+    /// the second-harmonic volume flux through the paddle's mean plane, from the paddle's
+    /// second harmonic (`D X2'`, [`Wavemaker::flux_depth`]) and from its first-order motion
+    /// through the first-order progressive wave (the boundary condition's Taylor terms, whose
+    /// depth integral is `X1 eta1_t` for any paddle shape), equals that of the Stokes
+    /// second-order bound wave, `(3/16) H^2 omega cosh kd / sinh^3 kd`:
+    ///
+    /// `e2 = H^2 / (32 D) (3 cosh kd / sinh^3 kd - 2 / (H/S))`.
+    ///
+    /// For a piston (D = d) this is Madsen's law ([`crate::waves::PistonLaw::madsen`]); a
+    /// flap's tends to it as its hinge goes to -inf. Like Madsen's it leaves out the
+    /// first-order evanescent modes' second-order forcing and weighs the flux uniformly over
+    /// the depth instead of by the free second harmonic's profile (exact in shallow water).
+    /// Preconditions as in [`Wavemaker::validate`], k > 0.
+    pub fn second_order_amplitude(&self, k: f64, d: f64, height: f64) -> f64 {
+        let kd = k * d;
+        let bound = 3.0 * kd.cosh() / kd.sinh().powi(3);
+        height * height / (32.0 * self.flux_depth(d)) * (bound - 2.0 / self.height_over_stroke(k, d))
+    }
+
     /// The paddle output for a displacement `x` at the still-water level: `x` itself for a
     /// piston \[m\], the flap angle `atan(x / (d - l))` for a flap \[rad\] (positive towards +x).
     pub fn output(&self, x: f64, d: f64) -> f64 {
@@ -106,6 +142,102 @@ impl Wavemaker {
 mod tests {
     use super::*;
     use crate::waves::{piston_transfer, LinearWave, PistonLaw};
+
+    /// Simpson's rule for `f` over [a, b] with `n` (even) intervals.
+    fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
+        let h = (b - a) / n as f64;
+        let mut sum = f(a) + f(b);
+        for i in 1..n {
+            sum += if i % 2 == 1 { 4.0 } else { 2.0 } * f(a + i as f64 * h);
+        }
+        sum * h / 3.0
+    }
+
+    /// The second-order correction: the piston's is Madsen's (`PistonLaw::madsen`'s e2), a
+    /// flap's tends to it as the hinge goes to -inf (within 1e-5 at l = -1e6 d), and in
+    /// shallow water a bottom-hinged flap's is twice the piston's (within 2 (kd)^2 at
+    /// kd = 0.02).
+    #[test]
+    fn second_order_reduces_to_madsen() {
+        let (h, d, g) = (0.1, 0.6, 9.81);
+        for period in [1.0, 1.2, 2.0, 4.0] {
+            let w = LinearWave::new(period, d, g);
+            let madsen = PistonLaw::madsen(h, period, d, g, 2, 0.0, 1.0).e2;
+            let piston = Wavemaker::Piston.second_order_amplitude(w.k, d, h);
+            assert!((piston - madsen).abs() < 1e-14, "T {period}: {piston} vs {madsen}");
+            let far = Wavemaker::Flap {
+                hinge_height: -1e6 * d,
+            };
+            let e = far.second_order_amplitude(w.k, d, h);
+            assert!((e / madsen - 1.0).abs() < 1e-5, "T {period}: {e} vs {madsen}");
+        }
+        // shallow water: both carry the bound wave's flux, 3 H^2 omega / (16 kd^3) to leading
+        // order, and a bottom-hinged flap moves half a piston's water (D = d/2): twice the e2
+        let kd: f64 = 0.02;
+        let k = kd / d;
+        let ratio = Wavemaker::Flap { hinge_height: 0.0 }.second_order_amplitude(k, d, h)
+            / Wavemaker::Piston.second_order_amplitude(k, d, h);
+        assert!((ratio / 2.0 - 1.0).abs() < 2.0 * kd * kd, "{ratio}");
+        // flux depth: the shape's integral
+        for l in [-0.9, -0.1, 0.0, 0.2, 0.5] {
+            let shape = |z: f64| ((d + z - l) / (d - l)).max(0.0);
+            let lo = l.max(0.0) - d;
+            let want = simpson(shape, lo, 0.0, 200);
+            let got = Wavemaker::Flap { hinge_height: l }.flux_depth(d);
+            assert!((got - want).abs() < 1e-12, "l {l}: {got} vs {want}");
+        }
+    }
+
+    /// The flux balance behind [`Wavemaker::second_order_amplitude`], by quadrature over the
+    /// depth for flaps hinged below, at and above the bed: the paddle boundary condition's
+    /// second-order Taylor terms `-X1 shape phi1_xx + X1 shape_z phi1_z` of the progressive
+    /// first-order wave integrate to `X1 eta1_t` (the identity the formula rests on), and with
+    /// e2 the second-harmonic flux `D X2' + (X1 eta1_t)` at 2 omega equals the Stokes bound
+    /// wave's `∫ phi2_x dz` at the paddle (phi2 = (3/32) H^2 omega cosh 2k(d + z) / sinh^4 kd
+    /// sin 2(kx - omega t)), to 1e-9 relative.
+    #[test]
+    fn second_order_balances_the_bound_waves_flux() {
+        let (h, d, g) = (0.08, 0.5, 9.81);
+        for period in [0.9, 1.5, 3.0] {
+            let w = LinearWave::new(period, d, g);
+            let (k, om, kd) = (w.k, w.omega, w.k * d);
+            // phi1 = A cosh(k s) sin(k x - omega t), s = d + z, eta1 = (H/2) cos(k x - omega t)
+            let a = h * om / (2.0 * k * kd.sinh());
+            for l in [-0.4, 0.0, 0.2] {
+                let wm = Wavemaker::Flap { hinge_height: l };
+                let lever = d - l;
+                let s0 = l.max(0.0);
+                // coefficients of (S/2) sin^2(omega t), X1 = (S/2) sin(omega t), at x = 0:
+                // phi1_xx = k^2 A cosh(k s) sin(omega t), phi1_z = -k A sinh(k s) sin(omega t)
+                let taylor = -simpson(
+                    |s| (s - l) / lever * k * k * a * (k * s).cosh() + k * a * (k * s).sinh() / lever,
+                    s0,
+                    d,
+                    2000,
+                );
+                // X1 eta1_t = -(S/2) (H/2) omega sin^2
+                assert!(
+                    (taylor / (-0.5 * h * om) - 1.0).abs() < 1e-9,
+                    "T {period}, l {l}: {taylor}"
+                );
+                // the cos(2 omega t) part: sin^2 = (1 - cos 2 omega t) / 2
+                let stroke = h / wm.height_over_stroke(k, d);
+                let from_taylor = -0.5 * stroke * 0.5 * taylor;
+                let e2 = wm.second_order_amplitude(k, d, h);
+                let paddle = 2.0 * om * e2 * wm.flux_depth(d) + from_taylor;
+                let bound = simpson(
+                    |s| 3.0 / 32.0 * h * h * om * 2.0 * k * (2.0 * k * s).cosh() / kd.sinh().powi(4),
+                    0.0,
+                    d,
+                    2000,
+                );
+                assert!(
+                    (paddle / bound - 1.0).abs() < 1e-9,
+                    "T {period}, l {l}: {paddle} vs {bound}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn piston_limits_and_madsen() {

@@ -187,7 +187,9 @@ pub struct StepUniform {
     pub hinge_cz: i32,
     pub hinge_ox: f32,
     pub hinge_oz: f32,
-    pub _p5: u32,
+    /// A flap's angle at t [rad] (mDBC rotates its normals by it before the predictor; 0 for a
+    /// piston).
+    pub start_off: f32,
     pub _p6: u32,
     pub _p7: u32,
     pub _p8: u32,
@@ -302,7 +304,7 @@ mod tests {
                 "Step",
                 host_fields!(StepUniform; dt, half_dt, n_slots, n_alive, half_cell, half_off,
                     half_vel, start_vel, full_cell, full_off, full_vel, start_acc, half_acc, flap,
-                    hinge_cx, hinge_cz, hinge_ox, hinge_oz),
+                    hinge_cx, hinge_cz, hinge_ox, hinge_oz, start_off),
                 std::mem::size_of::<StepUniform>(),
             ),
             (

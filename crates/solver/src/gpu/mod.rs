@@ -105,6 +105,9 @@ pub struct GpuBackend {
     paddle_vel: f64,
     /// The paddle's acceleration at the state's time [m/s^2] (mDBC's `clone` form).
     paddle_acc: f64,
+    /// The paddle's displacement (a flap's angle) at the state's time (mDBC rotates a flap's
+    /// normals by it).
+    paddle_angle: f64,
     /// The loads pass, built at the first gauge sample of a case with bodies.
     loads: Option<crate::equations::loads::gpu::Loads>,
     /// The hot buffers and buffer A's order hold an interaction pass's inputs.
@@ -218,6 +221,7 @@ impl GpuBackend {
             read_wait: Duration::ZERO,
             paddle_vel: paddle.velocity,
             paddle_acc: paddle.acceleration,
+            paddle_angle: paddle.displacement,
             loads: None,
             prepared: false,
         })
@@ -286,7 +290,11 @@ impl GpuBackend {
             hinge_cz: hinge_c[1],
             hinge_ox: hinge_o[0],
             hinge_oz: hinge_o[1],
-            _p5: 0,
+            start_off: if flap.is_some() {
+                self.paddle_angle as f32
+            } else {
+                0.0
+            },
             _p6: 0,
             _p7: 0,
             _p8: 0,
@@ -359,6 +367,7 @@ impl GpuBackend {
         // the state's time becomes t + dt
         self.paddle_vel = paddle.full.velocity;
         self.paddle_acc = paddle.full.acceleration;
+        self.paddle_angle = paddle.full.displacement;
         let mut enc = self.encoder();
         enc.clear_buffer(&self.bufs.stats, 0, None);
         type Encode = fn(&GpuBackend, &mut wgpu::CommandEncoder);

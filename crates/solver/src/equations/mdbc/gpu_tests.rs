@@ -4,8 +4,10 @@
 
 use crate::cpu::CpuBackend;
 use crate::device::layout as types;
+use crate::equations::integration::paddle_place;
 use crate::equations::mdbc::{
-    beyond_support, clone_pressure, extrapolate, slip_velocity, Method, Neighbour, SlipMode, Tait,
+    beyond_support, clone_pressure, extrapolate, paddle_wall, slip_velocity, Method, Neighbour,
+    SlipMode, Tait,
 };
 use crate::gpu::tests::{dam_break, gpu_or_skip, lcg, side_by_side};
 use crate::gpu::GpuBackend;
@@ -158,7 +160,12 @@ fn mdbc_tank(dp: f64, seed: u64, slip: SlipMode) -> (ParticleSet, Vec<[f32; 2]>,
 /// amplifies the f32 rounding of positions by 4 (2h)/(2h - r)). The same bounds hold against
 /// a direct evaluation of [`extrapolate`] / [`slip_velocity`] over all fluid particles at
 /// their f64 positions, which also shows that the input exercises every branch: corrected,
-/// Shepard and rho0 values, and extrapolated densities below rho0 (clamped).
+/// Shepard and rho0 values, and extrapolated densities below rho0 (clamped). The last two
+/// inputs make the paddle a flap hinged at its foot (0, 0), turned by 0.02 rad (its top 5 mm
+/// towards the water) and turning at 0.8 rad/s, 3 rad/s^2: the reference then rotates the
+/// paddle's normals and takes the flap's rigid velocity and acceleration at each particle
+/// ([`paddle_wall`]), so the GPU's rotation (`mdbc.wgsl`'s `paddle_wall`) is held to the same
+/// bounds.
 #[test]
 fn mdbc_pass_matches_cpu() {
     let Some(gpu) = gpu_or_skip("mdbc_pass_matches_cpu") else {
@@ -167,19 +174,31 @@ fn mdbc_pass_matches_cpu() {
     const K: f64 = 4.0;
     const K_V: f64 = 32.0;
     let eps = f32::EPSILON as f64;
-    let paddle = PaddleKinematics {
+    let piston = PaddleKinematics {
         displacement: 0.0043,
         velocity: 0.2,
         acceleration: 1.7,
     };
-    for (seed, slip, form) in [
-        (21, SlipMode::Wall, MdbcForm::Extrapolated),
-        (22, SlipMode::NoSlip, MdbcForm::Extrapolated),
-        (23, SlipMode::FreeSlip, MdbcForm::Extrapolated),
-        (24, SlipMode::Wall, MdbcForm::Clone),
+    let flap = PaddleKinematics {
+        displacement: 0.02,
+        velocity: 0.8,
+        acceleration: 3.0,
+    };
+    let mut flap_clamped = 0;
+    for (seed, slip, form, hinge) in [
+        (21, SlipMode::Wall, MdbcForm::Extrapolated, None),
+        (22, SlipMode::NoSlip, MdbcForm::Extrapolated, None),
+        (23, SlipMode::FreeSlip, MdbcForm::Extrapolated, None),
+        (24, SlipMode::Wall, MdbcForm::Clone, None),
+        (25, SlipMode::NoSlip, MdbcForm::Extrapolated, Some([0.0, 0.0])),
+        (26, SlipMode::Wall, MdbcForm::Clone, Some([0.0, 0.0])),
     ] {
         let (set, normals, mut p) = mdbc_tank(0.01, seed, slip);
         p.mdbc_form = form;
+        p.flap_hinge = hinge;
+        let paddle = if hinge.is_some() { flap } else { piston };
+        // the paddle's fastest particle: the flap's top, 0.26 m from the hinge
+        let paddle_speed = paddle.velocity * if hinge.is_some() { 0.27 } else { 1.0 };
         // without normals, or with too few, mDBC is refused (as on the CPU)
         assert!(matches!(
             GpuBackend::with_gpu(gpu.clone(), &set, p, paddle),
@@ -214,7 +233,7 @@ fn mdbc_pass_matches_cpu() {
             .iter()
             .map(|v| (v[0] as f64).hypot(v[1] as f64))
             .fold(0.0, f64::max)
-            + paddle.velocity;
+            + paddle_speed;
         let (mut methods, mut clamped, mut moving_vel, mut deep) = ([0usize; 3], 0, 0.0f64, 0);
         let (mut worst_rc, mut worst_vc, mut worst_rr, mut worst_vr) =
             (0.0f64, 0.0f64, 0.0f64, 0.0f64);
@@ -227,12 +246,17 @@ fn mdbc_pass_matches_cpu() {
                 types::tag_kind(gq.tag),
                 types::tag_kind(types::tag(0, c.kind))
             );
-            let pos = [
-                set.pos[i][0] + if moving { paddle.displacement } else { 0.0 },
-                set.pos[i][1],
-            ];
+            let pos = if moving {
+                paddle_place(set.pos[i], &paddle, hinge).0
+            } else {
+                set.pos[i]
+            };
             let nv = [normals[i][0] as f64, normals[i][1] as f64];
-            let wall = [if moving { paddle.velocity } else { 0.0 }, 0.0];
+            let (nv, wall, acc) = if moving {
+                paddle_wall(set.pos[i], nv, &paddle, hinge)
+            } else {
+                (nv, [0.0; 2], [0.0; 2])
+            };
             let (want_rho, want_v, gv) = if beyond_support(nv, p.h) {
                 deep += 1;
                 (p.rho0, wall, None)
@@ -247,8 +271,7 @@ fn mdbc_pass_matches_cpu() {
                             b: p.b,
                             gamma: p.gamma,
                         };
-                        let acc = if moving { paddle.acceleration } else { 0.0 };
-                        let body = [-acc, -p.g];
+                        let body = [-acc[0], -p.g - acc[1]];
                         clone_pressure(
                             pos,
                             nv,
@@ -292,19 +315,24 @@ fn mdbc_pass_matches_cpu() {
                 );
             }
             if moving && gv.is_some_and(|g| g.vel.is_some()) {
-                moving_vel = moving_vel.max((c.vel[0] as f64 - paddle.velocity).abs());
+                moving_vel = moving_vel
+                    .max((c.vel[0] as f64 - wall[0]).abs())
+                    .max((c.vel[1] as f64 - wall[1]).abs());
             }
             count += 1;
         }
         println!(
-            "mdbc pass {slip:?} {form:?}: {count} boundary particles ({} corrected, {} Shepard, {} rho0, {deep} beyond the support; {clamped} clamped to rho0): worst |GPU - CPU| / eps: density {worst_rc:.2} (relative), velocity {worst_vc:.2} (of {vscale:.3} m/s); against the direct reference: {worst_rr:.2}, {worst_vr:.2}",
+            "mdbc pass {slip:?} {form:?} (flap: {}): {count} boundary particles ({} corrected, {} Shepard, {} rho0, {deep} beyond the support; {clamped} clamped to rho0): worst |GPU - CPU| / eps: density {worst_rc:.2} (relative), velocity {worst_vc:.2} (of {vscale:.3} m/s); against the direct reference: {worst_rr:.2}, {worst_vr:.2}",
+            hinge.is_some(),
             methods[Method::Corrected as usize],
             methods[Method::Shepard as usize],
             methods[Method::Reference as usize],
         );
         assert_eq!(count, set.len() - set.count(Kind::Fluid));
+        // (a flap's inputs share the clamped branch: 3 and 0 clamped here)
+        flap_clamped += clamped * usize::from(hinge.is_some());
         assert!(
-            methods.iter().all(|&m| m > 0) && clamped > 0 && deep > 0,
+            methods.iter().all(|&m| m > 0) && (clamped > 0 || hinge.is_some()) && deep > 0,
             "the input must exercise every branch: {methods:?}, {clamped} clamped, {deep} deep"
         );
         // the slip modes do differ at the paddle: wall mode gives it the paddle's velocity
@@ -314,6 +342,7 @@ fn mdbc_pass_matches_cpu() {
             assert!(moving_vel > 0.05, "{slip:?}: {moving_vel}");
         }
     }
+    assert!(flap_clamped > 0, "the flap's inputs must clamp somewhere");
 }
 
 /// Parity: the dam break of [`crate::gpu::tests::parity_with_cpu_dam_break`] (0.2 m column, dp

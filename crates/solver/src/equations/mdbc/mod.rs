@@ -275,14 +275,41 @@ pub fn slip_velocity(
     }
 }
 
+/// A moving boundary particle's interface vector and wall motion for mDBC (docs/physics.md
+/// §8.6.2): for a piston (`hinge` none) its rest normal, the paddle's velocity `(X', 0)` and
+/// acceleration `(X'', 0)`; for a flap hinged at `hinge` the rest normal rotated with the flap,
+/// `n' = R(theta) n`, and the flap's rigid velocity `theta' (r'_z, -r'_x)` and acceleration
+/// `theta'' (r'_z, -r'_x) - theta'^2 r'` at the particle (`r' = R(theta) (rest - hinge)`, the
+/// rotation of [`crate::equations::integration::paddle_place`]). Returns
+/// `(normal, velocity, acceleration)`.
+pub fn paddle_wall(
+    rest: [f64; 2],
+    normal: [f64; 2],
+    k: &crate::motion::PaddleKinematics,
+    hinge: Option<[f64; 2]>,
+) -> ([f64; 2], [f64; 2], [f64; 2]) {
+    use crate::equations::integration::{flap_offset, paddle_acceleration};
+    match hinge {
+        None => (normal, [k.velocity, 0.0], [k.acceleration, 0.0]),
+        Some(o) => {
+            let (s, c) = k.displacement.sin_cos();
+            let n = [normal[0] * c + normal[1] * s, -normal[0] * s + normal[1] * c];
+            let (_, w) = flap_offset(rest, o, k.displacement);
+            let v = [k.velocity * w[0], k.velocity * w[1]];
+            (n, v, paddle_acceleration(rest, k, hinge))
+        }
+    }
+}
+
 /// The CPU backend's mDBC pass, run before each interaction pass: for every boundary particle
 /// of `parts` (sorted order, the same as `hot`'s), its ghost node's fluid neighbours are found
 /// through the cell list around the ghost's own cell (the ghost lies up to twice the particle's
 /// depth, 7 dp for the deepest of 4 layers, from the particle: beyond the particle's stencil),
 /// the density is extrapolated ([`extrapolate`], in f64 in the frame of the ghost's cell, so it
 /// is as exact at x = 28 m as at 0) and the velocity set by `slip` ([`slip_velocity`], wall
-/// velocity 0 for fixed particles, the paddle's for moving ones; with `mdbc_form: clone` the
-/// density from [`clone_pressure`], the wall's acceleration the paddle's). Writes the density into
+/// velocity 0 for fixed particles, the paddle's for moving ones, a flap's normals rotated with
+/// it, [`paddle_wall`]; with `mdbc_form: clone` the density from [`clone_pressure`], the
+/// wall's acceleration the paddle's at the particle). Writes the density into
 /// `parts` and `mrho`, the velocity into `parts`, and refreshes the boundary entries of `hot`
 /// (density, inverse, pressure, velocity). `normals` is indexed by particle id. Reads only
 /// fluid entries of `hot` and writes only boundary ones, so the result does not depend on the
@@ -319,10 +346,10 @@ pub(crate) fn cpu_pass(
                 }
                 let nv = normals[q.id as usize];
                 let nv = [nv[0] as f64, nv[1] as f64];
-                let (wall, wall_acc) = if q.kind == Kind::Moving {
-                    ([paddle.velocity, 0.0], paddle.acceleration)
+                let (nv, wall, wall_acc) = if q.kind == Kind::Moving {
+                    paddle_wall(q.rest, nv, &paddle, p.flap_hinge)
                 } else {
-                    ([0.0, 0.0], 0.0)
+                    (nv, [0.0, 0.0], [0.0, 0.0])
                 };
                 if beyond_support(nv, p.h) {
                     q.rho = p.rho0;
@@ -363,7 +390,8 @@ pub(crate) fn cpu_pass(
                 let gv = match p.mdbc_form {
                     MdbcForm::Extrapolated => extrapolate(rel, nv, nbrs, kernel, p.mass, p.rho0),
                     MdbcForm::Clone => {
-                        clone_pressure(rel, nv, nbrs, kernel, p.mass, eos, [-wall_acc, -p.g], p.dp)
+                        let body = [-wall_acc[0], -p.g - wall_acc[1]];
+                        clone_pressure(rel, nv, nbrs, kernel, p.mass, eos, body, p.dp)
                     }
                 };
                 let v = slip_velocity(p.slip, wall, gv.vel, nv);
@@ -636,6 +664,49 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// A flap's particle keeps its interface on the flap's face: a particle o behind the face
+    /// of a flap hinged at its foot (interface vector (o, 0) at rest) turned by theta has its
+    /// interface point on the turned face, its wall velocity normal to r' with speed
+    /// theta' |r'| and, with no angular acceleration, a centripetal acceleration theta'^2 |r'|
+    /// towards the hinge; a piston's normals and motion are its own.
+    #[test]
+    fn paddle_wall_turns_with_the_flap() {
+        use crate::equations::integration::paddle_place;
+        use crate::motion::PaddleKinematics;
+        let hinge = [0.3, 0.1];
+        let k = PaddleKinematics {
+            displacement: 0.15,
+            velocity: 0.7,
+            acceleration: 0.0,
+        };
+        for (o, z) in [(0.005, 0.2), (0.025, 0.45), (0.015, 0.11)] {
+            let rest = [hinge[0] - o, z];
+            let (n, v, a) = paddle_wall(rest, [o, 0.0], &k, Some(hinge));
+            let (pos, pv) = paddle_place(rest, &k, Some(hinge));
+            let face = [pos[0] + n[0] - hinge[0], pos[1] + n[1] - hinge[1]];
+            // the turned face's direction (sin theta, cos theta): cross product zero
+            let (s, c) = k.displacement.sin_cos();
+            assert!((face[0] * c - face[1] * s).abs() < 1e-15, "{face:?}");
+            assert!((n[0].hypot(n[1]) - o).abs() < 1e-15);
+            let r = [pos[0] - hinge[0], pos[1] - hinge[1]];
+            let rr = r[0].hypot(r[1]);
+            assert!((v[0] * r[0] + v[1] * r[1]).abs() < 1e-14);
+            assert!((v[0].hypot(v[1]) - k.velocity * rr).abs() < 1e-14);
+            assert!((v[0] - pv[0] as f64).abs() < 1e-7 && (v[1] - pv[1] as f64).abs() < 1e-7);
+            let w2 = k.velocity * k.velocity;
+            assert!((a[0] + w2 * r[0]).abs() < 1e-14 && (a[1] + w2 * r[1]).abs() < 1e-14);
+        }
+        let piston = PaddleKinematics {
+            displacement: 0.01,
+            velocity: 0.2,
+            acceleration: 1.5,
+        };
+        assert_eq!(
+            paddle_wall([0.0, 0.3], [0.01, 0.0], &piston, None),
+            ([0.01, 0.0], [0.2, 0.0], [1.5, 0.0])
+        );
     }
 
     #[test]
