@@ -61,14 +61,17 @@ fn crest(t: &[f64], eta: &[f64]) -> (f64, f64) {
 }
 
 /// A solitary wave of H/d = 0.2 (H = 0.06 m on d = 0.3 m, dp = 0.02 m: H = 3 dp, 15 particles
-/// over the depth) made by Goring's piston, measured at gauges 4 and 9 depths from the paddle
-/// (5 depths of travel between them): its crest height within 5 % of H at both, and its
-/// celerity between them (distance over the crests' times) within 5 % of sqrt(g (d + H)).
+/// over the depth) made by Goring's piston, measured at gauges 3 and 7 depths from the paddle
+/// (4 depths of travel between them): its crest height within 5 % of H at both, and its
+/// celerity between them (distance over the crests' times) within 5 % of sqrt(g (d + H)). The
+/// end wall at 3.5 m lies far enough ahead that its reflection (the mirror image of the wave's
+/// front 2.8 m ahead of the crest, H sech^2(3.6)) adds 0.3 % of H at the second gauge when the
+/// crest passes it, at about 2.7 s; the run stops at 2.9 s.
 #[test]
 fn a_solitary_wave_keeps_its_height_and_celerity() {
     let tmp = tempfile::tempdir().unwrap();
     let (d, h) = (0.3, 0.06);
-    let (x1, x2) = (4.0 * d, 9.0 * d);
+    let (x1, x2) = (3.0 * d, 7.0 * d);
     let dir = generate(
         tmp.path(),
         "solitary",
@@ -77,11 +80,11 @@ fn a_solitary_wave_keeps_its_height_and_celerity() {
 name: solitary
 dp: 0.02
 constants: {{cfl: 0.2, alpha: 0.01, density_diffusion: fourtakas}}
-run: {{tmax: 3.2, tout: 1.0}}
+run: {{tmax: 2.9, tout: 1.0}}
 gauges: {{interval: 0.005, elevation: [{x1}, {x2}]}}
 flume:
   depth: {d}
-  flat_length: 5.5
+  flat_length: 3.5
   beach: {{slope: 0.1, length: 0}}
   paddle:
     height: 0.5
