@@ -142,7 +142,8 @@ fn mean_height(cols: &[Vec<f64>], c: usize, window: [f64; 2]) -> (f64, Vec<f64>)
 
 /// The regular wave of the flap tests (H = 0.1 m, T = 1.2 s on d = 0.6 m, kd = 1.78, L = 2.1 m)
 /// in a 4 m flume with a 1:3 beach, dp = 0.03 m (3.3 dp over the height, 70 over the
-/// wavelength: the resolution rule's 3 and 20), to t = `TMAX`, gauges at x = 1, 1.5, 2 m; the
+/// wavelength: the resolution rule's 3 and 20), to t = `TMAX`, gauges at x = 0.5, 0.7, 0.9,
+/// 1.1 and 1.5 m (columns 1 to 5); the
 /// paddle given by `paddle` (its `kind` and `hinge` lines), `constants` added to the constants'
 /// flow map. Returns the case's gauge columns.
 fn regular_wave(tmp: &Path, name: &str, paddle: &str, constants: &str, order: u8) -> Vec<Vec<f64>> {
@@ -155,7 +156,7 @@ name: {name}
 dp: 0.03
 constants: {{cfl: 0.2, density_diffusion: fourtakas{constants}}}
 run: {{tmax: {TMAX}, tout: 1.0}}
-gauges: {{interval: 0.01, elevation: [1.0, 1.5, 2.0]}}
+gauges: {{interval: 0.01, elevation: [0.5, 0.7, 0.9, 1.1, 1.5]}}
 flume:
   depth: 0.6
   flat_length: 4
@@ -190,8 +191,8 @@ const FLAP: &str = "    kind: flap\n    hinge: 0.0\n";
 #[test]
 fn a_flap_makes_its_first_order_wave() {
     let tmp = tempfile::tempdir().unwrap();
-    let (flap, fh) = mean_height(&regular_wave(tmp.path(), "flap", FLAP, "", 1), 2, WINDOW);
-    let (piston, ph) = mean_height(&regular_wave(tmp.path(), "piston", "", "", 1), 2, WINDOW);
+    let (flap, fh) = mean_height(&regular_wave(tmp.path(), "flap", FLAP, "", 1), 5, WINDOW);
+    let (piston, ph) = mean_height(&regular_wave(tmp.path(), "piston", "", "", 1), 5, WINDOW);
     eprintln!(
         "flap: H at x = 1.5 m {flap:.4} m ({:+.1} % of {H} m) {fh:.4?}; piston {piston:.4} m ({:+.1} %) {ph:.4?}; flap/piston {:+.1} %",
         100.0 * (flap / H - 1.0),
@@ -212,10 +213,83 @@ fn a_flap_makes_its_first_order_wave() {
 fn a_flap_with_mdbc_makes_its_wave() {
     let tmp = tempfile::tempdir().unwrap();
     let cols = regular_wave(tmp.path(), "flap_mdbc", FLAP, ", boundary: mdbc", 1);
-    let (flap, fh) = mean_height(&cols, 2, WINDOW);
+    let (flap, fh) = mean_height(&cols, 5, WINDOW);
     eprintln!(
         "flap with mdbc: H at x = 1.5 m {flap:.4} m ({:+.1} % of {H} m) {fh:.4?}",
         100.0 * (flap / H - 1.0)
     );
     assert!((flap / H - 1.0).abs() < 0.10, "flap wave height {flap} m");
+}
+
+/// The amplitudes of the first and second harmonics of `period` in gauge column `c` over the
+/// last two periods of the run (uniform samples over whole periods: the Fourier projections
+/// are exact), the mean taken out.
+fn harmonics(cols: &[Vec<f64>], c: usize, period: f64) -> [f64; 2] {
+    let t0 = TMAX - 2.0 * period;
+    let g: Vec<(f64, f64)> = cols[0]
+        .iter()
+        .zip(&cols[c])
+        .map(|(&t, &e)| (t, e))
+        .filter(|r| r.1.is_finite() && r.0 >= t0 - 1e-9 && r.0 < TMAX - 1e-9)
+        .collect();
+    assert!(g.len() > 100, "{} samples", g.len());
+    let n = g.len() as f64;
+    let mean = g.iter().map(|r| r.1).sum::<f64>() / n;
+    let om = 2.0 * std::f64::consts::PI / period;
+    [1.0, 2.0].map(|h| {
+        let (a, b) = g.iter().fold((0.0, 0.0), |(a, b), &(t, e)| {
+            let th = h * om * t;
+            (a + (e - mean) * th.cos(), b + (e - mean) * th.sin())
+        });
+        2.0 / n * a.hypot(b)
+    })
+}
+
+/// Second order for the flap (docs/physics.md §8.6.2): the same flap at order 1 and at order 2.
+/// Without the paddle's second harmonic a free second harmonic leaves the paddle beside the
+/// bound one and beats with it along the flume (beat length 2 pi / (k(2 omega) - 2k) = 1.2 m);
+/// it travels at its group velocity, about 0.5 m/s, so it shows at the gauges near the paddle
+/// (x = 0.5 to 1.1 m) within the run. There the second harmonic's amplitude over the last two
+/// periods must lie closer to the Stokes bound wave's, pi H^2 / (8 L) cosh kd (2 + cosh 2kd) /
+/// sinh^3 kd = 4.63 mm, at order 2: the RMS deviation over the four gauges under 0.75 of order
+/// 1's (measured 0.96 mm against 1.76 mm at dp = 0.03 m), the first harmonic within 3 % of order 1's.
+#[test]
+fn a_second_order_flap_cancels_the_free_second_harmonic() {
+    let tmp = tempfile::tempdir().unwrap();
+    let wave = flume_core::waves::LinearWave::new(T, 0.6, 9.81);
+    let kd = wave.kd();
+    let bound =
+        std::f64::consts::PI * H * H / (8.0 * wave.length) * kd.cosh() * (2.0 + (2.0 * kd).cosh())
+            / kd.sinh().powi(3);
+    let measure = |order: u8| {
+        let cols = regular_wave(tmp.path(), &format!("flap{order}"), FLAP, "", order);
+        let amps: Vec<[f64; 2]> = (1..=4).map(|c| harmonics(&cols, c, T)).collect();
+        let rms = (amps.iter().map(|a| (a[1] - bound).powi(2)).sum::<f64>() / 4.0).sqrt();
+        (amps, rms)
+    };
+    let (a1, rms1) = measure(1);
+    let (a2, rms2) = measure(2);
+    let mm = |a: &[[f64; 2]]| {
+        a.iter()
+            .map(|a| format!("{:.2}/{:.2}", 1e3 * a[0], 1e3 * a[1]))
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    eprintln!(
+        "flap harmonics [mm] at x = 0.5, 0.7, 0.9, 1.1 m (first/second): order 1 {}, order 2 {}; bound second harmonic {:.2} mm; RMS deviation order 1 {:.2} mm, order 2 {:.2} mm",
+        mm(&a1),
+        mm(&a2),
+        1e3 * bound,
+        1e3 * rms1,
+        1e3 * rms2
+    );
+    assert!(rms2 < 0.75 * rms1, "order 2 {rms2} m, order 1 {rms1} m");
+    for (p, q) in a1.iter().zip(&a2) {
+        assert!(
+            (q[0] / p[0] - 1.0).abs() < 0.03,
+            "first harmonic {} vs {}",
+            q[0],
+            p[0]
+        );
+    }
 }

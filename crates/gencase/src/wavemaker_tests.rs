@@ -302,7 +302,10 @@ fn flap_geometry_and_law() {
     let e2 = flume_core::wavegen::Wavemaker::Flap { hinge_height: 0.3 }
         .second_order_amplitude(wave.k, 1.4, 0.1);
     let s2 = c2.components[1];
-    assert!(e2 != 0.0 && (s2.amplitude - e2).abs() < 1e-15, "{s2:?} vs {e2}");
+    assert!(
+        e2 != 0.0 && (s2.amplitude - e2).abs() < 1e-15,
+        "{s2:?} vs {e2}"
+    );
     assert!((s2.omega - 2.0 * wave.omega).abs() < 1e-12);
     assert!((s2.phase + 0.5 * PI).abs() < 1e-12);
     // a hinge below the bed: all of the plate moves

@@ -393,13 +393,11 @@ impl PaddleSpec {
         if !matches!(order, 1 | 2) {
             return err(&f("order"), format!("must be 1 or 2, got {order}"));
         }
-        if self.kind == PaddleKind::Flap {
-            if w.kind == WaveKind::Solitary {
-                return err(
-                    &f("kind"),
-                    "Goring's solitary wave is a piston motion: use `kind: piston`".into(),
-                );
-            }
+        if self.kind == PaddleKind::Flap && w.kind == WaveKind::Solitary {
+            return err(
+                &f("kind"),
+                "Goring's solitary wave is a piston motion: use `kind: piston`".into(),
+            );
         }
         if let Some(tp) = w.tp {
             let [lo, hi] = w.band(tp);

@@ -125,7 +125,8 @@ impl Wavemaker {
     pub fn second_order_amplitude(&self, k: f64, d: f64, height: f64) -> f64 {
         let kd = k * d;
         let bound = 3.0 * kd.cosh() / kd.sinh().powi(3);
-        height * height / (32.0 * self.flux_depth(d)) * (bound - 2.0 / self.height_over_stroke(k, d))
+        height * height / (32.0 * self.flux_depth(d))
+            * (bound - 2.0 / self.height_over_stroke(k, d))
     }
 
     /// The paddle output for a displacement `x` at the still-water level: `x` itself for a
@@ -164,12 +165,18 @@ mod tests {
             let w = LinearWave::new(period, d, g);
             let madsen = PistonLaw::madsen(h, period, d, g, 2, 0.0, 1.0).e2;
             let piston = Wavemaker::Piston.second_order_amplitude(w.k, d, h);
-            assert!((piston - madsen).abs() < 1e-14, "T {period}: {piston} vs {madsen}");
+            assert!(
+                (piston - madsen).abs() < 1e-14,
+                "T {period}: {piston} vs {madsen}"
+            );
             let far = Wavemaker::Flap {
                 hinge_height: -1e6 * d,
             };
             let e = far.second_order_amplitude(w.k, d, h);
-            assert!((e / madsen - 1.0).abs() < 1e-5, "T {period}: {e} vs {madsen}");
+            assert!(
+                (e / madsen - 1.0).abs() < 1e-5,
+                "T {period}: {e} vs {madsen}"
+            );
         }
         // shallow water: both carry the bound wave's flux, 3 H^2 omega / (16 kd^3) to leading
         // order, and a bottom-hinged flap moves half a piston's water (D = d/2): twice the e2
@@ -210,7 +217,10 @@ mod tests {
                 // coefficients of (S/2) sin^2(omega t), X1 = (S/2) sin(omega t), at x = 0:
                 // phi1_xx = k^2 A cosh(k s) sin(omega t), phi1_z = -k A sinh(k s) sin(omega t)
                 let taylor = -simpson(
-                    |s| (s - l) / lever * k * k * a * (k * s).cosh() + k * a * (k * s).sinh() / lever,
+                    |s| {
+                        (s - l) / lever * k * k * a * (k * s).cosh()
+                            + k * a * (k * s).sinh() / lever
+                    },
                     s0,
                     d,
                     2000,
@@ -226,7 +236,9 @@ mod tests {
                 let e2 = wm.second_order_amplitude(k, d, h);
                 let paddle = 2.0 * om * e2 * wm.flux_depth(d) + from_taylor;
                 let bound = simpson(
-                    |s| 3.0 / 32.0 * h * h * om * 2.0 * k * (2.0 * k * s).cosh() / kd.sinh().powi(4),
+                    |s| {
+                        3.0 / 32.0 * h * h * om * 2.0 * k * (2.0 * k * s).cosh() / kd.sinh().powi(4)
+                    },
                     0.0,
                     d,
                     2000,

@@ -190,7 +190,12 @@ fn mdbc_pass_matches_cpu() {
         (22, SlipMode::NoSlip, MdbcForm::Extrapolated, None),
         (23, SlipMode::FreeSlip, MdbcForm::Extrapolated, None),
         (24, SlipMode::Wall, MdbcForm::Clone, None),
-        (25, SlipMode::NoSlip, MdbcForm::Extrapolated, Some([0.0, 0.0])),
+        (
+            25,
+            SlipMode::NoSlip,
+            MdbcForm::Extrapolated,
+            Some([0.0, 0.0]),
+        ),
         (26, SlipMode::Wall, MdbcForm::Clone, Some([0.0, 0.0])),
     ] {
         let (set, normals, mut p) = mdbc_tank(0.01, seed, slip);

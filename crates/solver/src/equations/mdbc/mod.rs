@@ -293,7 +293,10 @@ pub fn paddle_wall(
         None => (normal, [k.velocity, 0.0], [k.acceleration, 0.0]),
         Some(o) => {
             let (s, c) = k.displacement.sin_cos();
-            let n = [normal[0] * c + normal[1] * s, -normal[0] * s + normal[1] * c];
+            let n = [
+                normal[0] * c + normal[1] * s,
+                -normal[0] * s + normal[1] * c,
+            ];
             let (_, w) = flap_offset(rest, o, k.displacement);
             let v = [k.velocity * w[0], k.velocity * w[1]];
             (n, v, paddle_acceleration(rest, k, hinge))
