@@ -88,6 +88,25 @@ pub struct ComponentLaw {
 }
 
 impl ComponentLaw {
+    /// The resolved law of a wavegen signal: its components, duration and ramp, with a flap's
+    /// `lever` (none for a piston).
+    pub fn from_signal(sig: &crate::wavegen::PaddleSignal, lever: Option<f64>) -> Self {
+        ComponentLaw {
+            components: sig
+                .components
+                .iter()
+                .map(|c| SignalComponent {
+                    amplitude: c.amplitude,
+                    omega: c.omega,
+                    phase: c.phase,
+                })
+                .collect(),
+            duration: Some(sig.duration),
+            ramp_time: sig.ramp_time,
+            lever,
+        }
+    }
+
     /// F(t) and F'(t).
     pub fn envelope(&self, t: f64) -> (f64, f64) {
         match self.duration {
@@ -549,20 +568,7 @@ mod tests {
                 Wavemaker::Piston => None,
                 Wavemaker::Flap { hinge_height } => Some(d - hinge_height),
             };
-            let law = PaddleLaw::Components(ComponentLaw {
-                components: sig
-                    .components
-                    .iter()
-                    .map(|c| SignalComponent {
-                        amplitude: c.amplitude,
-                        omega: c.omega,
-                        phase: c.phase,
-                    })
-                    .collect(),
-                duration: Some(30.0),
-                ramp_time: 2.0,
-                lever,
-            });
+            let law = PaddleLaw::Components(ComponentLaw::from_signal(&sig, lever));
             let target = TargetWave::new(&law, d, g).unwrap();
             for i in 0..100 {
                 let (x, t) = (0.05 * i as f64, 5.0 + 0.21 * i as f64);
@@ -629,20 +635,7 @@ mod tests {
         let s = Jonswap::new(0.1, 1.3, 3.3).unwrap();
         let comps = discretise(&s, 0.4, 2.0, 40, Spacing::EqualFrequency, 7).unwrap();
         let sig = PaddleSignal::new(&comps, Wavemaker::Piston, 0.7, 9.81, 30.0, 2.0).unwrap();
-        let law = ComponentLaw {
-            components: sig
-                .components
-                .iter()
-                .map(|c| SignalComponent {
-                    amplitude: c.amplitude,
-                    omega: c.omega,
-                    phase: c.phase,
-                })
-                .collect(),
-            duration: Some(30.0),
-            ramp_time: 2.0,
-            lever: None,
-        };
+        let law = ComponentLaw::from_signal(&sig, None);
         for i in 0..600 {
             let t = i as f64 * 0.0513;
             let (x, dx) = law.eval(t);

@@ -86,24 +86,6 @@ fn wavemaker(f: &FlumeSpec) -> Wavemaker {
     }
 }
 
-/// The resolved components of a wavegen signal (flap: with its lever).
-fn component_law(sig: &PaddleSignal, lever: Option<f64>) -> ComponentLaw {
-    ComponentLaw {
-        components: sig
-            .components
-            .iter()
-            .map(|c| SignalComponent {
-                amplitude: c.amplitude,
-                omega: c.omega,
-                phase: c.phase,
-            })
-            .collect(),
-        duration: Some(sig.duration),
-        ramp_time: sig.ramp_time,
-        lever,
-    }
-}
-
 /// What every kind's compilation needs.
 struct Ctx<'a> {
     f: &'a FlumeSpec,
@@ -339,7 +321,7 @@ impl Ctx<'_> {
                 "flume.paddle.wave: {short} of {n} components have wavelengths under 10 dp: they are under-resolved and will be damped (lower f_max or dp)"
             ));
         }
-        let law = PaddleLaw::Components(component_law(&sig, self.lever));
+        let law = PaddleLaw::Components(ComponentLaw::from_signal(&sig, self.lever));
         let signal = Some(self.sampled(&sig)?);
         let mut m = self.motion(MotionSource::Irregular, law, (hs, tp), "hs", signal);
         m.warnings = warnings;
@@ -362,7 +344,7 @@ impl Ctx<'_> {
         let sig = group
             .paddle_signal(self.wm, duration, w.ramp.unwrap_or(2.0 * tp))
             .map_err(|e| self.wg("duration", e))?;
-        let law = PaddleLaw::Components(component_law(&sig, self.lever));
+        let law = PaddleLaw::Components(ComponentLaw::from_signal(&sig, self.lever));
         let signal = Some(self.sampled(&sig)?);
         let mut m = self.motion(
             MotionSource::Focused,
