@@ -162,3 +162,132 @@ fn the_caisson_and_overtopping_cases_generate() {
         }
     }
 }
+
+/// loads.csv (post's load analysis): the value of `statistic` (a row's label starts with it)
+/// in the column headed `column`.
+fn loads_stat(path: &std::path::Path, column: &str, statistic: &str) -> f64 {
+    let mut r = csv::Reader::from_path(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let header: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+    let k = header
+        .iter()
+        .position(|h| h == column)
+        .unwrap_or_else(|| panic!("no column `{column}` in {header:?}"));
+    for rec in r.records() {
+        let rec = rec.unwrap();
+        if rec[0].starts_with(statistic) {
+            return rec[k].parse().unwrap_or(f64::NAN);
+        }
+    }
+    panic!("no row `{statistic}` in {}", path.display())
+}
+
+/// Regular waves (T = 1.2 s on d = 0.2 m, kd = 0.825) from a piston against a vertical wall
+/// (a body on the bed) three quarters of a wavelength away, so the paddle stands at a node of
+/// the standing wave the wall reflects: dp = 0.01 m, 20 particles over the depth. Over the
+/// last three periods:
+/// - the wave force's amplitude from the loads pass (post's loads.csv, half the mean
+///   peak-to-trough range, after a 0.05 s moving average) within 15 % of Sainflou's estimate
+///   for the incident height measured at the wall (half the standing wave's mean range at a
+///   gauge 2h off the face, corrected to the face by 1 / cos(k 2h));
+/// - the pressure sensors on the wall's face (a face set, 60 sensors on z = 0 to 0.3 m)
+///   integrated by post: their mean force and amplitude within 5 % of the loads pass's.
+#[test]
+fn regular_waves_load_a_wall_as_sainflou_says() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (d, period, hp, dp) = (0.2, 1.2, 0.05, 0.01);
+    let k = flume_core::waves::wavenumber(2.0 * std::f64::consts::PI / period, d, 9.81);
+    let l = 2.0 * std::f64::consts::PI / k;
+    let xw = (0.75 * l / dp).round() * dp;
+    let yaml = format!(
+        "
+name: wall_waves
+dp: {dp}
+constants: {{cfl: 0.2, density_diffusion: fourtakas}}
+run: {{tmax: 7.2, tout: 0.02}}
+gauges: {{interval: 0.01, elevation: [{xg}]}}
+flume:
+  depth: {d}
+  flat_length: {xe}
+  beach: {{slope: 0.1, length: 0}}
+  paddle:
+    height: 0.4
+    wave: {{height: {hp}, period: {period}, order: 1, ramp_periods: 2}}
+  bodies:
+    - name: wall
+      box: {{min: [{xw}, 0.0], max: [{xe}, 0.4]}}
+",
+        xg = xw - 0.035,
+        xe = xw + 0.1,
+    );
+    let dir = generate(tmp.path(), "wall_waves", &yaml);
+    let t0 = std::time::Instant::now();
+    run_ok(
+        "solver",
+        &[dir.root.to_str().unwrap(), "--quiet", "--device", "cpu"],
+        tmp.path(),
+    );
+    let solve_s = t0.elapsed().as_secs_f64();
+    let case = flume_core::ResolvedCase::load(&dir.case_file()).unwrap();
+    let h = case.derived.h;
+    let lines = tmp.path().join("wall_lines.yaml");
+    std::fs::write(
+        &lines,
+        "
+case: out/wall_waves
+plots: false
+paraview: false
+probes:
+  - {name: wall_p, kind: face, body: wall, start: [-0.05, -0.2], end: [-0.05, 0.1], count: 60}
+loads: {window: [end - 3.6, end], smooth: 0.05}
+",
+    )
+    .unwrap();
+    run_ok("post", &["wall_lines.yaml"], tmp.path());
+    let loads = dir.root.join("post/loads.csv");
+    let stat = |col: &str, s: &str| loads_stat(&loads, col, s);
+    let (amp, mean) = (
+        stat("Fx wall [N/m]", "amplitude"),
+        stat("Fx wall [N/m]", "mean"),
+    );
+    let (famp, fmean) = (
+        stat("Fx face wall_p [N/m]", "amplitude"),
+        stat("Fx face wall_p [N/m]", "mean"),
+    );
+    // the incident height: half the standing wave's range at the gauge, moved to the face
+    let (_, rows) = read_csv(&dir.gauges_dir().join("elevation.csv"));
+    let eta = post::loads::Signal {
+        body: "gauge".into(),
+        component: "eta".into(),
+        unit: "m".into(),
+        times: rows.iter().map(|r| r[0]).collect(),
+        values: rows.iter().map(|r| r[1]).collect(),
+    };
+    let end = rows.last().unwrap()[0];
+    let e = post::loads::analyse(eta, Some([end - 3.6, end]), 0.0);
+    let hi = e.stats.amplitude / (k * (xw - (xw - 0.035))).cos();
+    let s = post::loads::Sainflou::new(hi, period, d, 1000.0, 9.81);
+    println!(
+        "wall waves (dp {dp}, h {h:.4}, wall at {xw} m, {:.0} s solver): H_i at the wall {hi:.4} m ({} waves, mean level {:+.4} m); \
+         Fx amplitude {amp:.2} N/m vs Sainflou {:.2} ({:+.1} %; crest {:.2}, trough {:.2}; linear {:.2}, {:+.1} %); \
+         face integral: mean {fmean:.2} vs loads {mean:.2} ({:+.2} %), amplitude {famp:.2} vs {amp:.2} ({:+.2} %)",
+        solve_s,
+        e.stats.waves,
+        e.stats.mean,
+        s.amplitude(),
+        100.0 * (amp / s.amplitude() - 1.0),
+        s.crest,
+        s.trough,
+        s.linear,
+        100.0 * (amp / s.linear - 1.0),
+        100.0 * (fmean / mean - 1.0),
+        100.0 * (famp / amp - 1.0),
+    );
+    assert!(e.stats.waves >= 2, "the standing wave: {:?}", e.stats);
+    assert!(
+        (amp / s.amplitude() - 1.0).abs() < 0.15,
+        "Fx amplitude {amp} N/m vs Sainflou {}",
+        s.amplitude()
+    );
+    assert!((fmean / mean - 1.0).abs() < 0.05, "mean {fmean} vs {mean}");
+    assert!((famp / amp - 1.0).abs() < 0.05, "amplitude {famp} vs {amp}");
+}

@@ -158,6 +158,13 @@ impl<'a> Sampler<'a> {
 
     /// Shepard-normalised velocity, pressure and density at `x`.
     pub fn sample(&self, x: [f64; 2]) -> Sample {
+        self.sample_above(x, self.settings.threshold)
+    }
+
+    /// As [`Sampler::sample`], with no fluid only where the Shepard sum is below `threshold`
+    /// (a point on a wall sees half the kernel's support in the water: post's face sensors use
+    /// half the settings' threshold).
+    pub fn sample_above(&self, x: [f64; 2], threshold: f64) -> Sample {
         let (mut s, mut u, mut v, mut p, mut rho) = (0.0, 0.0, 0.0, 0.0, 0.0);
         self.grid.for_each_near(x, |b| {
             let r = dist(x, self.pos[b]);
@@ -170,7 +177,7 @@ impl<'a> Sampler<'a> {
                 rho += wv * self.rho[b] as f64;
             }
         });
-        if s < self.settings.threshold {
+        if s < threshold {
             return Sample {
                 kernel_sum: s,
                 vel: None,

@@ -265,14 +265,20 @@ impl DrawError {
     }
 }
 
-fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, c: &Chart) -> Result<(), DrawError>
+fn draw<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    c: &Chart,
+    marked: &[bool],
+) -> Result<(), DrawError>
 where
     DB::ErrorType: 'static,
 {
     root.fill(&WHITE).map_err(DrawError::of)?;
     let ps = panels(c);
     let areas = root.split_evenly((ps.len(), 1));
-    for ((title, curves), area) in ps.iter().zip(areas) {
+    for (i, ((title, curves), area)) in ps.iter().zip(areas).enumerate() {
+        let from = (i * PER_PANEL).min(marked.len());
+        let to = (from + curves.len()).min(marked.len());
         draw_panel(
             &area,
             &Chart {
@@ -280,13 +286,18 @@ where
                 curves,
                 ..*c
             },
+            &marked[from..to],
         )?;
     }
     root.present().map_err(DrawError::of)?;
     Ok(())
 }
 
-fn draw_panel<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Chart) -> Result<(), DrawError>
+fn draw_panel<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    c: &Chart,
+    marked: &[bool],
+) -> Result<(), DrawError>
 where
     DB::ErrorType: 'static,
 {
@@ -332,6 +343,21 @@ where
                 .legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
                 });
+            continue;
+        }
+        if marked.get(k) == Some(&true) {
+            // markers only: the points picked out of another curve (a load's peaks)
+            let pts: Vec<(f64, f64)> = curve
+                .points
+                .iter()
+                .copied()
+                .filter(|p| p.0.is_finite() && p.1.is_finite())
+                .collect();
+            chart
+                .draw_series(pts.iter().map(|&p| Circle::new(p, 4, color.filled())))
+                .map_err(DrawError::of)?
+                .label(curve.label.clone())
+                .legend(move |(x, y)| Circle::new((x + 10, y), 4, color.filled()));
             continue;
         }
         // split at NaN: no fluid there, so no line through it
@@ -386,8 +412,22 @@ pub fn write(stem: &Path, chart: &Chart) -> Result<Vec<PathBuf>, PostError> {
     Ok(write_counted(stem, chart)?.files)
 }
 
+/// As [`write`], with the curves whose entry in `marked` is true drawn as markers only (no
+/// line): points picked out of another curve, such as a load's peaks.
+pub fn write_marked(
+    stem: &Path,
+    chart: &Chart,
+    marked: &[bool],
+) -> Result<Vec<PathBuf>, PostError> {
+    Ok(write_styled(stem, chart, marked)?.files)
+}
+
 /// As [`write`], and says what it drew: every curve, in how many panels, which were dry.
 pub fn write_counted(stem: &Path, chart: &Chart) -> Result<Drawn, PostError> {
+    write_styled(stem, chart, &[])
+}
+
+fn write_styled(stem: &Path, chart: &Chart, marked: &[bool]) -> Result<Drawn, PostError> {
     register_font()?;
     let size = size_for(chart);
     // append (not with_extension: stems like `profiles_t1.000_u` hold dots)
@@ -412,7 +452,11 @@ pub fn write_counted(stem: &Path, chart: &Chart) -> Result<Drawn, PostError> {
         .and_then(|n| n.to_str())
         .unwrap_or("plot.png");
     let tmp = dir.join(format!(".{name}.tmp.png"));
-    let r = draw(BitMapBackend::new(&tmp, size).into_drawing_area(), chart);
+    let r = draw(
+        BitMapBackend::new(&tmp, size).into_drawing_area(),
+        chart,
+        marked,
+    );
     if let Err(m) = r {
         let _ = std::fs::remove_file(&tmp);
         return Err(plot_err(&png, m));
@@ -425,6 +469,7 @@ pub fn write_counted(stem: &Path, chart: &Chart) -> Result<Drawn, PostError> {
     draw(
         SVGBackend::with_string(&mut text, size).into_drawing_area(),
         chart,
+        marked,
     )
     .map_err(|m| plot_err(&svg, m))?;
     flume_core::fsio::write_string_atomic(&svg, &text).map_err(|source| PostError::Io {

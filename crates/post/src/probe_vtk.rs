@@ -177,7 +177,7 @@ fn poly_data(set: &ProbeSet, vals: &[f64], eta_ref: f64, data: Attributes) -> Da
         verts.push(i);
     }
     let lines = match set.kind {
-        ProbeKind::Line | ProbeKind::Bed | ProbeKind::Elevation if n > 1 => {
+        ProbeKind::Line | ProbeKind::Bed | ProbeKind::Elevation | ProbeKind::Face if n > 1 => {
             let mut v = vec![n as u32];
             v.extend(0..n as u32);
             Some(VertexNumbers::Legacy {

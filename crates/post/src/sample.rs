@@ -349,7 +349,12 @@ pub fn sample_set(s: &Sampler, set: &ProbeSet, eta_ref: f64) -> Vec<f64> {
                     .map_or(f64::NAN, |z| z - eta_ref);
                 return vec![eta];
             }
-            let smp = s.sample([p.x, p.z]);
+            let smp = if set.kind == ProbeKind::Face {
+                // on the face itself: half the kernel's support lies in the body
+                s.sample_above([p.x, p.z], 0.5 * s.settings.threshold)
+            } else {
+                s.sample([p.x, p.z])
+            };
             set.vars
                 .iter()
                 .map(|v| match v {

@@ -2,6 +2,7 @@
 //! write every output, compare and report.
 
 mod crests;
+mod loads_stage;
 mod outputs;
 mod plots;
 mod report_inputs;
@@ -9,6 +10,7 @@ mod summary;
 mod waves;
 
 use crests::*;
+use loads_stage::*;
 use outputs::*;
 use plots::*;
 use report_inputs::*;
@@ -210,6 +212,7 @@ fn run_lines(opts: &Options, lines_path: &Path) -> Result<Summary, PostError> {
         spectra,
         reflection,
     } = wave_stats(&inp, &src, &mut notes)?;
+    let loads = loads_stage(&inp, &src, &mut notes)?;
     let out_dir = output_dir(opts, &lines_path, &inp);
     if let (Some(spec), Some(rd)) = (&inp.lf.report, report_data.as_mut()) {
         add_comparison(opts, &inp.dir, spec, rd, &out_dir);
@@ -223,6 +226,7 @@ fn run_lines(opts: &Options, lines_path: &Path) -> Result<Summary, PostError> {
     if let Some(r) = &reflection {
         files.push(write_irregular_reflection(&out_dir, r, sep)?);
     }
+    files.extend(write_loads(&out_dir, &loads, sep, inp.lf.plots)?);
     if inp.lf.paraview {
         files.push(write_paraview(&inp, &out_dir, &overlays)?);
     }
@@ -249,6 +253,7 @@ fn run_lines(opts: &Options, lines_path: &Path) -> Result<Summary, PostError> {
     if let Some(r) = &reflection {
         report.push_str(&irregular_reflection_summary(r));
     }
+    report.push_str(&loads_summary(&loads));
     let p = out_dir.join("summary.txt");
     flume_core::fsio::write_string_atomic(&p, &report).map_err(|source| PostError::Io {
         path: p.clone(),

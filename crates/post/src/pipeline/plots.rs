@@ -85,8 +85,10 @@ pub(super) fn plot_set(
                     )?);
                 }
             }
-            ProbeKind::Line | ProbeKind::Bed | ProbeKind::Vertical => {
-                let vertical = set.kind == ProbeKind::Vertical;
+            ProbeKind::Line | ProbeKind::Bed | ProbeKind::Vertical | ProbeKind::Face => {
+                let vertical = set.kind == ProbeKind::Vertical
+                    || (set.kind == ProbeKind::Face
+                        && set.points.iter().all(|p| p.x == set.points[0].x));
                 let horizontal = set.points.iter().all(|p| p.z == set.points[0].z);
                 let x0 = (set.points[0].x, set.points[0].z);
                 let along = |p: &probes::Probe| {

@@ -115,12 +115,13 @@ pub fn expand(
     let vars = variables(&cx)?;
     let top = water_top(case);
     let ex = match spec.kind {
-        ProbeKind::Points => points_set(&cx)?,
+        ProbeKind::Points => points_set(&cx, case)?,
         ProbeKind::Line => line_set(&cx)?,
         ProbeKind::Vertical => vertical_set(&cx, case, top)?,
         ProbeKind::Elevation => elevation_set(&cx, case, interp)?,
         ProbeKind::Bed => bed_set(&cx, case)?,
         ProbeKind::Grid => grid_set(&cx)?,
+        ProbeKind::Face => face_set(&cx, case)?,
     };
     check_points(&cx, case.domain, &ex.points)?;
     Ok(ProbeSet {
@@ -137,14 +138,16 @@ pub fn expand(
 fn check_keys(cx: &SetCx) -> Result<(), CaseError> {
     let spec = cx.spec;
     let allowed: &[&str] = match spec.kind {
-        ProbeKind::Points => &["points"],
+        ProbeKind::Points => &["points", "body"],
         ProbeKind::Line => &["start", "end", "count", "spacing"],
         ProbeKind::Vertical => &["x", "z_range", "count", "spacing"],
         ProbeKind::Elevation => &["x", "x_range", "z_range", "count", "spacing"],
         ProbeKind::Bed => &["x_range", "count", "spacing", "height_h"],
         ProbeKind::Grid => &["min", "max", "spacing", "counts"],
+        ProbeKind::Face => &["body", "start", "end", "count", "spacing"],
     };
-    let given: [(&str, bool); 12] = [
+    let given: [(&str, bool); 13] = [
+        ("body", spec.body.is_some()),
         ("points", spec.points.is_some()),
         ("start", spec.start.is_some()),
         ("end", spec.end.is_some()),
@@ -208,8 +211,15 @@ fn variables(cx: &SetCx) -> Result<Vec<Variable>, CaseError> {
         Some(v) if v.is_empty() => {
             return Err(cx.err("variables", "no variables: give at least one".into()))
         }
+        Some(v) if spec.kind == ProbeKind::Face && v.as_slice() != [Variable::Pressure] => {
+            return Err(cx.err(
+                "variables",
+                "a face set records only `p` (its integral is the force on the face): leave `variables` out or give [p]".into(),
+            ))
+        }
         Some(v) => v.clone(),
         None if spec.kind == ProbeKind::Elevation => vec![Variable::Elevation],
+        None if spec.kind == ProbeKind::Face => vec![Variable::Pressure],
         None => vec![Variable::U, Variable::V, Variable::Pressure],
     };
     for (j, v) in vars.iter().enumerate() {
@@ -252,14 +262,26 @@ fn label_z(z: f64) -> String {
     format!("z={z:.3}")
 }
 
-/// A `points` set: the listed points, labelled p0, p1, ...
-fn points_set(cx: &SetCx) -> Result<Expanded, CaseError> {
+/// A `points` set: the listed points, labelled p0, p1, ...; with `body`, offsets [dx, dz]
+/// from the body's centre.
+fn points_set(cx: &SetCx, case: &ResolvedCase) -> Result<Expanded, CaseError> {
     cx.need("points", cx.spec.points.is_some())?;
     let pts = cx.spec.points.as_ref().unwrap();
     if pts.is_empty() {
         return Err(cx.err("points", "no points".into()));
     }
-    Ok(Expanded::plain(labelled_points(pts)))
+    let Some(name) = &cx.spec.body else {
+        return Ok(Expanded::plain(labelled_points(pts)));
+    };
+    let c = find_body(cx, case, name)?.centre;
+    let moved: Vec<[f64; 2]> = pts.iter().map(|p| [c[0] + p[0], c[1] + p[1]]).collect();
+    let mut ex = Expanded::plain(labelled_points(&moved));
+    ex.note = format!(
+        "points relative to the centre of body `{name}` ({}, {}) m",
+        num(c[0]),
+        num(c[1])
+    );
+    Ok(ex)
 }
 
 /// Probes at the points `pts` (x, z), labelled p0, p1, ...
@@ -608,5 +630,163 @@ fn outside_key(spec: &ProbeSpec, dom: BoxSpec, p: &Probe) -> &'static str {
         }
         ProbeKind::Bed => "x_range",
         ProbeKind::Grid => "max",
+        ProbeKind::Face => "end",
     }
+}
+
+/// The body named `name` in the case, or the error at `body` listing the case's bodies.
+fn find_body<'c>(
+    cx: &SetCx,
+    case: &'c ResolvedCase,
+    name: &str,
+) -> Result<&'c flume_core::resolve::ResolvedBody, CaseError> {
+    case.bodies.iter().find(|b| b.name == name).ok_or_else(|| {
+        let known: Vec<&str> = case.bodies.iter().map(|b| b.name.as_str()).collect();
+        cx.err(
+            "body",
+            if known.is_empty() {
+                format!("the case has no body `{name}`: it has no named bodies (`geometry.bodies` or `flume.bodies` in its case file)")
+            } else {
+                format!(
+                    "the case has no body `{name}`: its bodies are {}",
+                    known.join(", ")
+                )
+            },
+        )
+    })
+}
+
+/// A face set's geometry: the sensors' line (absolute positions), the body's outward normal
+/// on it, the number of sensors and the length each stands for.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Face {
+    /// The body's name.
+    pub body: String,
+    /// The line's start [x, z] [m].
+    pub start: [f64; 2],
+    /// The line's end [x, z] [m].
+    pub end: [f64; 2],
+    /// The unit normal out of the body, into the water (the side of the line away from the
+    /// body's centre).
+    pub normal: [f64; 2],
+    /// Number of sensors.
+    pub count: usize,
+    /// Each sensor's share of the line [m] (its length over `count`).
+    pub ds: f64,
+}
+
+impl Face {
+    /// The sensors' positions: the middles of `count` equal segments.
+    pub fn sensors(&self) -> Vec<[f64; 2]> {
+        (0..self.count)
+            .map(|i| {
+                let f = (i as f64 + 0.5) / self.count as f64;
+                [
+                    self.start[0] + f * (self.end[0] - self.start[0]),
+                    self.start[1] + f * (self.end[1] - self.start[1]),
+                ]
+            })
+            .collect()
+    }
+}
+
+/// The geometry of face set `index` (`spec`, kind `face`) in `case`, checked: the body exists,
+/// the line has a length and does not pass through the body's centre, the count is capped.
+pub fn face_geometry(
+    spec: &ProbeSpec,
+    index: usize,
+    case: &ResolvedCase,
+    src: &Source,
+) -> Result<Face, CaseError> {
+    let cx = SetCx { spec, index, src };
+    cx.need("body", spec.body.is_some())?;
+    cx.need("start", spec.start.is_some())?;
+    cx.need("end", spec.end.is_some())?;
+    let body = find_body(&cx, case, spec.body.as_deref().unwrap_or_default())?;
+    let (a, b) = (spec.start.unwrap(), spec.end.unwrap());
+    if !(a.iter().chain(&b).all(|v| v.is_finite())) {
+        return Err(cx.err("start", "expected finite offsets [dx, dz] [m]".into()));
+    }
+    let len = (b[0] - a[0]).hypot(b[1] - a[1]);
+    if !(len > 0.0) {
+        return Err(cx.err(
+            "end",
+            "the face has zero length (`end` equals `start`)".into(),
+        ));
+    }
+    let count = match (spec.count, spec.spacing) {
+        (Some(n), _) => {
+            cx.cap("count", n as f64, format!("count {n}"))?;
+            n
+        }
+        (None, Some(s)) => {
+            let n = (len / s).round().max(1.0);
+            cx.cap(
+                "spacing",
+                n,
+                format!("{} m long, spacing {} m", num(len), num(s)),
+            )?;
+            n as usize
+        }
+        (None, None) => {
+            return Err(cx.err("count", "a face set needs `count` or `spacing`".into()));
+        }
+    };
+    let t = [(b[0] - a[0]) / len, (b[1] - a[1]) / len];
+    let mut n = [t[1], -t[0]];
+    // the line's middle relative to the centre decides which side is the body's
+    let side = 0.5 * ((a[0] + b[0]) * n[0] + (a[1] + b[1]) * n[1]);
+    if side.abs() < 1e-9 * len.max(1.0) {
+        return Err(cx.err(
+            "start",
+            format!(
+                "the face from [{}, {}] to [{}, {}] passes through the body's centre, so which side is the water is unknown: give the offsets of a face on the body's outline",
+                num(a[0]), num(a[1]), num(b[0]), num(b[1])
+            ),
+        ));
+    }
+    if side < 0.0 {
+        n = [-n[0], -n[1]];
+    }
+    let c = body.centre;
+    Ok(Face {
+        body: body.name.clone(),
+        start: [c[0] + a[0], c[1] + a[1]],
+        end: [c[0] + b[0], c[1] + b[1]],
+        normal: n,
+        count,
+        ds: len / count as f64,
+    })
+}
+
+/// A `face` set: pressure sensors along a face of a body ([`face_geometry`]), labelled by z
+/// on a vertical face, by x on a horizontal one, else s0, s1, ...
+fn face_set(cx: &SetCx, case: &ResolvedCase) -> Result<Expanded, CaseError> {
+    let f = face_geometry(cx.spec, cx.index, case, cx.src)?;
+    let vertical = f.start[0] == f.end[0];
+    let horizontal = f.start[1] == f.end[1];
+    let points = f
+        .sensors()
+        .into_iter()
+        .enumerate()
+        .map(|(i, p)| Probe {
+            label: if vertical {
+                label_z(p[1])
+            } else if horizontal {
+                label_x(p[0])
+            } else {
+                format!("s{i}")
+            },
+            x: p[0],
+            z: p[1],
+        })
+        .collect();
+    Ok(Expanded {
+        points,
+        z_top: None,
+        note: format!(
+            "pressure sensors on the face of body `{}` (outward normal [{:.4}, {:.4}]), each standing for {} m of it; a sensor on the face sees half the kernel's support in the water, so it reads no fluid below half the interpolation threshold",
+            f.body, f.normal[0], f.normal[1], num(f.ds)
+        ),
+    })
 }

@@ -105,6 +105,24 @@ pub struct LinesFile {
     /// The paper-reproduction report ([`crate::report`]).
     #[serde(default)]
     pub report: Option<ReportSpec>,
+    /// The analysis of the loads on bodies (`gauges/forces.csv`, `gauges/bodies.csv` and the
+    /// face sets' pressure integrals); without it the loads are analysed with the defaults
+    /// wherever the run has them.
+    #[serde(default)]
+    pub loads: Option<LoadsSpec>,
+}
+
+/// `loads:`: how the load time series are analysed (docs/programs.md, post's loads).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct LoadsSpec {
+    /// `[t_from, t_to]` (seconds, `end` or `end - SECONDS`) of the analysis; default the
+    /// whole record.
+    pub window: Option<WindowSpec>,
+    /// Width [s] of the centred moving average applied before the waves are found (default 0:
+    /// the raw signal). The solver's loads carry the pressure noise of weakly compressible SPH
+    /// at the sound's period; a width of a few times that removes it.
+    pub smooth: Option<f64>,
 }
 
 fn yes() -> bool {
@@ -366,6 +384,10 @@ pub enum ProbeKind {
     Bed,
     /// A regular grid from `min` to `max` (for ParaView).
     Grid,
+    /// Pressure sensors on a face of a named body: `count` (or `spacing`) sensors at the
+    /// middles of equal segments from `start` to `end`, both relative to the body's centre;
+    /// post integrates their pressure over the face.
+    Face,
 }
 
 impl ProbeKind {
@@ -378,6 +400,7 @@ impl ProbeKind {
             Self::Elevation => "elevation",
             Self::Bed => "bed",
             Self::Grid => "grid",
+            Self::Face => "face",
         }
     }
 }
@@ -480,6 +503,10 @@ pub struct ProbeSpec {
     /// Points along x and z (grid, instead of a spacing).
     #[serde(default)]
     pub counts: Option<[usize; 2]>,
+    /// A named body of the case (face; points): the positions are relative to its centre
+    /// (`case.yaml`'s `centre`, where gencase put it).
+    #[serde(default)]
+    pub body: Option<String>,
 }
 
 /// Wave height and period by zero crossing at elevation gauges.

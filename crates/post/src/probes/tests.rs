@@ -586,3 +586,80 @@ fn set_errors_name_the_key_like_the_files_own() {
         .to_string();
     assert!(m.contains("KEY=VALUE"), "{m}");
 }
+
+/// Face sets and body-relative points: positions from the body's centre, the normal out of
+/// the body, and errors that name the key (an unknown body with the case's bodies listed, a
+/// face through the centre, of zero length, without a count, recording other than `p`).
+#[test]
+fn face_sets_and_points_relative_to_a_body() {
+    let text = "probes:\n  - {name: f, kind: face, body: cais, start: [-0.5, -1.0], end: [-0.5, 0.6], count: 16}\n  - {name: q, kind: points, body: cais, points: [[-0.6, 0.0]]}\n";
+    let lf = parse(text).unwrap();
+    let mut case = flume_case();
+    case.bodies.push(flume_core::resolve::ResolvedBody {
+        name: "cais".into(),
+        first_id: 1,
+        count: 10,
+        area: 2.0,
+        centre: [8.5, 1.0],
+        moment_about: [8.0, 0.0],
+    });
+    let src = Source {
+        file: Path::new("lines.yaml"),
+        text,
+    };
+    let f = face_geometry(&lf.probes[0], 0, &case, &src).unwrap();
+    assert_eq!(f.start, [8.0, 0.0]);
+    assert_eq!(f.end, [8.0, 1.6]);
+    assert_eq!(f.normal, [-1.0, 0.0]);
+    assert!((f.ds - 0.1).abs() < 1e-12 && f.count == 16);
+    let sets: Vec<ProbeSet> = lf
+        .probes
+        .iter()
+        .enumerate()
+        .map(|(i, p)| expand(p, i, &case, &lf.interp, &src).unwrap())
+        .collect();
+    assert_eq!(sets[0].vars, [Variable::Pressure]);
+    assert_eq!(sets[0].points.len(), 16);
+    assert!((sets[0].points[0].z - 0.05).abs() < 1e-12 && sets[0].points[0].x == 8.0);
+    assert_eq!(sets[0].points[0].label, "z=0.050");
+    assert!((sets[1].points[0].x - 7.9).abs() < 1e-12 && sets[1].points[0].z == 1.0);
+    let err = |t: &str| -> CaseError {
+        let lf = parse(t).unwrap();
+        let src = Source {
+            file: Path::new("lines.yaml"),
+            text: t,
+        };
+        expand(&lf.probes[0], 0, &case, &lf.interp, &src).unwrap_err()
+    };
+    let e = err("probes:\n  - name: f\n    kind: face\n    body: wall\n    start: [0, 0]\n    end: [0, 1]\n    count: 2\n");
+    assert_eq!(
+        (e.line, e.field.as_str()),
+        (Some(4), "probes[0].body"),
+        "{e}"
+    );
+    assert!(e.message.contains("its bodies are cais"), "{e}");
+    let e = err(
+        "probes:\n  - {name: f, kind: face, body: cais, start: [0, -1], end: [0, 1], count: 2}\n",
+    );
+    assert!(
+        e.message.contains("passes through the body's centre"),
+        "{e}"
+    );
+    let e = err("probes:\n  - {name: f, kind: face, body: cais, start: [0.5, 1], end: [0.5, 1], count: 2}\n");
+    assert!(e.message.contains("zero length"), "{e}");
+    let e = err("probes:\n  - {name: f, kind: face, body: cais, start: [0.5, 1], end: [0.5, 0]}\n");
+    assert!(e.message.contains("`count` or `spacing`"), "{e}");
+    let e = err("probes:\n  - {name: f, kind: face, body: cais, start: [0.5, 1], end: [0.5, 0], count: 3, variables: [u]}\n");
+    assert_eq!(e.field, "probes[0].variables", "{e}");
+    let e = err("probes:\n  - {name: f, kind: line, body: cais, start: [0.5, 1], end: [0.5, 0], count: 3}\n");
+    assert!(
+        e.message.contains("`body` does not apply to a line set"),
+        "{e}"
+    );
+    // the loads section's own checks
+    let e = parse("probes: []\nloads:\n  smooth: -1\n").unwrap_err();
+    assert_eq!((e.line, e.field.as_str()), (Some(3), "loads.smooth"), "{e}");
+    let e = parse("probes: []\nloads: {window: steady}\n").unwrap_err();
+    assert_eq!(e.field, "loads.window", "{e}");
+    assert!(parse("loads: {window: [end - 2, end], smooth: 0.05}\n").is_ok());
+}

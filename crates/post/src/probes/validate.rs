@@ -28,7 +28,10 @@ pub fn validate(lf: &LinesFile, src: &Source) -> Result<(), CaseError> {
     if let Some(r) = &lf.report {
         validate_report(r, src)?;
     }
-    if lf.probes.is_empty() && lf.crests.is_empty() && lf.report.is_none() {
+    if let Some(l) = &lf.loads {
+        check_loads(l, src)?;
+    }
+    if lf.probes.is_empty() && lf.crests.is_empty() && lf.report.is_none() && lf.loads.is_none() {
         return Err(src.err(
             "probes",
             "no probe sets: add at least one under `probes:` (or a `crests:` entry)",
@@ -40,6 +43,35 @@ pub fn validate(lf: &LinesFile, src: &Source) -> Result<(), CaseError> {
     }
     for (i, c) in lf.crests.iter().enumerate() {
         check_crest(i, c, src)?;
+    }
+    Ok(())
+}
+
+/// Checks `loads:`: a window of finite, ordered times (not `steady`), a smoothing width that
+/// is a finite length of time >= 0.
+fn check_loads(l: &LoadsSpec, src: &Source) -> Result<(), CaseError> {
+    match l.window {
+        Some(WindowSpec::Steady) => {
+            return Err(src.err(
+                "loads.window",
+                "`steady` is a window of the wave gauges; give the loads' window as [FROM, TO] (seconds, `end` or `end - SECONDS`)",
+            ))
+        }
+        Some(w) => w
+            .check()
+            .map_err(|e| src.err("loads.window", e.to_string()))?,
+        None => {}
+    }
+    if let Some(s) = l.smooth {
+        if !(s.is_finite() && s >= 0.0) {
+            return Err(src.err(
+                "loads.smooth",
+                format!(
+                    "the moving average's width must be a time >= 0 [s], got {}",
+                    num(s)
+                ),
+            ));
+        }
     }
     Ok(())
 }

@@ -1,13 +1,15 @@
 //! The loads pass on the GPU against its CPU form: the force and moment sums on two bodies of
 //! the jittered tank (the bed's top layer; the side walls' inner layers, fixed and moving
-//! particles alike) at the uploaded state and after one step, with mDBC and DBC.
+//! particles alike) at the uploaded state and after one step, with DBC and with mDBC.
 
 use super::{Load, LoadBody};
 use crate::cpu::CpuBackend;
+use crate::equations::mdbc::gpu_tests::polyline_normals;
 use crate::gpu::tests::{gpu_or_skip, jittered_tank};
 use crate::gpu::GpuBackend;
 use crate::motion::{PaddleKinematics, PaddleState};
 use crate::step::backend::Backend;
+use flume_core::case::BoundaryCondition;
 use flume_core::particles::Kind;
 
 /// Each backend's loads at the start and after one step.
@@ -18,21 +20,16 @@ fn loads(b: &mut dyn Backend, bodies: &[LoadBody]) -> [Vec<Load>; 2] {
     [start, b.body_loads(bodies)]
 }
 
-#[test]
-fn loads_match_cpu() {
-    let Some(gpu) = gpu_or_skip("loads_match_cpu") else {
-        return;
-    };
-    let (nfx, nfz) = (40, 20);
-    let (set, p) = jittered_tank(0.01, nfx, nfz, 5);
-    let nf = (nfx * nfz) as u32;
+/// The two bodies of the jittered tank (nfx by nfz fluid particles, ids first): the bed's
+/// top layer, and the side walls' inner layers (moving and fixed particles alternate).
+fn tank_bodies(set: &flume_core::particles::ParticleSet, nf: u32, nfz: usize) -> [LoadBody; 2] {
     let nbed = set
         .kind
         .iter()
         .skip(nf as usize)
         .take_while(|k| **k == Kind::Fixed)
         .count() as u32;
-    let bodies = [
+    [
         LoadBody {
             first_id: nf,
             count: nbed,
@@ -43,11 +40,13 @@ fn loads_match_cpu() {
             count: 2 * (nfz as u32 + 5),
             about: [0.3, 0.1],
         },
-    ];
-    let paddle = PaddleKinematics::default();
-    let mut cpu = CpuBackend::new(&set, p, paddle).unwrap();
-    let mut gpu = GpuBackend::with_gpu(gpu, &set, p, paddle).unwrap();
-    let (c, g) = (loads(&mut cpu, &bodies), loads(&mut gpu, &bodies));
+    ]
+}
+
+/// Each body's Fx, Fz and M on the GPU within 1e-4 of the CPU's largest force component, at
+/// the start and after one step; returns the worst relative difference.
+fn compare(cpu: &mut dyn Backend, gpu: &mut dyn Backend, bodies: &[LoadBody]) -> (f64, Vec<Load>) {
+    let (c, g) = (loads(cpu, bodies), loads(gpu, bodies));
     let mut worst = 0.0f64;
     for (cs, gs) in c.iter().zip(&g) {
         for (k, (a, b)) in cs.iter().zip(gs).enumerate() {
@@ -63,5 +62,41 @@ fn loads_match_cpu() {
             }
         }
     }
-    println!("loads: CPU {:?}, worst |GPU - CPU| / |F| {worst:.2e}", c[1]);
+    (worst, c[1].clone())
+}
+
+#[test]
+fn loads_match_cpu() {
+    let Some(gpu) = gpu_or_skip("loads_match_cpu") else {
+        return;
+    };
+    let (nfx, nfz) = (40, 20);
+    let (set, p) = jittered_tank(0.01, nfx, nfz, 5);
+    let bodies = tank_bodies(&set, (nfx * nfz) as u32, nfz);
+    let paddle = PaddleKinematics::default();
+    let mut cpu = CpuBackend::new(&set, p, paddle).unwrap();
+    let mut gpu = GpuBackend::with_gpu(gpu, &set, p, paddle).unwrap();
+    let (worst, c) = compare(&mut cpu, &mut gpu, &bodies);
+    println!("loads (DBC): CPU {c:?}, worst |GPU - CPU| / |F| {worst:.2e}");
+}
+
+/// The same tank with `boundary: mdbc` (the interface vectors from the tank's polyline, as
+/// gencase writes them), so the bodies' pressures are mDBC's ghost-node values: the loads on
+/// both backends within 1e-4 of the largest force component, at the start and after a step.
+#[test]
+fn loads_match_cpu_with_mdbc() {
+    let Some(gpu) = gpu_or_skip("loads_match_cpu_with_mdbc") else {
+        return;
+    };
+    let (dp, nfx, nfz) = (0.01, 40, 20);
+    let (set, mut p) = jittered_tank(dp, nfx, nfz, 5);
+    p.boundary = BoundaryCondition::Mdbc;
+    let (w, top) = (nfx as f64 * dp * 1.6, (nfz + 5) as f64 * dp);
+    let normals = polyline_normals(&set, &[[0.0, top], [0.0, 0.0], [w, 0.0], [w, top]]);
+    let bodies = tank_bodies(&set, (nfx * nfz) as u32, nfz);
+    let paddle = PaddleKinematics::default();
+    let mut cpu = CpuBackend::with_normals(&set, Some(&normals), p, paddle).unwrap();
+    let mut gpu = GpuBackend::with_gpu_normals(gpu, &set, Some(&normals), p, paddle).unwrap();
+    let (worst, c) = compare(&mut cpu, &mut gpu, &bodies);
+    println!("loads (mDBC): CPU {c:?}, worst |GPU - CPU| / |F| {worst:.2e}");
 }

@@ -60,7 +60,7 @@ fn shared_constants_match_the_cpu() {
 
 /// The interface vector (boundary particle to the nearest point of the polyline `wall`) of each
 /// boundary particle of `set`, zero for fluid: gencase's `Normal` for a tank's walls.
-fn polyline_normals(set: &ParticleSet, wall: &[[f64; 2]]) -> Vec<[f32; 2]> {
+pub(crate) fn polyline_normals(set: &ParticleSet, wall: &[[f64; 2]]) -> Vec<[f32; 2]> {
     (0..set.len())
         .map(|i| {
             if set.kind[i] == Kind::Fluid {

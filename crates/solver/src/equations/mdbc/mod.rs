@@ -22,7 +22,7 @@
 pub mod gpu;
 
 #[cfg(test)]
-mod gpu_tests;
+pub(crate) mod gpu_tests;
 
 use flume_core::kernel::Wendland;
 use nalgebra::{Matrix3, Vector3};
