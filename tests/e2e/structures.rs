@@ -186,11 +186,16 @@ fn loads_stat(path: &std::path::Path, column: &str, statistic: &str) -> f64 {
 /// the standing wave the wall reflects: dp = 0.01 m, 20 particles over the depth. Over the
 /// last three periods:
 /// - the wave force's amplitude from the loads pass (post's loads.csv, half the mean
-///   peak-to-trough range, after a 0.05 s moving average) within 15 % of Sainflou's estimate
+///   peak-to-trough range, after a 0.1 s moving average) within 15 % of Sainflou's estimate
 ///   for the incident height measured at the wall (half the standing wave's mean range at a
-///   gauge 2h off the face, corrected to the face by 1 / cos(k 2h));
-/// - the pressure sensors on the wall's face (a face set, 60 sensors on z = 0 to 0.3 m)
-///   integrated by post: their mean force and amplitude within 5 % of the loads pass's.
+///   gauge 3.5 dp off the face, corrected to the face by 1 / cos(k 3.5 dp));
+/// - the pressure sensors on the wall's face (a face set, 60 sensors on z = 0 to 0.3 m, one h
+///   out of the face) integrated by post: their mean force and amplitude within 5 % of the
+///   loads pass's.
+///
+/// The paddle's nominal height is 0.05 m; the standing wave it builds is smaller (H_i about
+/// 0.018 m at the wall): twice the height (H_i 0.056 m, 2 H_i / d = 0.56) made the clapotis
+/// steep and irregular and the force amplitude half Sainflou's.
 #[test]
 fn regular_waves_load_a_wall_as_sainflou_says() {
     let tmp = tempfile::tempdir().unwrap();
@@ -238,7 +243,7 @@ plots: false
 paraview: false
 probes:
   - {name: wall_p, kind: face, body: wall, start: [-0.05, -0.2], end: [-0.05, 0.1], count: 60}
-loads: {window: [end - 3.6, end], smooth: 0.05}
+loads: {window: [end - 3.6, end], smooth: 0.1}
 ",
     )
     .unwrap();

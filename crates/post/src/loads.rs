@@ -440,6 +440,7 @@ mod tests {
             start: [1.0, 0.0],
             end: [1.0, 0.3],
             normal: [-1.0, 0.0],
+            offset: 0.0,
             count: 60,
             ds: 0.005,
         };

@@ -78,7 +78,8 @@ pub(super) fn loads_stage(
     }
     for s in signals {
         let r = loads::analyse(s, window, spec.smooth.unwrap_or(0.0));
-        if r.stats.waves == 0 {
+        // a constant signal (Fz through a vertical face) has no waves to warn about
+        if r.stats.waves == 0 && !(r.stats.max == r.stats.min) {
             notes.warnings.push(format!(
                 "loads: {} has no whole wave in [{}, {}] s ({} samples): its F1/3 and amplitude are empty",
                 r.signal.header(),

@@ -144,7 +144,7 @@ fn check_keys(cx: &SetCx) -> Result<(), CaseError> {
         ProbeKind::Elevation => &["x", "x_range", "z_range", "count", "spacing"],
         ProbeKind::Bed => &["x_range", "count", "spacing", "height_h"],
         ProbeKind::Grid => &["min", "max", "spacing", "counts"],
-        ProbeKind::Face => &["body", "start", "end", "count", "spacing"],
+        ProbeKind::Face => &["body", "start", "end", "count", "spacing", "height_h"],
     };
     let given: [(&str, bool); 13] = [
         ("body", spec.body.is_some()),
@@ -669,6 +669,8 @@ pub struct Face {
     /// The unit normal out of the body, into the water (the side of the line away from the
     /// body's centre).
     pub normal: [f64; 2],
+    /// How far out of the face into the water the sensors sit [m] (`height_h` h).
+    pub offset: f64,
     /// Number of sensors.
     pub count: usize,
     /// Each sensor's share of the line [m] (its length over `count`).
@@ -676,14 +678,19 @@ pub struct Face {
 }
 
 impl Face {
-    /// The sensors' positions: the middles of `count` equal segments.
+    /// The sensors' positions: the middles of `count` equal segments, `offset` out of the
+    /// face along the normal.
     pub fn sensors(&self) -> Vec<[f64; 2]> {
         (0..self.count)
             .map(|i| {
                 let f = (i as f64 + 0.5) / self.count as f64;
                 [
-                    self.start[0] + f * (self.end[0] - self.start[0]),
-                    self.start[1] + f * (self.end[1] - self.start[1]),
+                    self.start[0]
+                        + f * (self.end[0] - self.start[0])
+                        + self.offset * self.normal[0],
+                    self.start[1]
+                        + f * (self.end[1] - self.start[1])
+                        + self.offset * self.normal[1],
                 ]
             })
             .collect()
@@ -748,8 +755,16 @@ pub fn face_geometry(
     if side < 0.0 {
         n = [-n[0], -n[1]];
     }
+    let hh = spec.height_h.unwrap_or(1.0);
+    if !(hh.is_finite() && hh >= 0.0) {
+        return Err(cx.err(
+            "height_h",
+            format!("must be a distance >= 0 in units of h, got {}", num(hh)),
+        ));
+    }
     let c = body.centre;
     Ok(Face {
+        offset: hh * case.derived.h,
         body: body.name.clone(),
         start: [c[0] + a[0], c[1] + a[1]],
         end: [c[0] + b[0], c[1] + b[1]],
@@ -765,6 +780,7 @@ fn face_set(cx: &SetCx, case: &ResolvedCase) -> Result<Expanded, CaseError> {
     let f = face_geometry(cx.spec, cx.index, case, cx.src)?;
     let vertical = f.start[0] == f.end[0];
     let horizontal = f.start[1] == f.end[1];
+    let off = f.offset;
     let points = f
         .sensors()
         .into_iter()
@@ -785,8 +801,8 @@ fn face_set(cx: &SetCx, case: &ResolvedCase) -> Result<Expanded, CaseError> {
         points,
         z_top: None,
         note: format!(
-            "pressure sensors on the face of body `{}` (outward normal [{:.4}, {:.4}]), each standing for {} m of it; a sensor on the face sees half the kernel's support in the water, so it reads no fluid below half the interpolation threshold",
-            f.body, f.normal[0], f.normal[1], num(f.ds)
+            "pressure sensors on the face of body `{}` (outward normal [{:.4}, {:.4}]), {} m out of it into the water, each standing for {} m of the face; part of a sensor's kernel support lies in the body, so it reads no fluid only below half the interpolation threshold",
+            f.body, f.normal[0], f.normal[1], num(off), num(f.ds)
         ),
     })
 }

@@ -491,7 +491,8 @@ pub struct ProbeSpec {
     /// (default from the bed, z = 0, to above the surface).
     #[serde(default)]
     pub z_range: Option<[f64; 2]>,
-    /// Height of a bed line above the bed's interface, in units of h (default 1).
+    /// Height of a bed line above the bed's interface, or of a face set's sensors out of the
+    /// body's face into the water, in units of h (default 1).
     #[serde(default)]
     pub height_h: Option<f64>,
     /// Lower-left corner `[x, z]` [m] (grid).

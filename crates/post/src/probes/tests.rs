@@ -620,7 +620,9 @@ fn face_sets_and_points_relative_to_a_body() {
         .collect();
     assert_eq!(sets[0].vars, [Variable::Pressure]);
     assert_eq!(sets[0].points.len(), 16);
-    assert!((sets[0].points[0].z - 0.05).abs() < 1e-12 && sets[0].points[0].x == 8.0);
+    // one h (0.024 m) out of the face by default
+    assert!((sets[0].points[0].z - 0.05).abs() < 1e-12);
+    assert!((sets[0].points[0].x - (8.0 - case.derived.h)).abs() < 1e-12);
     assert_eq!(sets[0].points[0].label, "z=0.050");
     assert!((sets[1].points[0].x - 7.9).abs() < 1e-12 && sets[1].points[0].z == 1.0);
     let err = |t: &str| -> CaseError {
