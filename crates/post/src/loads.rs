@@ -91,7 +91,7 @@ pub fn face_signals(name: &str, face: &Face, times: &[f64], values: &[Vec<f64>])
 /// The centred moving average of `values` (at `times`) over `width` seconds: each sample is
 /// the mean of those within `width / 2` of it. A width of 0 returns the values.
 pub fn smooth(times: &[f64], values: &[f64], width: f64) -> Vec<f64> {
-    if !(width > 0.0) {
+    if width.is_nan() || width <= 0.0 {
         return values.to_vec();
     }
     let (mut lo, mut hi, mut sum) = (0usize, 0usize, 0.0);
@@ -336,22 +336,22 @@ mod tests {
     use super::*;
 
     /// A synthetic load: a mean of 200, waves of period 1 s whose peaks are 10, 20, ..., 60
-    /// above the mean (and troughs as deep), sampled every 0.01 s, with noise of 1 (smaller
-    /// than the hysteresis band) riding on it: six waves, F1/3 the mean of the two highest
-    /// peaks, 255, the maximum 260, the amplitude the mean of the six, 35.
+    /// above the mean (and troughs as deep), sampled every 0.01 s, with noise of up to 1
+    /// (smaller than the hysteresis band) riding on it, between tails of amplitude 5: over
+    /// the window six waves, F1/3 the mean of the two highest peaks, 255, the maximum 260,
+    /// the lowest third of the troughs 145, the amplitude the mean of the six, 35.
     #[test]
     fn per_wave_peaks_give_f13_and_the_maximum() {
         let amps = [30.0, 10.0, 60.0, 20.0, 50.0, 40.0];
         let mut t = Vec::new();
         let mut v = Vec::new();
         let mut seed = 7u64;
-        // from a quarter period before the first up-crossing to one after the last wave
-        for i in 0..=650 {
+        // a tail of amplitude 5 a period before the six waves and half a period after
+        for i in 0..=750 {
             let tt = i as f64 * 0.01;
-            let ph = tt - 0.25;
-            let k = ph.floor().clamp(0.0, 5.0) as usize;
+            let ph = tt - 1.0;
             let a = if (0.0..6.0).contains(&ph) {
-                amps[k]
+                amps[ph.floor() as usize]
             } else {
                 5.0
             };
@@ -359,12 +359,9 @@ mod tests {
                 .wrapping_mul(6364136223846793005)
                 .wrapping_add(1442695040888963407);
             let noise = ((seed >> 33) as f64 / (1u64 << 31) as f64 - 0.5) * 2.0;
-            // exact zeros of the sine fall on samples: keep the noise off them
-            let noise = if (ph.fract() * 100.0).round() as i64 % 50 == 0 {
-                0.0
-            } else {
-                noise
-            };
+            // keep the noise off the samples at the sine's zeros and extremes
+            let q = (ph.rem_euclid(1.0) * 100.0).round() as i64;
+            let noise = if q % 25 == 0 { 0.0 } else { noise };
             t.push(tt);
             v.push(200.0 + a * (2.0 * std::f64::consts::PI * ph).sin() + noise);
         }
@@ -375,7 +372,7 @@ mod tests {
             times: t,
             values: v,
         };
-        let r = analyse(sig, Some([0.2, 6.3]), 0.0);
+        let r = analyse(sig, Some([0.75, 7.25]), 0.0);
         let s = &r.stats;
         assert_eq!(s.waves, 6, "{:?}", r.waves.crossings);
         // the mean of the window (the sine's whole periods and a little of the tails)
@@ -392,8 +389,11 @@ mod tests {
             "amplitude {}",
             s.amplitude
         );
-        for (k, c) in r.waves.crossings.iter().enumerate() {
-            assert!((c - (0.25 + k as f64)).abs() < 0.02, "crossing {k} at {c}");
+        // the crossings at the waves' starts (the last, into the tail of amplitude 5, moves
+        // with the noise)
+        assert_eq!(r.waves.crossings.len(), 7);
+        for (k, c) in r.waves.crossings.iter().take(6).enumerate() {
+            assert!((c - (1.0 + k as f64)).abs() < 0.02, "crossing {k} at {c}");
         }
         // the moving average of the noise-free part keeps the sine's peaks within 0.2 %
         let sm = smooth(&r.signal.times, &r.signal.values, 0.05);

@@ -34,9 +34,12 @@ use std::process::ExitCode;
 /// The probes file's keys: `case`, `output`, `times` ({from, to, every} or {list} or
 /// {nearest}), `interp` ({threshold, surface_threshold, step_dp, crossing: first|highest}),
 /// `include_boundary`, `csv` ({separator: `,` `;` or `\t`, long}), `plots`, `paraview`,
-/// `probes` (a list of {name, kind: points|line|vertical|elevation|bed|grid, variables: [u, w,
-/// p, density, eta, kernel_sum], and the kind's keys: points; start, end, count|spacing; x, z_range;
-/// x_range; height_h; min, max, spacing|counts}), `waves` ({probes, window: [FROM, TO]|steady,
+/// `probes` (a list of {name, kind: points|line|vertical|elevation|bed|grid|face, variables: [u, w,
+/// p, density, eta, kernel_sum], and the kind's keys: points (and body: offsets from a body's
+/// centre); start, end, count|spacing; x, z_range; x_range; height_h; min, max, spacing|counts;
+/// face: body, start, end (offsets from the body's centre), count|spacing, height_h}), `loads`
+/// ({window: [FROM, TO], smooth: SECONDS}: the analysis of gauges/forces.csv, gauges/bodies.csv
+/// and the face sets into loads.csv), `waves` ({probes, window: [FROM, TO]|steady,
 /// crossing: down|up, reflection: {x: [X1, X2, X3], band: [F_LO, F_HI]}}) and `crests` (a list of {time, x_range, spacing, profile_count, bed_count,
 /// height_h}) and `report` (the paper-reproduction report under <out>/report/: report.md with
 /// its plots, report.json, checks.csv, extrema.csv, gauges.csv; keys time, x_range, spacing,
