@@ -595,14 +595,12 @@ fn face_sets_and_points_relative_to_a_body() {
     let text = "probes:\n  - {name: f, kind: face, body: cais, start: [-0.5, -1.0], end: [-0.5, 0.6], count: 16}\n  - {name: q, kind: points, body: cais, points: [[-0.6, 0.0]]}\n";
     let lf = parse(text).unwrap();
     let mut case = flume_case();
-    case.bodies.push(flume_core::resolve::ResolvedBody {
-        name: "cais".into(),
-        first_id: 1,
-        count: 10,
-        area: 2.0,
-        centre: [8.5, 1.0],
-        moment_about: [8.0, 0.0],
-    });
+    // as case.yaml records it (the fields a later case.yaml adds default)
+    let body: flume_core::resolve::ResolvedBody = serde_norway::from_str(
+        "{name: cais, first_id: 1, count: 10, area: 2.0, centre: [8.5, 1.0], moment_about: [8.0, 0.0]}",
+    )
+    .unwrap();
+    case.bodies.push(body);
     let src = Source {
         file: Path::new("lines.yaml"),
         text,
