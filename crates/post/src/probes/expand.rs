@@ -5,6 +5,10 @@ use flume_core::case::{BoxSpec, CaseError};
 use flume_core::interp::InterpSettings;
 use flume_core::ResolvedCase;
 
+mod face;
+pub use face::{face_geometry, Face};
+use face::{face_set, find_body};
+
 /// How to make a set smaller, by the key that sized it.
 fn fix_for(key: &str) -> &'static str {
     match key {
@@ -115,12 +119,13 @@ pub fn expand(
     let vars = variables(&cx)?;
     let top = water_top(case);
     let ex = match spec.kind {
-        ProbeKind::Points => points_set(&cx)?,
+        ProbeKind::Points => points_set(&cx, case)?,
         ProbeKind::Line => line_set(&cx)?,
         ProbeKind::Vertical => vertical_set(&cx, case, top)?,
         ProbeKind::Elevation => elevation_set(&cx, case, interp)?,
         ProbeKind::Bed => bed_set(&cx, case)?,
         ProbeKind::Grid => grid_set(&cx)?,
+        ProbeKind::Face => face_set(&cx, case)?,
     };
     check_points(&cx, case.domain, &ex.points)?;
     Ok(ProbeSet {
@@ -137,14 +142,16 @@ pub fn expand(
 fn check_keys(cx: &SetCx) -> Result<(), CaseError> {
     let spec = cx.spec;
     let allowed: &[&str] = match spec.kind {
-        ProbeKind::Points => &["points"],
+        ProbeKind::Points => &["points", "body"],
         ProbeKind::Line => &["start", "end", "count", "spacing"],
         ProbeKind::Vertical => &["x", "z_range", "count", "spacing"],
         ProbeKind::Elevation => &["x", "x_range", "z_range", "count", "spacing"],
         ProbeKind::Bed => &["x_range", "count", "spacing", "height_h"],
         ProbeKind::Grid => &["min", "max", "spacing", "counts"],
+        ProbeKind::Face => &["body", "start", "end", "count", "spacing", "height_h"],
     };
-    let given: [(&str, bool); 12] = [
+    let given: [(&str, bool); 13] = [
+        ("body", spec.body.is_some()),
         ("points", spec.points.is_some()),
         ("start", spec.start.is_some()),
         ("end", spec.end.is_some()),
@@ -208,8 +215,15 @@ fn variables(cx: &SetCx) -> Result<Vec<Variable>, CaseError> {
         Some(v) if v.is_empty() => {
             return Err(cx.err("variables", "no variables: give at least one".into()))
         }
+        Some(v) if spec.kind == ProbeKind::Face && v.as_slice() != [Variable::Pressure] => {
+            return Err(cx.err(
+                "variables",
+                "a face set records only `p` (its integral is the force on the face): leave `variables` out or give [p]".into(),
+            ))
+        }
         Some(v) => v.clone(),
         None if spec.kind == ProbeKind::Elevation => vec![Variable::Elevation],
+        None if spec.kind == ProbeKind::Face => vec![Variable::Pressure],
         None => vec![Variable::U, Variable::V, Variable::Pressure],
     };
     for (j, v) in vars.iter().enumerate() {
@@ -252,14 +266,26 @@ fn label_z(z: f64) -> String {
     format!("z={z:.3}")
 }
 
-/// A `points` set: the listed points, labelled p0, p1, ...
-fn points_set(cx: &SetCx) -> Result<Expanded, CaseError> {
+/// A `points` set: the listed points, labelled p0, p1, ...; with `body`, offsets [dx, dz]
+/// from the body's centre.
+fn points_set(cx: &SetCx, case: &ResolvedCase) -> Result<Expanded, CaseError> {
     cx.need("points", cx.spec.points.is_some())?;
     let pts = cx.spec.points.as_ref().unwrap();
     if pts.is_empty() {
         return Err(cx.err("points", "no points".into()));
     }
-    Ok(Expanded::plain(labelled_points(pts)))
+    let Some(name) = &cx.spec.body else {
+        return Ok(Expanded::plain(labelled_points(pts)));
+    };
+    let c = find_body(cx, case, name)?.centre;
+    let moved: Vec<[f64; 2]> = pts.iter().map(|p| [c[0] + p[0], c[1] + p[1]]).collect();
+    let mut ex = Expanded::plain(labelled_points(&moved));
+    ex.note = format!(
+        "points relative to the centre of body `{name}` ({}, {}) m",
+        num(c[0]),
+        num(c[1])
+    );
+    Ok(ex)
 }
 
 /// Probes at the points `pts` (x, z), labelled p0, p1, ...
@@ -608,5 +634,6 @@ fn outside_key(spec: &ProbeSpec, dom: BoxSpec, p: &Probe) -> &'static str {
         }
         ProbeKind::Bed => "x_range",
         ProbeKind::Grid => "max",
+        ProbeKind::Face => "end",
     }
 }
