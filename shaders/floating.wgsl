@@ -29,14 +29,11 @@ struct FloatBody {
 @compute @workgroup_size(256)
 fn main(inv: Invocation) {
     let i = invocation_index(inv);
-    if (i >= S.n_alive) {
+    // only the live moving particles (`||` short-circuits: no read beyond n_alive)
+    if (i >= S.n_alive || kind_of(parts[i].tag) != MOVING) {
         return;
     }
-    let tag = parts[i].tag;
-    if (kind_of(tag) != MOVING) {
-        return;
-    }
-    let id = tag & ID_MASK;
+    let id = parts[i].tag & ID_MASK;
     for (var k = 0u; k < arrayLength(&bodies); k++) {
         let b = bodies[k];
         if (id >= b.first && id - b.first < b.count) {

@@ -185,9 +185,8 @@ const FLAP: &str = "    kind: flap\n    hinge: 0.0\n";
 /// a piston (Madsen's law at order 1) under the same settings ([`regular_wave`]): the flap's
 /// height at x = 1.5 m over t in [`WINDOW`] within 5 % of the piston's (their transfer
 /// functions differ by a factor 1.7 here, H/S 0.94 against 1.57, so a wrong one shows), and
-/// within 10 % of the target (the coarse resolution's shortfall, as docs/results reports for
-/// the piston). Measured (docs/results/README.md): flap 0.0927 m, piston 0.0931 m at
-/// dp = 0.025 m to t = 6 s (before this test was made faster); see the commit for dp = 0.03 m.
+/// within 5 % of the target height (the tolerance). Measured (docs/results/README.md):
+/// flap 0.0984 m (-1.6 %), piston 0.0979 m (-2.1 %) at dp = 0.03 m over 2.5-5 s.
 #[test]
 fn a_flap_makes_its_first_order_wave() {
     let tmp = tempfile::tempdir().unwrap();
@@ -203,12 +202,12 @@ fn a_flap_makes_its_first_order_wave() {
         (flap / piston - 1.0).abs() < 0.05,
         "flap {flap} m, piston {piston} m"
     );
-    assert!((flap / H - 1.0).abs() < 0.10, "flap wave height {flap} m");
+    assert!((flap / H - 1.0).abs() < 0.05, "flap wave height {flap} m");
 }
 
 /// The same flap with `boundary: mdbc` (docs/physics.md §6.5.1: its normals and wall
-/// velocities turn with it): the run completes and its height at
-/// x = 1.5 m within the DBC flap's tolerance, 10 %, of the target.
+/// velocities turn with it): its height at x = 1.5 m within 5 % of the target (measured
+/// 0.1017 m, +1.7 %).
 #[test]
 fn a_flap_with_mdbc_makes_its_wave() {
     let tmp = tempfile::tempdir().unwrap();
@@ -218,7 +217,7 @@ fn a_flap_with_mdbc_makes_its_wave() {
         "flap with mdbc: H at x = 1.5 m {flap:.4} m ({:+.1} % of {H} m) {fh:.4?}",
         100.0 * (flap / H - 1.0)
     );
-    assert!((flap / H - 1.0).abs() < 0.10, "flap wave height {flap} m");
+    assert!((flap / H - 1.0).abs() < 0.05, "flap wave height {flap} m");
 }
 
 /// The amplitudes of the first and second harmonics of `period` in gauge column `c` over the

@@ -172,6 +172,9 @@ pub fn summary(bodies: &[ResolvedBody]) -> String {
                 r.centre[1],
                 dofs.join(", ")
             );
+            if r.hold > 0.0 {
+                s += &format!("    held in place for the first {} s\n", r.hold);
+            }
         }
     }
     s
@@ -305,6 +308,19 @@ mod tests {
                 ),
                 "geometry.bodies.dofs",
                 "twice",
+            ),
+            (
+                tank(
+                    &format!("{floating}      mass: 1.0\n      hold: -0.5\n"),
+                    "",
+                ),
+                "geometry.bodies.hold",
+                "0 or more",
+            ),
+            (
+                tank(&format!("{BLOCK}      hold: 0.5\n"), ""),
+                "geometry.bodies.hold",
+                "floating` only",
             ),
             (
                 tank(&format!("{BLOCK}      inertia: 1.0\n"), ""),

@@ -165,13 +165,7 @@ pub fn plot_loads(plots: &Path, results: &[LoadResult]) -> Result<Vec<PathBuf>, 
         let ylab = format!("{} [{}]", s.component, s.unit);
         files.extend(plot::write_marked(
             &plots.join(plot_stem(r)),
-            &Chart {
-                title: &title,
-                x_label: "time [s]",
-                y_label: &ylab,
-                curves: &curves,
-                markers: false,
-            },
+            &Chart::time_series(&title, &ylab, &curves),
             &marked,
         )?);
     }

@@ -97,6 +97,19 @@ pub struct Chart<'a> {
     pub markers: bool,
 }
 
+impl<'a> Chart<'a> {
+    /// A chart of `curves` against time (`time [s]` on the x axis), without markers.
+    pub fn time_series(title: &'a str, y_label: &'a str, curves: &'a [Curve]) -> Self {
+        Self {
+            title,
+            x_label: "time [s]",
+            y_label,
+            curves,
+            markers: false,
+        }
+    }
+}
+
 fn range(vals: impl Iterator<Item = f64>) -> (f64, f64) {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for v in vals.filter(|v| v.is_finite()) {
@@ -530,13 +543,7 @@ mod tests {
             .collect();
         let d = write_counted(
             &dir.path().join("gauges_eta"),
-            &Chart {
-                title: "gauges: eta against time",
-                x_label: "time [s]",
-                y_label: "eta [m]",
-                curves: &curves,
-                markers: false,
-            },
+            &Chart::time_series("gauges: eta against time", "eta [m]", &curves),
         )
         .unwrap();
         assert_eq!(d.curves, 12);
@@ -604,13 +611,7 @@ mod tests {
         ];
         let files = write(
             &dir.path().join("plots/eta"),
-            &Chart {
-                title: "eta at gauges",
-                x_label: "time [s]",
-                y_label: "eta [m]",
-                curves: &curves,
-                markers: false,
-            },
+            &Chart::time_series("eta at gauges", "eta [m]", &curves),
         )
         .unwrap();
         let png = std::fs::read(&files[0]).unwrap();

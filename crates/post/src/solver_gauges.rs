@@ -66,13 +66,7 @@ pub fn plot_all(gauges_dir: &Path, plots_dir: &Path) -> Result<(Vec<PathBuf>, us
                 .collect();
             let d = plot::write_counted(
                 &plots_dir.join(format!("gauges_solver_{stem_var}")),
-                &Chart {
-                    title: &title,
-                    x_label: "time [s]",
-                    y_label: &ylab,
-                    curves: &curves,
-                    markers: false,
-                },
+                &Chart::time_series(&title, &ylab, &curves),
             )?;
             drawn += d.curves;
             files.extend(d.files);

@@ -275,22 +275,15 @@ impl Gauges {
                 csv.format(),
             )?)
         };
-        Ok(Self {
-            spec: spec.clone(),
+        Ok(Self::assemble(
+            spec,
             sp,
-            z_range: (domain.min[1], domain.max[1]),
+            domain,
             still_water,
-            next: 0.0,
+            0.0,
             elevation,
             points,
-            row: Vec::new(),
-            bodies: Vec::new(),
-            forces: None,
-            rigid: None,
-            sections: Vec::new(),
-            overtopping: None,
-            last_t: None,
-        })
+        ))
     }
 
     /// Adds `forces.csv` for `bodies` and `overtopping.csv` for the spec's sections (over
@@ -392,7 +385,28 @@ impl Gauges {
             lens[1],
             points_columns(&spec.points),
         )?;
-        Ok(Self {
+        Ok(Self::assemble(
+            spec,
+            sp,
+            domain,
+            still_water,
+            next,
+            elevation,
+            points,
+        ))
+    }
+
+    /// The gauges with their opened files, the next sample at `next` and no structures yet.
+    fn assemble(
+        spec: &GaugeSpec,
+        sp: SamplerParams,
+        domain: &BoxSpec,
+        still_water: Option<f64>,
+        next: f64,
+        elevation: Option<GaugeFile>,
+        points: Option<GaugeFile>,
+    ) -> Self {
+        Self {
             spec: spec.clone(),
             sp,
             z_range: (domain.min[1], domain.max[1]),
@@ -407,7 +421,7 @@ impl Gauges {
             sections: Vec::new(),
             overtopping: None,
             last_t: None,
-        })
+        }
     }
 
     /// The next sample time [s].

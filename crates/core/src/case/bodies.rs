@@ -48,6 +48,10 @@ pub struct RigidSpec {
     pub centre: [f64; 2],
     /// The free degrees of freedom (the others are held at their initial value).
     pub dofs: Vec<Dof>,
+    /// The time [s] the body is held in place at the start while the fluid settles, then let
+    /// go (0: free from the start).
+    #[serde(default)]
+    pub hold: f64,
 }
 
 /// A named body: exactly one of `box` or `polygon`.
@@ -74,6 +78,9 @@ pub struct BodySpec {
     pub centre: Option<[f64; 2]>,
     /// Floating: the free degrees of freedom (default: all three, `[surge, heave, pitch]`).
     pub dofs: Option<Vec<Dof>>,
+    /// Floating: hold the body in place for the first `hold` seconds, while the fluid's
+    /// start-up transient passes, then let it go [s] (default 0, free from the start).
+    pub hold: Option<f64>,
 }
 
 impl BodySpec {
@@ -115,6 +122,7 @@ impl BodySpec {
             inertia,
             centre,
             dofs: self.dofs.clone().unwrap_or_else(|| ALL_DOFS.to_vec()),
+            hold: self.hold.unwrap_or(0.0),
         })
     }
 }
@@ -250,8 +258,9 @@ pub fn check_bodies(
 }
 
 /// Checks a body's floating keys: with `motion: floating` exactly one of `mass` or `density`,
-/// each positive and finite, an optional positive `inertia`, a finite `centre`, and `dofs`
-/// naming each degree of freedom at most once; with `motion: fixed` none of them.
+/// each positive and finite, an optional positive `inertia`, a finite `centre`, `dofs`
+/// naming each degree of freedom at most once and a `hold` time of 0 or more; with
+/// `motion: fixed` none of them.
 fn check_rigid(
     err: &dyn Fn(&str, String) -> Result<(), CaseError>,
     i: usize,
@@ -265,6 +274,7 @@ fn check_rigid(
             ("inertia", b.inertia.is_some()),
             ("centre", b.centre.is_some()),
             ("dofs", b.dofs.is_some()),
+            ("hold", b.hold.is_some()),
         ] {
             if given {
                 return err(
@@ -304,6 +314,14 @@ fn check_rigid(
                     format!("{who}: `{key}` must be a positive number [{unit}], got {v}"),
                 );
             }
+        }
+    }
+    if let Some(t) = b.hold {
+        if !(t.is_finite() && t >= 0.0) {
+            return err(
+                "hold",
+                format!("{who}: `hold` must be a time [s] of 0 or more, got {t}"),
+            );
         }
     }
     if let Some(c) = &b.centre {

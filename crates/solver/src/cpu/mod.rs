@@ -398,13 +398,7 @@ impl Backend for CpuBackend {
 
     fn step(&mut self, dt: f64, paddle: &PaddleState) -> StepStats {
         let p = self.params;
-        let update = |paddle| Update {
-            dt,
-            g: p.g,
-            rho0: p.rho0,
-            paddle,
-            hinge: p.flap_hinge,
-        };
+        let update = |paddle| Update::of(&p, dt, paddle);
         self.prepared = true;
         self.sort_and_prepare();
         if let Some(k) = self.mdbc.as_ref().map(|m| m.paddle) {

@@ -63,6 +63,10 @@ pub struct RigidBody {
     pub state: RigidState,
     /// The state at the start of the step (the predictor saves it).
     pub pre: RigidState,
+    /// The time [s] it is held in place at the start (the case's `hold`).
+    pub hold: f64,
+    /// Its own clock: the time [s] at the start of the step (the corrector advances it).
+    pub clock: f64,
 }
 
 /// Maxima of one interaction pass, for the time step (docs/physics.md §5.2).

@@ -71,6 +71,8 @@ pub(crate) fn floating_tank() -> (ParticleSet, SimParams, RigidBody) {
         centre0: centre,
         state,
         pre: state,
+        hold: 0.0,
+        clock: 0.0,
     };
     (s, p, body)
 }

@@ -6,8 +6,9 @@
 //! - predictor (rates at tⁿ): `V½ = Vⁿ + dt/2 A(Fⁿ)`, `X½ = Xⁿ + dt/2 Vⁿ` (and the same for the
 //!   angle theta with omega, `alpha = M/I`);
 //! - corrector (rates at t^(n+1/2)): `Vⁿ⁺¹ = Vⁿ + dt A(F½)`, `Xⁿ⁺¹ = Xⁿ + dt (Vⁿ + Vⁿ⁺¹)/2`;
-//! - `A = (Fx/m, Fz/m - g, M_c/I)`, each held at zero for a degree of freedom not in `dofs`;
-//!   `M_c` is the moment about the body's current centre.
+//! - `A = (Fx/m, Fz/m - g, M_c/I)`, each held at zero for a degree of freedom not in `dofs`,
+//!   and all three for the steps that start before the body's `hold` time (it starts at rest,
+//!   so it stays where it is until then); `M_c` is the moment about the body's current centre.
 //!
 //! A particle at rest position `r0` (its position at t = 0) is placed at
 //! `X + R(theta) (r0 - X0)` with velocity `V + omega x r`, `omega x r = omega (-r_z, r_x)` for a
@@ -44,6 +45,8 @@ impl RigidBody {
             centre0: r.centre,
             state,
             pre: state,
+            hold: r.hold,
+            clock: 0.0,
         })
     }
 
@@ -62,9 +65,19 @@ impl RigidBody {
         id >= self.first_id && id - self.first_id < self.count
     }
 
+    /// Whether the body is still held in place (the step starts before its `hold` time).
+    #[inline]
+    pub fn held(&self) -> bool {
+        self.clock < self.hold
+    }
+
     /// The accelerations (du/dt, dw/dt, domega/dt) under the fluid's `load` (moment about the
-    /// current centre) and gravity `g` (acting in -z), zero for a locked degree of freedom.
+    /// current centre) and gravity `g` (acting in -z), zero for a locked degree of freedom
+    /// and for all three while the body is held.
     pub fn acceleration(&self, load: &Load, g: f64) -> [f64; 3] {
+        if self.held() {
+            return [0.0; 3];
+        }
         let a = [
             load.fx / self.mass,
             load.fz / self.mass - g,
@@ -102,6 +115,7 @@ impl RigidBody {
             vel,
             omega,
         };
+        self.clock += dt;
     }
 }
 
@@ -162,6 +176,8 @@ mod tests {
             centre0: [1.0, 0.5],
             state: s,
             pre: s,
+            hold: 0.0,
+            clock: 0.0,
         }
     }
 
@@ -208,6 +224,30 @@ mod tests {
         let mut f = body([true; 3]);
         run(&mut f, n, dt, g, |_| Load::default());
         assert!((f.state.pos[1] - (0.5 - 0.5 * g * t * t)).abs() < 1e-12);
+    }
+
+    /// A body held for 0.1 s does not move under a load for the steps that start before then,
+    /// and from the step that starts at 0.1 s on it accelerates as a free one does.
+    #[test]
+    fn a_held_body_waits_then_moves() {
+        let (g, dt) = (9.81, 1e-3);
+        let load = Load {
+            fx: 1.0,
+            fz: 0.0,
+            m: 0.5,
+        };
+        let mut b = body([true; 3]);
+        b.hold = 0.1;
+        let start = b.state;
+        run(&mut b, 100, dt, g, |_| load);
+        assert_eq!(b.state, start, "moved while held");
+        assert!((b.clock - 0.1).abs() < 1e-12 && !b.held());
+        let mut free = body([true; 3]);
+        run(&mut b, 200, dt, g, |_| load);
+        run(&mut free, 200, dt, g, |_| load);
+        let (s, f) = (b.state, free.state);
+        assert!((s.pos[1] - f.pos[1]).abs() < 1e-12 && (s.vel[0] - f.vel[0]).abs() < 1e-12);
+        assert!(s.pos[1] < start.pos[1] && s.angle > 0.0, "{s:?}");
     }
 
     /// A linear spring on heave (Fz = m g - k (z - z0)): the motion is z0 + A cos(w t) to

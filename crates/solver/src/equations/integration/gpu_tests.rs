@@ -239,13 +239,7 @@ fn flap_paddle_matches_cpu() {
     gpu.queue
         .write_buffer(&g.bufs.rates, 0, bytemuck::cast_slice(&zeros));
     let (ace, drho) = (vec![[0.0f32; 2]; n], vec![0.0f32; n]);
-    let update = |paddle| Update {
-        dt,
-        g: p.g,
-        rho0: p.rho0,
-        paddle,
-        hinge: p.flap_hinge,
-    };
+    let update = |paddle| Update::of(&p, dt, paddle);
     let mut enc = g.encoder();
     enc.copy_buffer_to_buffer(&g.bufs.parts[0], 0, &g.bufs.parts[1], 0, n as u64 * 80);
     g.encode_predictor(&mut enc);

@@ -67,6 +67,19 @@ pub struct Update {
     pub hinge: Option<[f64; 2]>,
 }
 
+impl Update {
+    /// The update of a stage of step `dt` of the case `p` with the paddle at the stage's time.
+    pub fn of(p: &crate::step::params::SimParams, dt: f64, paddle: PaddleKinematics) -> Self {
+        Self {
+            dt,
+            g: p.g,
+            rho0: p.rho0,
+            paddle,
+            hinge: p.flap_hinge,
+        }
+    }
+}
+
 /// Where a moving particle at rest position `rest` is, and how fast it moves, for the paddle
 /// `k` (docs/physics.md §8.2, §8.6.2): a piston translates it, `rest + (X, 0)` with velocity
 /// `(X', 0)`; a flap hinged at `hinge` rotates it by theta (the top towards +x),
