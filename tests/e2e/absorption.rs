@@ -4,7 +4,6 @@
 //! re-reflected crest 0.92 of the reflected one at x = 1.5 m, docs/results/README.md); the
 //! absorbing paddle takes it out.
 
-use crate::harness::run_ok;
 use crate::solver::read_csv;
 use flume_core::layout::CaseDir;
 
@@ -48,14 +47,7 @@ flume:
         ),
     )
     .unwrap();
-    let out = tmp.path().join("awas");
-    let o = out.to_str().unwrap();
-    run_ok(
-        "gencase",
-        &[file.to_str().unwrap(), "--out", o, "-q"],
-        tmp.path(),
-    );
-    run_ok("solver", &[o, "--quiet", "--device", "cpu"], tmp.path());
+    let out = crate::solver::solve_file_on_cpu(tmp.path(), &file, "awas").root;
     let (_, rows) = read_csv(&CaseDir::new(&out).gauges_dir().join("elevation.csv"));
     let c = (9.81 * (d + h)).sqrt();
     // the crest's times at the gauge: out, back from the wall, out again

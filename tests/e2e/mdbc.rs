@@ -444,17 +444,7 @@ fn run_paddle(tmp: &Path, boundary: &str, form: &str) -> PaddleRun {
         .filter(|r| r.1.is_finite() && (3.0..=5.5).contains(&r.0))
         .collect();
     // crest-to-trough heights between consecutive zero up-crossings
-    let ups: Vec<usize> = (1..g.len())
-        .filter(|&k| g[k - 1].1 < 0.0 && g[k].1 >= 0.0)
-        .collect();
-    let heights: Vec<f64> = ups
-        .windows(2)
-        .map(|w| {
-            let seg = &g[w[0]..w[1]];
-            seg.iter().map(|r| r.1).fold(f64::MIN, f64::max)
-                - seg.iter().map(|r| r.1).fold(f64::MAX, f64::min)
-        })
-        .collect();
+    let heights = crate::solver::wave_heights(&g);
     // run_log.csv: time, dt, steps, fluid, removed, dt_min hits, wall
     let log = read_rows(&dir.root.join("run_log.csv"));
     let dt_floored = log.last().map_or(f64::NAN, |r| r[5]);

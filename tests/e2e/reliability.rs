@@ -3,6 +3,7 @@
 //! Ctrl-C, damaged checkpoints and frames, blow-up diagnosis, the resource estimate.
 
 use crate::harness::{bin, run, run_ok, run_ok_stderr};
+use crate::solver::generate;
 use flume_core::layout::CaseDir;
 use flume_core::vtk::{read_frame, read_series};
 use std::path::Path;
@@ -23,18 +24,6 @@ geometry:
   walls:
     - polyline: [[0, 0.3], [0, 0], [0.8, 0], [0.8, 0.3]]
 ";
-
-fn generate(cwd: &Path, name: &str, yaml: &str) -> CaseDir {
-    let file = cwd.join(format!("{name}.yaml"));
-    std::fs::write(&file, yaml).unwrap();
-    let out = cwd.join(name);
-    run_ok(
-        "gencase",
-        &[file.to_str().unwrap(), "--out", out.to_str().unwrap()],
-        cwd,
-    );
-    CaseDir::new(out)
-}
 
 /// The solver on `dir` on the CPU with 2 threads and the `extra` arguments, asserting success;
 /// its stderr.

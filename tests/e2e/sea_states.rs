@@ -50,14 +50,8 @@ waves:
 ",
     )
     .unwrap();
-    let out = tmp.path().join("sea");
+    let out = crate::solver::solve_file_on_cpu(tmp.path(), &file, "sea").root;
     let o = out.to_str().unwrap();
-    run_ok(
-        "gencase",
-        &[file.to_str().unwrap(), "--out", o, "-q"],
-        tmp.path(),
-    );
-    run_ok("solver", &[o, "--quiet", "--device", "cpu"], tmp.path());
     run_ok(
         "post",
         &[lines.to_str().unwrap(), "--case", o, "--no-plots"],

@@ -12,6 +12,31 @@ use flume_core::vtk::{read_frame, read_series, Frame};
 use std::collections::HashMap;
 use std::path::Path;
 
+/// The crest-to-trough heights of the waves between consecutive zero up-crossings of the
+/// series `g` of (time, elevation) samples.
+pub(crate) fn wave_heights(g: &[(f64, f64)]) -> Vec<f64> {
+    let ups: Vec<usize> = (1..g.len())
+        .filter(|&k| g[k - 1].1 < 0.0 && g[k].1 >= 0.0)
+        .collect();
+    ups.windows(2)
+        .map(|w| {
+            let seg = &g[w[0]..w[1]];
+            seg.iter().map(|r| r.1).fold(f64::MIN, f64::max)
+                - seg.iter().map(|r| r.1).fold(f64::MAX, f64::min)
+        })
+        .collect()
+}
+
+/// gencase (quiet) on the case file `file` into `cwd/<name>`, then the solver on the CPU
+/// backend (quiet): the case directory.
+pub(crate) fn solve_file_on_cpu(cwd: &Path, file: &Path, name: &str) -> CaseDir {
+    let out = cwd.join(name);
+    let o = out.to_str().unwrap();
+    run_ok("gencase", &[file.to_str().unwrap(), "--out", o, "-q"], cwd);
+    run_ok("solver", &[o, "--quiet", "--device", "cpu"], cwd);
+    CaseDir::new(out)
+}
+
 /// Writes `yaml` as `<name>.yaml` in `cwd`, runs gencase on it and returns the case directory.
 pub(crate) fn generate(cwd: &Path, name: &str, yaml: &str) -> CaseDir {
     let file = cwd.join(format!("{name}.yaml"));

@@ -2,20 +2,9 @@
 //! Goring's piston and of a flap's regular wave, measured at the solver's own gauges.
 
 use crate::harness::run_ok;
+use crate::solver::generate;
 use flume_core::layout::CaseDir;
 use std::path::Path;
-
-fn generate(cwd: &Path, name: &str, yaml: &str) -> CaseDir {
-    let file = cwd.join(format!("{name}.yaml"));
-    std::fs::write(&file, yaml).unwrap();
-    let out = cwd.join(name);
-    run_ok(
-        "gencase",
-        &[file.to_str().unwrap(), "--out", out.to_str().unwrap(), "-q"],
-        cwd,
-    );
-    CaseDir::new(out)
-}
 
 /// The gauges' columns: time, then one elevation per gauge (NaN where empty).
 fn gauge_columns(dir: &CaseDir) -> Vec<Vec<f64>> {
@@ -125,17 +114,7 @@ fn mean_height(cols: &[Vec<f64>], c: usize, window: [f64; 2]) -> (f64, Vec<f64>)
         .map(|(&t, &e)| (t, e))
         .filter(|r| r.1.is_finite() && (window[0]..=window[1]).contains(&r.0))
         .collect();
-    let ups: Vec<usize> = (1..g.len())
-        .filter(|&k| g[k - 1].1 < 0.0 && g[k].1 >= 0.0)
-        .collect();
-    let heights: Vec<f64> = ups
-        .windows(2)
-        .map(|w| {
-            let seg = &g[w[0]..w[1]];
-            seg.iter().map(|r| r.1).fold(f64::MIN, f64::max)
-                - seg.iter().map(|r| r.1).fold(f64::MAX, f64::min)
-        })
-        .collect();
+    let heights = crate::solver::wave_heights(&g);
     assert!(!heights.is_empty(), "no whole wave in {window:?}");
     (heights.iter().sum::<f64>() / heights.len() as f64, heights)
 }

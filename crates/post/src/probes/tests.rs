@@ -37,6 +37,9 @@ fn expand_all(text: &str) -> Result<Vec<ProbeSet>, CaseError> {
         .collect()
 }
 
+/// A probes file of one elevation gauge, the base the error tests add their keys to.
+const ONE_GAUGE: &str = "probes:\n  - {name: g, kind: elevation, x: [1.0]}\n";
+
 #[test]
 fn unknown_keys_name_line_field_and_the_nearest_key() {
     let e = parse("probes:\n  - name: a\n    kind: points\n    pionts: [[1, 1]]\n").unwrap_err();
@@ -195,7 +198,7 @@ fn refused(text: &str, field: &str, line: Option<usize>, want: &str) {
 
 #[test]
 fn report_section_errors_name_their_field() {
-    let base = "probes:\n  - {name: g, kind: elevation, x: [1.0]}\n";
+    let base = ONE_GAUGE;
     for (extra, line, field) in [
         ("report: {time: 1, x_range: [3, 1]}\n", 3, "report.x_range"),
         (
@@ -316,7 +319,7 @@ fn hostile_sizes_are_refused_from_the_estimate_before_building() {
 
 #[test]
 fn crest_and_report_sizes_are_capped() {
-    let base = "probes:\n  - {name: g, kind: elevation, x: [1.0]}\n";
+    let base = ONE_GAUGE;
     for (extra, field, want) in [
         (
             "crests:\n  - {time: 1, x_range: [1, 2], profile_count: 1000000000000}\n",
@@ -383,7 +386,7 @@ fn crest_and_report_sizes_are_capped() {
 
 #[test]
 fn empty_and_non_finite_times_are_refused_where_they_are_written() {
-    let probe = "probes:\n  - {name: g, kind: elevation, x: [1.0]}\n";
+    let probe = ONE_GAUGE;
     for (times, field, want) in [
         (
             "times: {list: []}\n",
@@ -463,7 +466,7 @@ report:
     assert_eq!(r.window.unwrap().describe(), "[2, end - 1]");
     assert_eq!(r.phase_average.unwrap().window, Some(WindowSpec::Steady));
     assert_eq!(WindowSpec::Steady.range(10.0), None);
-    let base = "probes:\n  - {name: g, kind: elevation, x: [1.0]}\n";
+    let base = ONE_GAUGE;
     for (extra, line, field, want) in [
         (
             "crests:\n  - {time: later, x_range: [1, 2]}\n",

@@ -9,13 +9,33 @@ use crate::gpu::STATS_WORDS;
 use crate::motion::{PaddleKinematics, PaddleState};
 use flume_core::particles::Kind;
 
+/// The corrector on both backends from the same state: the GPU's from buffer B into buffer A,
+/// the CPU's on `cp` with `rates` (accelerations, density rates) and `u`; the CPU's removed
+/// count.
+fn correct_both(
+    gpu: &crate::device::Gpu,
+    g: &GpuBackend,
+    cp: &mut [crate::equations::Particle],
+    rates: (&[[f32; 2]], &[f32]),
+    u: &crate::equations::integration::Update,
+    p: &crate::step::params::SimParams,
+) -> usize {
+    let n = cp.len();
+    let mut enc = g.encoder();
+    enc.clear_buffer(&g.bufs.stats, 0, None);
+    enc.copy_buffer_to_buffer(&g.bufs.parts[1], 0, &g.bufs.parts[0], 0, n as u64 * 80);
+    g.encode_corrector(&mut enc);
+    gpu.queue.submit([enc.finish()]);
+    super::corrector(cp, rates.0, rates.1, u, &p.domain, (p.rho_min, p.rho_max))
+}
+
 /// The predictor, paddle, corrector and removal passes against the CPU's
 /// `integrate::predictor` / `corrector` on the same particles and rates (random, not zero):
 /// positions within 2e-8 m (f32 offsets: an ulp of a 3 cm offset is 3.7e-9 m), velocities and
 /// density deviations within 4 eps of their magnitudes, the same particles removed.
 #[test]
 fn integrator_matches_cpu() {
-    use crate::equations::integration::{corrector, predictor, Update, ALIVE};
+    use crate::equations::integration::{predictor, Update, ALIVE};
     let Some(gpu) = gpu_or_skip("integrator_matches_cpu") else {
         return;
     };
@@ -128,19 +148,7 @@ fn integrator_matches_cpu() {
     let (ace, drho, packed) = rates(true);
     gpu.queue
         .write_buffer(&g.bufs.rates, 0, bytemuck::cast_slice(&packed));
-    let mut enc = g.encoder();
-    enc.clear_buffer(&g.bufs.stats, 0, None);
-    enc.copy_buffer_to_buffer(&g.bufs.parts[1], 0, &g.bufs.parts[0], 0, n as u64 * 80);
-    g.encode_corrector(&mut enc);
-    gpu.queue.submit([enc.finish()]);
-    let removed = corrector(
-        &mut cp,
-        &ace,
-        &drho,
-        &update(step.full),
-        &p.domain,
-        (p.rho_min, p.rho_max),
-    );
+    let removed = correct_both(&gpu, &g, &mut cp, (&ace, &drho), &update(step.full), &p);
     assert_eq!(removed, 3, "the test case removes three particles");
     let gp: Vec<Particle> = read_vec(&gpu, &g.bufs.parts[0], n);
     compare(&gp, &cp, "corrector");
@@ -172,7 +180,7 @@ fn integrator_matches_cpu() {
 /// within 1e-7 m (f32 rounding of a 0.5 m lever), velocities within 1e-6 of their scale.
 #[test]
 fn flap_paddle_matches_cpu() {
-    use crate::equations::integration::{corrector, predictor, Update};
+    use crate::equations::integration::{predictor, Update};
     let Some(gpu) = gpu_or_skip("flap_paddle_matches_cpu") else {
         return;
     };
@@ -246,18 +254,6 @@ fn flap_paddle_matches_cpu() {
     gpu.queue.submit([enc.finish()]);
     predictor(&mut cp, &ace, &drho, &update(step.half));
     compare(&read_vec(&gpu, &g.bufs.parts[1], n), &cp, "predictor");
-    let mut enc = g.encoder();
-    enc.clear_buffer(&g.bufs.stats, 0, None);
-    enc.copy_buffer_to_buffer(&g.bufs.parts[1], 0, &g.bufs.parts[0], 0, n as u64 * 80);
-    g.encode_corrector(&mut enc);
-    gpu.queue.submit([enc.finish()]);
-    corrector(
-        &mut cp,
-        &ace,
-        &drho,
-        &update(step.full),
-        &p.domain,
-        (p.rho_min, p.rho_max),
-    );
+    correct_both(&gpu, &g, &mut cp, (&ace, &drho), &update(step.full), &p);
     compare(&read_vec(&gpu, &g.bufs.parts[0], n), &cp, "corrector");
 }
