@@ -70,7 +70,8 @@ pub struct SignalComponent {
 
 /// A sum of components with ramps (docs/physics.md §8.6.3):
 /// `X(t) = F(t) sum_i A_i cos(omega_i t + phi_i)`, `F(t) = f(t) f(duration - t)` (only the
-/// start ramp without a duration); a flap is driven by `theta = atan(X / lever)`.
+/// start ramp without a duration), the second-order terms added to the sum in the same form
+/// (§8.6.8); a flap is driven by `theta = atan(X / lever)`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ComponentLaw {
@@ -85,6 +86,12 @@ pub struct ComponentLaw {
     /// angle atan(X / lever); none for a piston (the law is X).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub lever: Option<f64>,
+    /// The second-order subharmonic correction's terms (docs/physics.md §8.6.8), one per pair
+    /// of components, in the components' form: part of the paddle's motion but not of the
+    /// linear target wave ([`TargetWave`]); empty (left out of `case.yaml`) for a first-order
+    /// signal.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub second_order: Vec<SignalComponent>,
 }
 
 impl ComponentLaw {
@@ -104,6 +111,15 @@ impl ComponentLaw {
             duration: Some(sig.duration),
             ramp_time: sig.ramp_time,
             lever,
+            second_order: sig
+                .second_order
+                .iter()
+                .map(|c| SignalComponent {
+                    amplitude: c.amplitude,
+                    omega: c.omega,
+                    phase: c.phase,
+                })
+                .collect(),
         }
     }
 
@@ -129,7 +145,7 @@ impl ComponentLaw {
             return (0.0, 0.0);
         }
         let (mut x, mut dx) = (0.0, 0.0);
-        for c in &self.components {
+        for c in self.components.iter().chain(&self.second_order) {
             let th = c.omega * t + c.phase;
             x += c.amplitude * th.cos();
             dx -= c.amplitude * c.omega * th.sin();
@@ -149,9 +165,13 @@ impl ComponentLaw {
         }
     }
 
-    /// A bound of |X|: sum |A_i| \[m\].
+    /// A bound of |X|: sum |A_i| \[m\], the second-order terms included.
     pub fn bound(&self) -> f64 {
-        self.components.iter().map(|c| c.amplitude.abs()).sum()
+        self.components
+            .iter()
+            .chain(&self.second_order)
+            .map(|c| c.amplitude.abs())
+            .sum()
     }
 }
 
@@ -516,6 +536,11 @@ impl PaddleLaw {
                     finite("components.amplitude", s.amplitude)?;
                     positive("components.omega", s.omega)?;
                     finite("components.phase", s.phase)?;
+                }
+                for s in &c.second_order {
+                    finite("second_order.amplitude", s.amplitude)?;
+                    positive("second_order.omega", s.omega)?;
+                    finite("second_order.phase", s.phase)?;
                 }
                 if let Some(d) = c.duration {
                     positive("duration", d)?;

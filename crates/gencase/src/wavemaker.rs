@@ -192,6 +192,16 @@ impl Ctx<'_> {
         .map_err(|e| self.wg("hs", e))
     }
 
+    /// The signal with its subharmonic correction when `second_order: true` (docs/physics.md
+    /// §8.6.8); its terms then enter the written signal, the resolved law and its range.
+    fn second_order(&self, w: &WaveSpec, sig: PaddleSignal) -> Result<PaddleSignal, CaseError> {
+        if !w.second_order() {
+            return Ok(sig);
+        }
+        sig.with_second_order(self.g)
+            .map_err(|e| self.wg("second_order", e))
+    }
+
     fn sampled(&self, sig: &PaddleSignal) -> Result<String, CaseError> {
         let samples = sig.sample(SIGNAL_DT).map_err(|e| self.wg("duration", e))?;
         Ok(signal_csv(&samples, self.wm))
@@ -280,6 +290,7 @@ impl Ctx<'_> {
                 duration: None,
                 ramp_time: w.ramp_periods() * t,
                 lever: Some(l),
+                second_order: Vec::new(),
             }),
         };
         let mut m = self.motion(MotionSource::Regular, law, (h, t), "height", None);
@@ -305,6 +316,7 @@ impl Ctx<'_> {
         let duration = w.duration.expect("validated");
         let sig = PaddleSignal::new(&comps, self.wm, d, g, duration, w.ramp.unwrap_or(2.0 * tp))
             .map_err(|e| self.wg("duration", e))?;
+        let sig = self.second_order(w, sig)?;
         let mut warnings = Vec::new();
         let repeat = n as f64 / (hi - lo);
         if spacing == Spacing::EqualFrequency && duration > repeat * (1.0 + 1e-9) {
@@ -344,6 +356,7 @@ impl Ctx<'_> {
         let sig = group
             .paddle_signal(self.wm, duration, w.ramp.unwrap_or(2.0 * tp))
             .map_err(|e| self.wg("duration", e))?;
+        let sig = self.second_order(w, sig)?;
         let law = PaddleLaw::Components(ComponentLaw::from_signal(&sig, self.lever));
         let signal = Some(self.sampled(&sig)?);
         let mut m = self.motion(
@@ -464,6 +477,11 @@ pub fn compile(
             m.range[1] + resolved.max_stroke,
         ];
         m.paddle.absorption = Some(resolved);
+        if matches!(&m.paddle.law, PaddleLaw::Components(c) if !c.second_order.is_empty()) {
+            m.warnings.push(
+                "flume.paddle.absorption: the target wave is the linear one: the correction's bound long waves are measured as an error and partly absorbed (docs/physics.md §8.6.8)".into(),
+            );
+        }
     }
     Ok(m)
 }

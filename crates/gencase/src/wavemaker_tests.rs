@@ -408,3 +408,167 @@ fn absorption_is_resolved_with_its_defaults_and_refused_where_it_cannot_work() {
     let e = err("    wave: {height: 0.2, period: 2.0}\n    absorption: {delay: 1}\n");
     assert!(e.message.contains("delay"), "{e}");
 }
+
+/// The columns of a `paddle_signal.csv` text.
+fn signal_rows(text: &str) -> Vec<(f64, f64)> {
+    text.lines()
+        .skip(1)
+        .map(|l| {
+            let (a, b) = l.split_once(',').unwrap();
+            (a.parse().unwrap(), b.parse().unwrap())
+        })
+        .collect()
+}
+
+/// `second_order: true` (docs/physics.md §8.6.8): the written `paddle_signal.csv` differs from
+/// the first-order one by the difference-frequency terms only. Over a common period on the
+/// plateau (20 s), the DFT of the difference at each difference frequency (multiples of
+/// df = 0.1 Hz, several pairs in each) equals the sum over its pairs of E e^{i phase}, E
+/// recomputed from the first-order case.yaml's components through
+/// `subharmonic::paddle_subharmonic`, within 2e-8 m (the CSV's 9 decimals); at the
+/// first-order frequencies the difference is under 2e-8 m; the resolved law's range grows by
+/// sum |E|, and the solver's law follows the CSV.
+#[test]
+fn second_order_adds_the_difference_frequency_terms_to_the_signal() {
+    use flume_core::wavegen::irregular::PaddleComponent;
+    use flume_core::wavegen::subharmonic::paddle_subharmonic;
+    use flume_core::wavegen::{transfer, Wavemaker};
+    let wave = |extra: &str| {
+        format!("    wave: {{kind: irregular, hs: 0.12, tp: 1.3, components: 8, f_min: 0.4, f_max: 1.2, seed: 5, duration: 24, ramp: 2{extra}}}\n")
+    };
+    let first = gen(&flume(0.03, &wave(""))).unwrap();
+    let second = gen(&flume(0.03, &wave(", second_order: true"))).unwrap();
+    let (d, g) = (1.4, 9.81);
+    let law = |r: &Generated| match &r.resolved.paddle.as_ref().unwrap().law {
+        PaddleLaw::Components(c) => c.clone(),
+        other => panic!("{other:?}"),
+    };
+    let (l1, l2) = (law(&first), law(&second));
+    assert!(l1.second_order.is_empty());
+    assert_eq!(l2.second_order.len(), 8 * 7 / 2);
+    assert_eq!(l1.components, l2.components);
+    // the expected terms from the first-order components alone
+    let comps: Vec<PaddleComponent> = l1
+        .components
+        .iter()
+        .map(|c| {
+            let k = flume_core::waves::wavenumber(c.omega, d, g);
+            let tf = transfer::piston(k * d);
+            PaddleComponent {
+                f: c.omega / (2.0 * PI),
+                omega: c.omega,
+                k,
+                wave_amplitude: c.amplitude * tf,
+                transfer: tf,
+                amplitude: c.amplitude,
+                phase: c.phase,
+            }
+        })
+        .collect();
+    let mut bins = [(0.0f64, 0.0f64); 8];
+    let mut total = 0.0;
+    for (i, n) in comps.iter().enumerate() {
+        for m in &comps[..i] {
+            let (n, m) = if n.omega > m.omega { (n, m) } else { (m, n) };
+            let e = paddle_subharmonic(Wavemaker::Piston, n, m, d, g);
+            let ph = n.phase - m.phase - PI / 2.0;
+            let bin = ((n.f - m.f) / 0.1).round() as usize;
+            bins[bin].0 += e * ph.cos();
+            bins[bin].1 += e * ph.sin();
+            total += e.abs();
+        }
+    }
+    let s1 = signal_rows(first.paddle_signal.as_deref().unwrap());
+    let s2 = signal_rows(second.paddle_signal.as_deref().unwrap());
+    assert_eq!(s1.len(), s2.len());
+    let window: Vec<(f64, f64)> = s1
+        .iter()
+        .zip(&s2)
+        .filter(|(a, _)| a.0 >= 2.0 - 1e-9 && a.0 < 22.0 - 1e-9)
+        .map(|(a, b)| (a.0, b.1 - a.1))
+        .collect();
+    assert_eq!(window.len(), 2000);
+    let dft = |f: f64| {
+        let (mut re, mut im) = (0.0, 0.0);
+        for &(t, x) in &window {
+            re += x * (2.0 * PI * f * t).cos();
+            im -= x * (2.0 * PI * f * t).sin();
+        }
+        let m = window.len() as f64;
+        (2.0 * re / m, 2.0 * im / m)
+    };
+    let mut largest = 0.0f64;
+    for (bin, want) in bins.iter().enumerate().skip(1) {
+        let got = dft(0.1 * bin as f64);
+        let err = (got.0 - want.0).hypot(got.1 - want.1);
+        largest = largest.max(want.0.hypot(want.1));
+        assert!(err < 2e-8, "df x {bin}: {got:?} vs {want:?}");
+    }
+    for c in &comps {
+        let (re, im) = dft(c.f);
+        assert!(re.hypot(im) < 2e-8, "f {}: {re} {im}", c.f);
+    }
+    eprintln!(
+        "second order through gencase: largest difference-frequency amplitude {:.3} mm, sum |E| {:.3} mm",
+        1e3 * largest,
+        1e3 * total
+    );
+    assert!(largest > 1e-4, "{largest}");
+    let r = |g: &Generated| g.resolved.paddle.as_ref().unwrap().law.range(None);
+    assert!((r(&second)[1] - r(&first)[1] - total).abs() < 1e-12);
+    // the solver's law is the written signal
+    let (_tmp, _rc, drive) = written(&second);
+    for &(t, x) in s2.iter().step_by(97) {
+        assert!((drive.position(t) - x).abs() < 1e-9, "t {t}");
+    }
+}
+
+/// `second_order` is refused with its file, line and field for a kind it does not apply to
+/// and for more components than its pairs allow; a flap takes it.
+#[test]
+fn second_order_is_checked_where_it_is_written() {
+    let file = Path::new("cases/bad.yaml");
+    let e = gen_at(
+        file,
+        &flume(
+            0.03,
+            "    wave:\n      kind: regular\n      height: 0.1\n      period: 1.3\n      second_order: true\n",
+        ),
+    )
+    .unwrap_err();
+    assert_eq!(e.file, file);
+    assert_eq!(
+        (e.line, e.field.as_str()),
+        (Some(14), "flume.paddle.wave.second_order"),
+        "{e}"
+    );
+    assert!(e.message.contains("irregular and focused"), "{e}");
+    let e = gen(&flume(
+        0.03,
+        "    wave: {kind: solitary, height: 0.2, second_order: false}\n",
+    ))
+    .unwrap_err();
+    assert_eq!(e.field, "flume.paddle.wave.second_order", "{e}");
+    let e = gen(&flume(
+        0.03,
+        "    wave:\n      kind: irregular\n      hs: 0.1\n      tp: 1.3\n      duration: 30\n      components: 201\n      second_order: true\n",
+    ))
+    .unwrap_err();
+    assert_eq!(
+        (e.line, e.field.as_str()),
+        (Some(15), "flume.paddle.wave.components"),
+        "{e}"
+    );
+    assert!(e.message.contains("at most 200"), "{e}");
+    // the focused default of 64 components is within the limit, a flap too
+    let g = gen(&flume(
+        0.03,
+        "    kind: flap\n    hinge: 0.0\n    wave: {kind: focused, amplitude: 0.08, tp: 1.3, focus_x: 6.0, focus_t: 12.0, second_order: true}\n",
+    ))
+    .unwrap();
+    let PaddleLaw::Components(c) = &g.resolved.paddle.as_ref().unwrap().law else {
+        panic!()
+    };
+    assert_eq!(c.second_order.len(), 64 * 63 / 2);
+    assert!(c.lever.is_some());
+}

@@ -826,6 +826,7 @@ mod tests {
             duration: None,
             ramp_time: 0.0,
             lever: None,
+            second_order: Vec::new(),
         });
         let target = TargetWave::new(&law, d, g).unwrap();
         let x = 2.0;

@@ -178,6 +178,10 @@ pub struct WaveSpec {
     /// The half-range of Goring's phase variable (solitary; default 3.8).
     #[serde(default)]
     pub xi_edge: Option<f64>,
+    /// The second-order subharmonic correction against spurious free long waves (irregular,
+    /// focused; default false; docs/physics.md §8.6.8).
+    #[serde(default)]
+    pub second_order: Option<bool>,
 }
 
 impl WaveSpec {
@@ -212,6 +216,7 @@ impl WaveSpec {
             ("focus_t", self.focus_t.is_some(), F),
             ("start", self.start.is_some(), S),
             ("xi_edge", self.xi_edge.is_some(), S),
+            ("second_order", self.second_order.is_some(), IF),
         ]
     }
 
@@ -241,6 +246,19 @@ impl WaveSpec {
     /// The regular wave's phase (default 0).
     pub fn phase(&self) -> f64 {
         self.phase.unwrap_or(0.0)
+    }
+
+    /// Whether the subharmonic correction is on (default false).
+    pub fn second_order(&self) -> bool {
+        self.second_order.unwrap_or(false)
+    }
+
+    /// The number of components (default 100 irregular, 64 focused).
+    pub fn component_count(&self) -> usize {
+        self.components.unwrap_or(match self.kind {
+            WaveKind::Focused => 64,
+            _ => 100,
+        })
     }
 
     /// The JONSWAP gamma (1 for Pierson-Moskowitz).
@@ -452,6 +470,15 @@ impl PaddleSpec {
             if n > 100_000 {
                 return err(&f("components"), format!("{n} components: at most 100000"));
             }
+        }
+        let most = crate::wavegen::subharmonic::MAX_SECOND_ORDER_COMPONENTS;
+        if w.second_order() && w.component_count() > most {
+            let n = w.component_count();
+            let key = if w.components.is_some() { "components" } else { "second_order" };
+            return err(
+                &f(key),
+                format!("`second_order: true` adds a term per pair of components: at most {most} components, got {n}"),
+            );
         }
         let order = w.order_for(self.kind);
         if !matches!(order, 1 | 2) {

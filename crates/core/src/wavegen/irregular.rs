@@ -4,6 +4,7 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use super::spectrum::Component;
+use super::subharmonic::{subharmonics, SubharmonicTerm};
 use super::transfer::Wavemaker;
 use super::{non_negative, positive, ramp, WaveGenError};
 use crate::waves::wavenumber;
@@ -50,6 +51,10 @@ pub struct PaddleSignal {
     pub duration: f64,
     /// Ramp time at each end \[s\] (0: none).
     pub ramp_time: f64,
+    /// The second-order subharmonic correction, one term per pair of components (empty: a
+    /// first-order signal; [`PaddleSignal::with_second_order`], docs/physics.md §8.6.8). Its
+    /// terms are added to X under the same ramps; [`PaddleSignal::eta`] stays linear.
+    pub second_order: Vec<SubharmonicTerm>,
 }
 
 impl PaddleSignal {
@@ -105,7 +110,17 @@ impl PaddleSignal {
             components: out,
             duration,
             ramp_time,
+            second_order: Vec::new(),
         })
+    }
+
+    /// The signal with its subharmonic correction against spurious free long waves
+    /// ([`super::subharmonic::subharmonics`]); `g` as in [`PaddleSignal::new`].
+    ///
+    /// Errors: more than [`super::subharmonic::MAX_SECOND_ORDER_COMPONENTS`] components.
+    pub fn with_second_order(mut self, g: f64) -> Result<Self, WaveGenError> {
+        self.second_order = subharmonics(&self.components, self.wavemaker, self.depth, g)?;
+        Ok(self)
     }
 
     /// The ramp factor F(t).
@@ -122,11 +137,17 @@ impl PaddleSignal {
         if f == 0.0 {
             return 0.0;
         }
-        f * self
+        let first: f64 = self
             .components
             .iter()
             .map(|c| c.amplitude * (c.omega * t + c.phase).cos())
-            .sum::<f64>()
+            .sum();
+        let second: f64 = self
+            .second_order
+            .iter()
+            .map(|c| c.amplitude * (c.omega * t + c.phase).cos())
+            .sum();
+        f * (first + second)
     }
 
     /// What the paddle is driven by at time `t`: the displacement \[m\] for a piston, the flap
@@ -135,7 +156,8 @@ impl PaddleSignal {
         self.wavemaker.output(self.displacement(t), self.depth)
     }
 
-    /// Linear far-field surface elevation at `x`, `t` \[m\] (no ramp, no evanescent modes).
+    /// Linear far-field surface elevation at `x`, `t` \[m\] (no ramp, no evanescent modes, no
+    /// second-order bound waves).
     pub fn eta(&self, x: f64, t: f64) -> f64 {
         self.components
             .iter()
@@ -143,9 +165,11 @@ impl PaddleSignal {
             .sum()
     }
 
-    /// The largest |X| the signal can reach, `sum_i |a_i / TF_i|` \[m\] (a bound).
+    /// The largest |X| the signal can reach, `sum_i |a_i / TF_i|` \[m\] (a bound), the
+    /// second-order terms' |E| included.
     pub fn max_excursion(&self) -> f64 {
-        self.components.iter().map(|c| c.amplitude.abs()).sum()
+        let first: f64 = self.components.iter().map(|c| c.amplitude.abs()).sum();
+        first + self.second_order.iter().map(|c| c.amplitude.abs()).sum::<f64>()
     }
 
     /// Samples `(t, output(t))` at `t = 0, dt, 2 dt, ...` up to `duration` inclusive.

@@ -1,8 +1,9 @@
 //! Host-side wave generation for a numerical flume (docs/physics.md §8.6): sea-state spectra
 //! and their discretisation ([`spectrum`]), first-order wavemaker transfer functions
 //! ([`transfer`]), the irregular paddle signal and its CSV text ([`irregular`]), Goring's
-//! solitary-wave piston trajectory ([`solitary`]) and a NewWave-type focused group
-//! ([`focused`]).
+//! solitary-wave piston trajectory ([`solitary`]), a NewWave-type focused group
+//! ([`focused`]) and the irregular signal's second-order subharmonic correction
+//! ([`subharmonic`]).
 //!
 //! Plain f64 numerics, not yet wired into the case file, gencase or the solver. Conventions as
 //! in [`crate::waves`]: x along the flume from the paddle's face at rest, z up, SI units.
@@ -11,6 +12,7 @@ pub mod focused;
 pub mod irregular;
 pub mod solitary;
 pub mod spectrum;
+pub mod subharmonic;
 pub mod transfer;
 
 pub use focused::FocusedGroup;
