@@ -474,7 +474,11 @@ impl PaddleSpec {
         let most = crate::wavegen::subharmonic::MAX_SECOND_ORDER_COMPONENTS;
         if w.second_order() && w.component_count() > most {
             let n = w.component_count();
-            let key = if w.components.is_some() { "components" } else { "second_order" };
+            let key = if w.components.is_some() {
+                "components"
+            } else {
+                "second_order"
+            };
             return err(
                 &f(key),
                 format!("`second_order: true` adds a term per pair of components: at most {most} components, got {n}"),

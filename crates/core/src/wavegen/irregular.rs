@@ -169,7 +169,12 @@ impl PaddleSignal {
     /// second-order terms' |E| included.
     pub fn max_excursion(&self) -> f64 {
         let first: f64 = self.components.iter().map(|c| c.amplitude.abs()).sum();
-        first + self.second_order.iter().map(|c| c.amplitude.abs()).sum::<f64>()
+        first
+            + self
+                .second_order
+                .iter()
+                .map(|c| c.amplitude.abs())
+                .sum::<f64>()
     }
 
     /// Samples `(t, output(t))` at `t = 0, dt, 2 dt, ...` up to `duration` inclusive.

@@ -85,7 +85,10 @@ fn bound_wave_tends_to_the_set_down_and_is_symmetric() {
         let k = kd / d;
         let want = -1.5 / (k * k * d.powi(3));
         let got = set_down(k, d, G);
-        assert!((got / want - 1.0).abs() < kd * kd, "kd {kd}: {got} vs {want}");
+        assert!(
+            (got / want - 1.0).abs() < kd * kd,
+            "kd {kd}: {got} vs {want}"
+        );
     }
 }
 
@@ -113,7 +116,8 @@ fn bound_wave_satisfies_the_free_surface_conditions() {
     let aa = n.2 * m.2;
     let period = 20.0;
     let samples = 2000;
-    let (mut ts, mut forcing, mut lhs, mut eta2, mut want) = (vec![], vec![], vec![], vec![], vec![]);
+    let (mut ts, mut forcing, mut lhs, mut eta2, mut want) =
+        (vec![], vec![], vec![], vec![], vec![]);
     for i in 0..samples {
         let t = period * i as f64 / samples as f64;
         // at x = 0, z = 0: per component the phase psi = -omega t - alpha, and
@@ -310,15 +314,9 @@ fn subharmonic_terms_of_a_signal() {
     assert_eq!(sig.eta(1.0, 30.0), first.eta(1.0, 30.0));
     // N (N - 1) / 2 terms; the limit
     let spec = crate::wavegen::Jonswap::new(0.1, 1.5, 3.3).unwrap();
-    let comps = crate::wavegen::discretise(
-        &spec,
-        0.3,
-        2.3,
-        40,
-        crate::wavegen::Spacing::EqualEnergy,
-        3,
-    )
-    .unwrap();
+    let comps =
+        crate::wavegen::discretise(&spec, 0.3, 2.3, 40, crate::wavegen::Spacing::EqualEnergy, 3)
+            .unwrap();
     let s = PaddleSignal::new(&comps, Wavemaker::Piston, 0.7, G, 60.0, 5.0)
         .unwrap()
         .with_second_order(G)
