@@ -335,3 +335,58 @@ fn subharmonic_terms_of_a_signal() {
     let s = PaddleSignal::new(&many, Wavemaker::Piston, 0.7, G, 60.0, 5.0).unwrap();
     assert!(s.with_second_order(G).is_err());
 }
+
+/// The approximation of weighing the flux uniformly over the depth (docs/physics.md §8.6.8,
+/// left out (ii)), measured: E from projecting the paddle condition's difference-frequency
+/// part `X2_t - X1 phi1_xx - phi2b_x` on the free long wave's profile cosh(kappa (z + d))
+/// (by quadrature; what removes the free progressive wave exactly, the first-order evanescent
+/// modes still left out) lies within 0.5 % of [`paddle_subharmonic`]'s for pairs between
+/// 0.55 and 1.0 Hz on 0.5 and 0.7 m (measured: 0.02 % for the test pair, 0.30 % for 1.0 and
+/// 0.7 Hz on 0.7 m).
+#[test]
+fn uniform_weight_is_close_to_the_projection_on_the_free_long_wave() {
+    for (d, fn_, fm) in [
+        (0.5, 0.65, 0.55),
+        (0.5, 0.9, 0.8),
+        (0.7, 1.0, 0.7),
+        (0.7, 0.8, 0.75),
+    ] {
+        let c = [
+            Component {
+                f: fn_,
+                df: 0.05,
+                amplitude: 0.03,
+                phase: 0.0,
+            },
+            Component {
+                f: fm,
+                df: 0.05,
+                amplitude: 0.03,
+                phase: 0.0,
+            },
+        ];
+        let sig = PaddleSignal::new(&c, Wavemaker::Piston, d, G, 100.0, 5.0).unwrap();
+        let (n, m) = (&sig.components[0], &sig.components[1]);
+        let e = paddle_subharmonic(Wavemaker::Piston, n, m, d, G);
+        let b = bound_long_wave(n.omega, n.k, m.omega, m.k, d, G);
+        let kappa = wavenumber(b.omega, d, G);
+        let aa = n.wave_amplitude * m.wave_amplitude;
+        // coefficients of cos(theta_n - theta_m) over the height s = d + z above the bed
+        let bound = |s: f64| b.potential * aa * b.k * (b.k * s).cosh() / (b.k * d).cosh();
+        // -X1 phi1_xx: phi1_xx = (g a_j / omega_j) k_j^2 C_j(s) cos(theta_j) at x = 0
+        let c_j = |k: f64, s: f64| (k * s).cosh() / (k * d).cosh();
+        let taylor = |s: f64| {
+            -0.5 * (n.amplitude * G * m.wave_amplitude / m.omega * m.k * m.k * c_j(m.k, s)
+                + m.amplitude * G * n.wave_amplitude / n.omega * n.k * n.k * c_j(n.k, s))
+        };
+        let w = |s: f64| (kappa * s).cosh();
+        let num = simpson(|s| (bound(s) - taylor(s)) * w(s), 0.0, d, 2000);
+        let projected = num / (b.omega * simpson(w, 0.0, d, 2000));
+        let rel = (projected / e - 1.0).abs();
+        eprintln!(
+            "d {d} m, f {fn_}/{fm} Hz: E {e:.6e} m, projected {projected:.6e} m ({:.3} %)",
+            100.0 * rel
+        );
+        assert!(rel < 5e-3, "d {d} f {fn_} {fm}: {projected} vs {e} ({rel})");
+    }
+}
