@@ -33,3 +33,5 @@ flume:
       spacing: equal_frequency
       duration: 40.0
       ramp: 2.6
+      # second_order: true  # the subharmonic correction against spurious free long waves
+      #                     (docs/physics.md §8.6.8; at most 200 components)

@@ -310,7 +310,7 @@ impl Ctx<'_> {
             SpacingKind::EqualFrequency => Spacing::EqualFrequency,
             SpacingKind::EqualEnergy => Spacing::EqualEnergy,
         };
-        let n = w.components.unwrap_or(100);
+        let n = w.component_count();
         let comps = discretise(&s, lo, hi, n, spacing, w.seed.unwrap_or(1))
             .map_err(|e| self.wg("f_min", e))?;
         let duration = w.duration.expect("validated");
@@ -349,7 +349,7 @@ impl Ctx<'_> {
         let s = self.spectrum(w, w.hs.unwrap_or(1.0), tp)?;
         let [lo, hi] = w.band(tp);
         let (xf, tf) = (w.focus_x.expect("validated"), w.focus_t.expect("validated"));
-        let n = w.components.unwrap_or(64);
+        let n = w.component_count();
         let group = FocusedGroup::new(&s, lo, hi, n, a, xf, tf, d, g)
             .map_err(|e| self.wg("amplitude", e))?;
         let duration = w.duration.unwrap_or(2.0 * tf);
