@@ -307,12 +307,17 @@ pub enum TargetWave {
         height: f64,
     },
     /// A sum of components: `eta = F(t) sum_i a_i cos(omega_i t + phi_i + pi/2 - k_i x)`,
-    /// `a_i = A_i m1(k_i d)`.
+    /// `a_i = A_i m1(k_i d)`; with the law's second-order correction, plus the pairs' bound
+    /// long waves (docs/physics.md §8.6.8).
     Components {
         /// The law (its envelope).
         law: ComponentLaw,
         /// Per component: elevation amplitude a_i \[m\] and wavenumber k_i [1/m].
         waves: Vec<(f64, f64)>,
+        /// Per pair (n, m), omega_n > omega_m, for a law with a second-order correction (else
+        /// empty): the bound long wave `b cos(w t + p - q x)` as `[b, w, p, q]`, b = G a_n a_m
+        /// \[m\], w = omega_n - omega_m, p = phi_n - phi_m, q = k_n - k_m.
+        bound: Vec<[f64; 4]>,
     },
     /// Goring's solitary wave and its start time.
     Solitary(GoringPaddle, f64),
@@ -341,7 +346,7 @@ impl TargetWave {
                         hinge_height: depth - l,
                     },
                 };
-                let waves = c
+                let waves: Vec<(f64, f64)> = c
                     .components
                     .iter()
                     .map(|s| {
@@ -349,9 +354,15 @@ impl TargetWave {
                         (s.amplitude * wm.height_over_stroke(k, depth), k)
                     })
                     .collect();
+                let bound = if c.second_order.is_empty() {
+                    Vec::new()
+                } else {
+                    bound_waves(&c.components, &waves, depth, g)
+                };
                 Some(TargetWave::Components {
                     law: c.clone(),
                     waves,
+                    bound,
                 })
             }
             PaddleLaw::Solitary(s) => s.paddle().ok().map(|p| TargetWave::Solitary(p, s.start)),
@@ -363,7 +374,7 @@ impl TargetWave {
     /// a_i \[m\]); none for the other laws.
     pub fn components(&self) -> Option<Vec<(f64, f64)>> {
         match self {
-            TargetWave::Components { law, waves } => Some(
+            TargetWave::Components { law, waves, .. } => Some(
                 law.components
                     .iter()
                     .zip(waves)
@@ -387,7 +398,7 @@ impl TargetWave {
                 };
                 f * eta
             }
-            TargetWave::Components { law, waves } => {
+            TargetWave::Components { law, waves, bound } => {
                 let f = law.envelope(t).0;
                 if f == 0.0 {
                     return 0.0;
@@ -400,11 +411,44 @@ impl TargetWave {
                         a * (c.omega * t + c.phase + std::f64::consts::FRAC_PI_2 - k * x).cos()
                     })
                     .sum();
-                f * sum
+                let long: f64 = bound
+                    .iter()
+                    .map(|[b, w, p, q]| b * (w * t + p - q * x).cos())
+                    .sum();
+                f * (sum + long)
             }
             TargetWave::Solitary(p, start) => p.eta(x, t - start),
         }
     }
+}
+
+/// The bound long waves of every pair of `components` (with their elevation amplitudes and
+/// wavenumbers `waves`) on `depth` under `g`, as [`TargetWave::Components`] holds them.
+fn bound_waves(
+    components: &[SignalComponent],
+    waves: &[(f64, f64)],
+    depth: f64,
+    g: f64,
+) -> Vec<[f64; 4]> {
+    let mut out = Vec::new();
+    for i in 0..components.len() {
+        for j in 0..i {
+            let (n, m) = if components[i].omega > components[j].omega {
+                (i, j)
+            } else {
+                (j, i)
+            };
+            let (cn, cm) = (&components[n], &components[m]);
+            if cn.omega == cm.omega {
+                continue;
+            }
+            let ((an, kn), (am, km)) = (waves[n], waves[m]);
+            let b =
+                crate::wavegen::subharmonic::bound_long_wave(cn.omega, kn, cm.omega, km, depth, g);
+            out.push([b.elevation * an * am, b.omega, cn.phase - cm.phase, b.k]);
+        }
+    }
+    out
 }
 
 impl Drive {
@@ -634,6 +678,51 @@ mod tests {
             ramp_time: 0.0,
         });
         assert!(TargetWave::new(&file, d, g).is_none());
+    }
+
+    /// With the second-order correction the target adds each pair's bound long wave
+    /// `G a_n a_m cos((omega_n - omega_m) t + phi_n - phi_m - (k_n - k_m) x)` to wavegen's
+    /// linear elevation (to 1e-12 m), for a piston and a flap; the correction's terms move the
+    /// paddle but are not taken for free waves.
+    #[test]
+    fn the_target_adds_the_bound_long_waves_of_a_second_order_law() {
+        use crate::wavegen::subharmonic::bound_long_wave;
+        let (d, g) = (0.5, 9.81);
+        let s = Jonswap::new(0.08, 1.6, 3.3).unwrap();
+        let comps = discretise(&s, 0.4, 1.2, 6, Spacing::EqualFrequency, 4).unwrap();
+        for wm in [Wavemaker::Piston, Wavemaker::Flap { hinge_height: 0.05 }] {
+            let sig = PaddleSignal::new(&comps, wm, d, g, 40.0, 3.0)
+                .unwrap()
+                .with_second_order(g)
+                .unwrap();
+            let lever = match wm {
+                Wavemaker::Piston => None,
+                Wavemaker::Flap { hinge_height } => Some(d - hinge_height),
+            };
+            let law = ComponentLaw::from_signal(&sig, lever);
+            assert_eq!(law.second_order.len(), 15);
+            let target = TargetWave::new(&PaddleLaw::Components(law.clone()), d, g).unwrap();
+            for i in 0..40 {
+                let (x, t) = (0.13 * i as f64, 5.0 + 0.61 * i as f64);
+                let mut long = 0.0;
+                for (a, n) in sig.components.iter().enumerate() {
+                    for m in &sig.components[..a] {
+                        let (n, m) = if n.omega > m.omega { (n, m) } else { (m, n) };
+                        let b = bound_long_wave(n.omega, n.k, m.omega, m.k, d, g);
+                        let th = (n.omega - m.omega) * t + n.phase - m.phase - (n.k - m.k) * x;
+                        long += b.elevation * n.wave_amplitude * m.wave_amplitude * th.cos();
+                    }
+                }
+                let want = sig.eta(x, t) + long;
+                assert!(
+                    (target.eta(x, t) - want).abs() < 1e-12,
+                    "{wm:?} x {x} t {t}"
+                );
+            }
+            assert_eq!(target.components().unwrap().len(), 6);
+            let (x, dx) = law.displacement(20.0);
+            assert!((x - sig.displacement(20.0)).abs() < 1e-12 && dx.is_finite());
+        }
     }
 
     #[test]

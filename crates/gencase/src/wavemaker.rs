@@ -477,11 +477,6 @@ pub fn compile(
             m.range[1] + resolved.max_stroke,
         ];
         m.paddle.absorption = Some(resolved);
-        if matches!(&m.paddle.law, PaddleLaw::Components(c) if !c.second_order.is_empty()) {
-            m.warnings.push(
-                "flume.paddle.absorption: the target wave is the linear one: the correction's bound long waves are measured as an error and partly absorbed (docs/physics.md §8.6.8)".into(),
-            );
-        }
     }
     Ok(m)
 }
