@@ -192,6 +192,16 @@ impl Ctx<'_> {
         .map_err(|e| self.wg("hs", e))
     }
 
+    /// The signal with its subharmonic correction when `second_order: true` (docs/physics.md
+    /// §8.6.8); its terms then enter the written signal, the resolved law and its range.
+    fn second_order(&self, w: &WaveSpec, sig: PaddleSignal) -> Result<PaddleSignal, CaseError> {
+        if !w.second_order() {
+            return Ok(sig);
+        }
+        sig.with_second_order(self.g)
+            .map_err(|e| self.wg("second_order", e))
+    }
+
     fn sampled(&self, sig: &PaddleSignal) -> Result<String, CaseError> {
         let samples = sig.sample(SIGNAL_DT).map_err(|e| self.wg("duration", e))?;
         Ok(signal_csv(&samples, self.wm))
@@ -280,6 +290,7 @@ impl Ctx<'_> {
                 duration: None,
                 ramp_time: w.ramp_periods() * t,
                 lever: Some(l),
+                second_order: Vec::new(),
             }),
         };
         let mut m = self.motion(MotionSource::Regular, law, (h, t), "height", None);
@@ -299,12 +310,13 @@ impl Ctx<'_> {
             SpacingKind::EqualFrequency => Spacing::EqualFrequency,
             SpacingKind::EqualEnergy => Spacing::EqualEnergy,
         };
-        let n = w.components.unwrap_or(100);
+        let n = w.component_count();
         let comps = discretise(&s, lo, hi, n, spacing, w.seed.unwrap_or(1))
             .map_err(|e| self.wg("f_min", e))?;
         let duration = w.duration.expect("validated");
         let sig = PaddleSignal::new(&comps, self.wm, d, g, duration, w.ramp.unwrap_or(2.0 * tp))
             .map_err(|e| self.wg("duration", e))?;
+        let sig = self.second_order(w, sig)?;
         let mut warnings = Vec::new();
         let repeat = n as f64 / (hi - lo);
         if spacing == Spacing::EqualFrequency && duration > repeat * (1.0 + 1e-9) {
@@ -337,13 +349,14 @@ impl Ctx<'_> {
         let s = self.spectrum(w, w.hs.unwrap_or(1.0), tp)?;
         let [lo, hi] = w.band(tp);
         let (xf, tf) = (w.focus_x.expect("validated"), w.focus_t.expect("validated"));
-        let n = w.components.unwrap_or(64);
+        let n = w.component_count();
         let group = FocusedGroup::new(&s, lo, hi, n, a, xf, tf, d, g)
             .map_err(|e| self.wg("amplitude", e))?;
         let duration = w.duration.unwrap_or(2.0 * tf);
         let sig = group
             .paddle_signal(self.wm, duration, w.ramp.unwrap_or(2.0 * tp))
             .map_err(|e| self.wg("duration", e))?;
+        let sig = self.second_order(w, sig)?;
         let law = PaddleLaw::Components(ComponentLaw::from_signal(&sig, self.lever));
         let signal = Some(self.sampled(&sig)?);
         let mut m = self.motion(
