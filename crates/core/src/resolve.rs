@@ -196,6 +196,30 @@ impl Estimates {
     }
 }
 
+/// The flume's plane beach in `case.yaml`: its surface (the bed's interface, z = 0 on the flat
+/// bed) rises from the toe at `slope` over `length` (docs/physics.md §9.10).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ResolvedBeach {
+    /// The toe `[x, z]` [m]: where the beach's surface leaves the flat bed.
+    pub toe: [f64; 2],
+    /// Slope rise/run (0.1 for 1:10).
+    pub slope: f64,
+    /// Horizontal length [m]; past it the bed continues level at the beach's top.
+    pub length: f64,
+}
+
+impl ResolvedBeach {
+    /// The beach of a `flume:` section (None without a beach: length 0).
+    pub fn of_flume(f: &crate::case::FlumeSpec) -> Option<Self> {
+        (f.beach.length > 0.0).then_some(Self {
+            toe: [f.flat_length, 0.0],
+            slope: f.beach.slope,
+            length: f.beach.length,
+        })
+    }
+}
+
 /// A case with every default filled in, plus what gencase derived.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -230,6 +254,10 @@ pub struct ResolvedCase {
     /// The named bodies and their particles (absent from the file when there are none).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub bodies: Vec<ResolvedBody>,
+    /// The flume's plane beach, where gencase built one (absent for a free geometry and from
+    /// older files): what post's run-up measure takes its slope from.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub beach: Option<ResolvedBeach>,
     /// Particle counts.
     pub counts: Counts,
     /// Resource estimates.
@@ -325,6 +353,15 @@ impl ResolvedCase {
         }
         self.counts.validate(path, text)?;
         self.check_bodies(path, text)?;
+        if let Some(b) = &self.beach {
+            if !(b.toe.iter().all(|v| v.is_finite()) && b.length.is_finite() && b.length > 0.0) {
+                return err(
+                    "beach",
+                    "expected a finite toe [x, z] and a length > 0".into(),
+                );
+            }
+            positive("beach.slope", b.slope)?;
+        }
         let inside = !self.particles.as_os_str().is_empty()
             && self
                 .particles

@@ -21,7 +21,8 @@ use flume_core::layout::CaseDir;
 use flume_core::manifest::{Manifest, ROOT_ENTRY};
 use flume_core::particles::{Kind, ParticleSet};
 use flume_core::resolve::{
-    Counts, Derived, Estimates, ResolvedCase, CONVENTIONS, RESOLVED_FORMAT, RESOLVED_VERSION,
+    Counts, Derived, Estimates, ResolvedBeach, ResolvedCase, CONVENTIONS, RESOLVED_FORMAT,
+    RESOLVED_VERSION,
 };
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -244,6 +245,7 @@ pub fn generate_with(
         still_water_level: still,
         damping: case.damping,
         bodies,
+        beach: case.flume.as_ref().and_then(ResolvedBeach::of_flume),
         counts,
         estimates: Estimates::compute(counts.total, &case.run),
         particles: CaseDir::initial_particles_rel().to_path_buf(),

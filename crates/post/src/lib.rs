@@ -31,6 +31,7 @@ pub mod reflection;
 pub mod reflection_irregular;
 pub mod report;
 pub mod report_json;
+pub mod runup;
 pub mod sample;
 pub mod solver_gauges;
 pub mod spectrum;

@@ -6,6 +6,7 @@ mod loads_stage;
 mod outputs;
 mod plots;
 mod report_inputs;
+mod runup_stage;
 mod summary;
 mod waves;
 
@@ -14,6 +15,7 @@ use loads_stage::*;
 use outputs::*;
 use plots::*;
 use report_inputs::*;
+use runup_stage::*;
 use summary::*;
 use waves::*;
 
@@ -213,6 +215,7 @@ fn run_lines(opts: &Options, lines_path: &Path) -> Result<Summary, PostError> {
         reflection,
     } = wave_stats(&inp, &src, &mut notes)?;
     let loads = loads_stage(&inp, &src, &mut notes)?;
+    let runup = runup_stage(&inp, &src, &mut notes)?;
     let out_dir = output_dir(opts, &lines_path, &inp);
     if let (Some(spec), Some(rd)) = (&inp.lf.report, report_data.as_mut()) {
         add_comparison(opts, &inp.dir, spec, rd, &out_dir);
@@ -227,6 +230,9 @@ fn run_lines(opts: &Options, lines_path: &Path) -> Result<Summary, PostError> {
         files.push(write_irregular_reflection(&out_dir, r, sep)?);
     }
     files.extend(write_loads(&out_dir, &loads, sep, inp.lf.plots)?);
+    if let Some(r) = &runup {
+        files.extend(write_runup(&out_dir, r, sep, inp.lf.plots)?);
+    }
     if inp.lf.paraview {
         files.push(write_paraview(&inp, &out_dir, &overlays)?);
     }
@@ -254,6 +260,9 @@ fn run_lines(opts: &Options, lines_path: &Path) -> Result<Summary, PostError> {
         report.push_str(&irregular_reflection_summary(r));
     }
     report.push_str(&loads_summary(&loads));
+    if let Some(r) = &runup {
+        report.push_str(&runup_summary(r));
+    }
     let p = out_dir.join("summary.txt");
     flume_core::fsio::write_string_atomic(&p, &report).map_err(|source| PostError::Io {
         path: p.clone(),

@@ -16,6 +16,7 @@
 //! waves: {probes: gauges, window: [end - 7, end]}   # or [10, 17], or `steady` per gauge
 //! crests: [{time: end - 0.22, x_range: [0.5, 10.5]}]  # or 16.78, or `end`
 //! report: {time: end - 0.22, x_range: [0.5, 10.5], gauges: gauges, reflection_x: 11}
+//! runup: {}              # the run-up on the case's beach (or {toe: [8, 0], slope: 0.1, ...})
 //! ```
 //!
 //! Times ([`TimeRef`]) and windows ([`WindowSpec`]) can be relative to the run's end (`end`,
@@ -28,10 +29,12 @@
 
 mod expand;
 mod report_spec;
+mod runup_spec;
 mod schema;
 mod validate;
 
 pub use expand::*;
+pub use runup_spec::*;
 pub use schema::*;
 pub use validate::*;
 

@@ -110,6 +110,10 @@ pub struct LinesFile {
     /// wherever the run has them.
     #[serde(default)]
     pub loads: Option<LoadsSpec>,
+    /// The run-up on a plane slope, each frame's shoreline and the maximum against Synolakis'
+    /// law (`runup: {}` for a flume's beach; docs/physics.md §9.10).
+    #[serde(default)]
+    pub runup: Option<RunupSpec>,
 }
 
 /// `loads:`: how the load time series are analysed (docs/programs.md, post's loads).

@@ -31,10 +31,18 @@ pub fn validate(lf: &LinesFile, src: &Source) -> Result<(), CaseError> {
     if let Some(l) = &lf.loads {
         check_loads(l, src)?;
     }
-    if lf.probes.is_empty() && lf.crests.is_empty() && lf.report.is_none() && lf.loads.is_none() {
+    if let Some(r) = &lf.runup {
+        check_runup(r, src)?;
+    }
+    if lf.probes.is_empty()
+        && lf.crests.is_empty()
+        && lf.report.is_none()
+        && lf.loads.is_none()
+        && lf.runup.is_none()
+    {
         return Err(src.err(
             "probes",
-            "no probe sets: add at least one under `probes:` (or a `crests:` entry)",
+            "no probe sets: add at least one under `probes:` (or a `crests:` or `runup:` entry)",
         ));
     }
     check_set_names(&lf.probes, src)?;

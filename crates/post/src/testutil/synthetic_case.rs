@@ -46,6 +46,7 @@ pub fn case(dp: f64, depth: f64, domain: BoxSpec) -> ResolvedCase {
         still_water_level: Some(depth),
         damping: None,
         bodies: Vec::new(),
+        beach: None,
         counts: Counts {
             fluid: 1,
             fixed: 0,

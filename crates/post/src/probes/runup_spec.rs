@@ -1,0 +1,188 @@
+//! The `runup:` section: where the beach's slope is, the still-water level the run-up is
+//! measured from, the incident wave's height for Synolakis' law, and the shoreline rule's two
+//! lengths (docs/physics.md §9.10). Every key defaults from the case, so a flume with a beach
+//! needs only `runup: {}`.
+//!
+//! ```yaml
+//! runup: {}                                  # a flume's beach, its still water and solitary wave
+//! runup: {toe: [8, 0], slope: 0.1, still_level: 0.5, height: 0.025, band_dp: 2, gap_h: 2}
+//! ```
+
+use super::*;
+use flume_core::case::CaseError;
+use flume_core::paddle::PaddleLaw;
+use flume_core::ResolvedCase;
+use serde::Deserialize;
+
+/// `runup:` as written in the probes file; every key is optional.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RunupSpec {
+    /// The slope's toe `[x, z]` [m], where the plane slope leaves the bed (default the
+    /// case's beach toe, `case.yaml`'s `beach.toe`). It must lie under the still water.
+    pub toe: Option<[f64; 2]>,
+    /// The slope, rise/run: 0.1 for 1:10 (default the case's beach).
+    pub slope: Option<f64>,
+    /// The still-water level z [m] the run-up is measured from (default the case's).
+    pub still_level: Option<f64>,
+    /// The incident solitary wave's height H [m] for Synolakis' law (default the paddle's
+    /// wave when it is solitary; otherwise without it no law is compared).
+    pub height: Option<f64>,
+    /// How far from the slope's surface a fluid particle counts as wetting it, in dp
+    /// (default 2).
+    pub band_dp: Option<f64>,
+    /// The largest gap along the slope between wetting particles that still joins them to
+    /// the water, in h (default 2: the kernel's support); past a wider gap particles are
+    /// splashes.
+    pub gap_h: Option<f64>,
+}
+
+/// Default [`RunupSpec::band_dp`].
+pub const RUNUP_BAND_DP: f64 = 2.0;
+/// Default [`RunupSpec::gap_h`].
+pub const RUNUP_GAP_H: f64 = 2.0;
+
+/// Where the incident wave height of [`RunupSetup`] came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum HeightSource {
+    /// `runup.height`.
+    Given,
+    /// The paddle's solitary wave (`case.yaml`'s `paddle.law.solitary.height`).
+    SolitaryPaddle,
+}
+
+/// `runup:` resolved against the case: every length in metres.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunupSetup {
+    /// The slope's toe `[x, z]` [m].
+    pub toe: [f64; 2],
+    /// Rise/run.
+    pub slope: f64,
+    /// Still-water level [m].
+    pub still_level: f64,
+    /// Depth at the toe, still level - toe z [m].
+    pub depth: f64,
+    /// The incident wave height [m] and where it came from (None: no law is compared).
+    pub height: Option<(f64, HeightSource)>,
+    /// The wetting band's width [m].
+    pub band: f64,
+    /// The largest joining gap [m].
+    pub gap: f64,
+    /// The particle spacing [m].
+    pub dp: f64,
+}
+
+/// Checks `runup:`'s values that need no case: finite numbers, a positive slope, height,
+/// band and gap.
+pub fn check_runup(r: &RunupSpec, src: &Source) -> Result<(), CaseError> {
+    if let Some(t) = r.toe {
+        if !t.iter().all(|v| v.is_finite()) {
+            return Err(src.err(
+                "runup.toe",
+                format!(
+                    "expected finite [x, z] [m], got [{}, {}]",
+                    num(t[0]),
+                    num(t[1])
+                ),
+            ));
+        }
+    }
+    if let Some(z) = r.still_level {
+        if !z.is_finite() {
+            return Err(src.err(
+                "runup.still_level",
+                format!("expected a finite level z [m], got {}", num(z)),
+            ));
+        }
+    }
+    for (field, v, what) in [
+        (
+            "runup.slope",
+            r.slope,
+            "a slope rise/run > 0 (0.1 for 1:10)",
+        ),
+        ("runup.height", r.height, "a wave height H > 0 [m]"),
+        ("runup.band_dp", r.band_dp, "a band width > 0 in dp"),
+        ("runup.gap_h", r.gap_h, "a gap > 0 in h"),
+    ] {
+        if let Some(v) = v {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(src.err(field, format!("expected {what}, got {}", num(v))));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Resolves `runup:` against the case: the toe, slope and still level from the case's beach
+/// and still water where not given (an error naming the key when the case has none), the
+/// height from a solitary paddle; the toe must lie under the still water.
+pub fn resolve_runup(
+    r: &RunupSpec,
+    case: &ResolvedCase,
+    src: &Source,
+) -> Result<RunupSetup, CaseError> {
+    let no_beach = |key: &str| {
+        src.err(
+            &format!("runup.{key}"),
+            format!(
+                "the case has no beach (its case.yaml records none: a `geometry:` case, or one written before gencase recorded the beach): give runup.{key}"
+            ),
+        )
+    };
+    let toe = match (r.toe, case.beach) {
+        (Some(t), _) => t,
+        (None, Some(b)) => b.toe,
+        (None, None) => return Err(no_beach("toe")),
+    };
+    let slope = match (r.slope, case.beach) {
+        (Some(s), _) => s,
+        (None, Some(b)) => b.slope,
+        (None, None) => return Err(no_beach("slope")),
+    };
+    let still_level = match (r.still_level, case.still_water_level) {
+        (Some(z), _) | (None, Some(z)) => z,
+        (None, None) => {
+            return Err(src.err(
+                "runup.still_level",
+                "the case has no still-water level: give runup.still_level [m]",
+            ))
+        }
+    };
+    let depth = still_level - toe[1];
+    if !(depth > 0.0) {
+        let key = if r.toe.is_some() {
+            "runup.toe"
+        } else {
+            "runup.still_level"
+        };
+        return Err(src.err(
+            key,
+            format!(
+                "the toe (z = {} m) must lie under the still water (z = {} m): the run-up is measured from water that covers it",
+                num(toe[1]),
+                num(still_level)
+            ),
+        ));
+    }
+    let solitary = case.paddle.as_ref().and_then(|p| match &p.law {
+        PaddleLaw::Solitary(s) => Some(s.height),
+        _ => None,
+    });
+    let height = match (r.height, solitary) {
+        (Some(h), _) => Some((h, HeightSource::Given)),
+        (None, Some(h)) => Some((h, HeightSource::SolitaryPaddle)),
+        (None, None) => None,
+    };
+    let h = case.derived.h;
+    Ok(RunupSetup {
+        toe,
+        slope,
+        still_level,
+        depth,
+        height,
+        band: r.band_dp.unwrap_or(RUNUP_BAND_DP) * case.dp,
+        gap: r.gap_h.unwrap_or(RUNUP_GAP_H) * h,
+        dp: case.dp,
+    })
+}
