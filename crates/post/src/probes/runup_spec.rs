@@ -186,3 +186,113 @@ pub fn resolve_runup(
         dp: case.dp,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use flume_core::case::BoxSpec;
+    use flume_core::paddle::{MotionSource, PaddleKind, SolitaryLaw};
+    use flume_core::resolve::{PaddleMotion, ResolvedBeach};
+    use std::path::Path;
+
+    /// A flume case: dp 0.01, still water 0.15 m, a 1:10 beach from x = 0.45 m and a
+    /// solitary paddle of H = 0.009 m.
+    fn beach_case() -> ResolvedCase {
+        let mut c = crate::testutil::case(
+            0.01,
+            0.15,
+            BoxSpec {
+                min: [-0.1, -0.05],
+                max: [2.5, 0.4],
+            },
+        );
+        c.beach = Some(ResolvedBeach {
+            toe: [0.45, 0.0],
+            slope: 0.1,
+            length: 2.0,
+        });
+        c.paddle = Some(PaddleMotion {
+            x0: 0.0,
+            kind: PaddleKind::Piston,
+            hinge: None,
+            source: MotionSource::Solitary,
+            law: PaddleLaw::Solitary(SolitaryLaw {
+                height: 0.009,
+                depth: 0.15,
+                g: 9.81,
+                xi_edge: 3.0,
+                start: 0.0,
+            }),
+            wave_height: 0.009,
+            period: 3.5,
+            depth: 0.15,
+            wavelength: 4.0,
+            k: 1.5,
+            absorption: None,
+        });
+        c
+    }
+
+    /// The setup of the probes file `text` against `case`, or its error.
+    fn setup(text: &str, case: &ResolvedCase) -> Result<RunupSetup, CaseError> {
+        let file = Path::new("lines.yaml");
+        let lf: LinesFile = flume_core::case::parse_yaml(file, text)?;
+        let src = Source { file, text };
+        validate(&lf, &src)?;
+        resolve_runup(&lf.runup.expect("a runup section"), case, &src)
+    }
+
+    #[test]
+    fn an_empty_section_takes_the_beach_the_still_water_and_the_solitary_wave_from_the_case() {
+        let case = beach_case();
+        let s = setup("runup: {}\n", &case).unwrap();
+        assert_eq!((s.toe, s.slope, s.still_level), ([0.45, 0.0], 0.1, 0.15));
+        assert!((s.depth - 0.15).abs() < 1e-12);
+        assert_eq!(s.height, Some((0.009, HeightSource::SolitaryPaddle)));
+        assert!((s.band - 0.02).abs() < 1e-12);
+        assert!((s.gap - 2.0 * case.derived.h).abs() < 1e-12);
+        // given keys win
+        let s = setup(
+            "runup: {toe: [1, 0.05], slope: 0.05, height: 0.01, band_dp: 1}\n",
+            &case,
+        )
+        .unwrap();
+        assert_eq!((s.toe, s.slope), ([1.0, 0.05], 0.05));
+        assert!((s.depth - 0.1).abs() < 1e-12);
+        assert_eq!(s.height, Some((0.01, HeightSource::Given)));
+        // no solitary paddle: no height, no law
+        let mut c = beach_case();
+        c.paddle = None;
+        assert_eq!(setup("runup: {}\n", &c).unwrap().height, None);
+    }
+
+    #[test]
+    fn bad_keys_name_their_line_and_field() {
+        let case = beach_case();
+        let e = setup("probes: []\nrunup:\n  slope: -0.1\n", &case).unwrap_err();
+        assert_eq!((e.line, e.field.as_str()), (Some(3), "runup.slope"), "{e}");
+        let e = setup("runup:\n  height: 0\n", &case).unwrap_err();
+        assert_eq!((e.line, e.field.as_str()), (Some(2), "runup.height"), "{e}");
+        let e = setup("runup:\n  gap_h: .nan\n", &case).unwrap_err();
+        assert_eq!(e.field, "runup.gap_h", "{e}");
+        let e = setup("runup:\n  toe: [1, .inf]\n", &case).unwrap_err();
+        assert_eq!(e.field, "runup.toe", "{e}");
+        // a typo names the nearest key
+        let e = setup("runup:\n  slop: 0.1\n", &case).unwrap_err();
+        assert_eq!(e.line, Some(2), "{e}");
+        assert!(e.to_string().contains("slope"), "{e}");
+        // a toe above the still water
+        let e = setup("runup:\n  toe: [1, 0.2]\n", &case).unwrap_err();
+        assert_eq!((e.line, e.field.as_str()), (Some(2), "runup.toe"), "{e}");
+        assert!(e.message.contains("under the still water"), "{e}");
+        // a case without a beach needs the toe and the slope
+        let mut c = beach_case();
+        c.beach = None;
+        let e = setup("runup: {}\n", &c).unwrap_err();
+        assert_eq!(e.field, "runup.toe", "{e}");
+        assert!(e.message.contains("no beach"), "{e}");
+        let e = setup("runup: {toe: [0.45, 0]}\n", &c).unwrap_err();
+        assert_eq!(e.field, "runup.slope", "{e}");
+        assert!(setup("runup: {toe: [0.45, 0], slope: 0.1}\n", &c).is_ok());
+    }
+}
