@@ -79,6 +79,15 @@ use std::process::ExitCode;
 /// gauges into incident and reflected irregular waves (Mansard & Funke 1980): Hm0 of each and
 /// Kr in waves_reflection.csv and summary.txt.
 ///
+/// `runup: {}` measures the run-up on the case's beach in every selected frame: the shoreline
+/// is the highest fluid particle within `band_dp` dp (default 2) of the slope, joined to the
+/// water at the toe by gaps of at most `gap_h` h (default 2) along it (splashes left out),
+/// plus dp/2; runup.csv has time, shoreline x and R above still water, summary.txt the maximum
+/// against Synolakis' (1987) law for a non-breaking solitary wave, R/d = 2.831 sqrt(cot beta)
+/// (H/d)^(5/4), and his breaking criterion H/d < 0.818 (cot beta)^(-10/9). The toe, slope,
+/// still level and H default from case.yaml (its beach, still_water_level and a solitary
+/// paddle); `runup: {toe: [x, z], slope: 0.1, still_level: 0.5, height: 0.025}` gives them.
+///
 /// Any key can be overridden on the command line: `--set report.time=10 --set
 /// crests.0.time=10` (dotted keys, a number indexes a list; YAML values; `--set
 /// 'report.time=end - 1'`), e.g. for a report at another time into another directory with
@@ -86,7 +95,8 @@ use std::process::ExitCode;
 ///
 /// Without `case:` in the file or --case, the case is the one gencase last wrote from the
 /// current directory. Shipped probes files, one per shipped case: cases/lines.yaml (the
-/// flume), cases/dam_break_lines.yaml, cases/still_tank_lines.yaml.
+/// flume), cases/solitary_lines.yaml (the run-up), cases/dam_break_lines.yaml,
+/// cases/still_tank_lines.yaml.
 #[derive(Parser, Debug)]
 #[command(name = "post", version, about, long_about)]
 struct Cli {
