@@ -15,6 +15,17 @@ fn run_shipped(
     dp: &str,
     tmax: &str,
 ) -> (tempfile::TempDir, PathBuf, Output) {
+    run_shipped_with(case, lines, dp, tmax, &[])
+}
+
+/// As [`run_shipped`], with more of gencase's arguments (`--set KEY=VALUE`).
+fn run_shipped_with(
+    case: &str,
+    lines: &str,
+    dp: &str,
+    tmax: &str,
+    more: &[&str],
+) -> (tempfile::TempDir, PathBuf, Output) {
     let tmp = tempfile::tempdir().unwrap();
     let cases = repo().join("cases");
     let case_file = cases.join(format!("{case}.yaml"));
@@ -24,20 +35,18 @@ fn run_shipped(
         "{} is not shipped",
         lines_file.display()
     );
-    run_ok(
-        "gencase",
-        &[
-            case_file.to_str().unwrap(),
-            "--dp",
-            dp,
-            "--tmax",
-            tmax,
-            "--out",
-            case,
-            "-q",
-        ],
-        tmp.path(),
-    );
+    let mut args = vec![
+        case_file.to_str().unwrap(),
+        "--dp",
+        dp,
+        "--tmax",
+        tmax,
+        "--out",
+        case,
+        "-q",
+    ];
+    args.extend_from_slice(more);
+    run_ok("gencase", &args, tmp.path());
     run_ok("solver", &[case], tmp.path());
     let dir = tmp.path().join(case);
     let out = run(
@@ -235,7 +244,17 @@ fn the_irregular_sea_runs_briefly_and_post_reads_its_probes_file() {
 
 #[test]
 fn the_solitary_wave_runs_briefly_and_post_reads_its_probes_file() {
-    let (_tmp, dir, out) = run_shipped("solitary", "solitary_lines.yaml", "0.03", "0.3");
+    // The shipped wave (H = 3 dp at dp 0.003 m) at dp 0.01 m needs H >= 3 dp: 0.03 m. In
+    // 0.3 s its front has not reached the beach, so the run-up section reads still water on
+    // the slope: R = 0 within a dp (docs/physics.md §9.10).
+    let dp = 0.01;
+    let (_tmp, dir, out) = run_shipped_with(
+        "solitary",
+        "solitary_lines.yaml",
+        "0.01",
+        "0.3",
+        &["--set", "flume.paddle.wave.height=0.03"],
+    );
     let stderr = check_post(
         &dir,
         &out,
@@ -243,6 +262,7 @@ fn the_solitary_wave_runs_briefly_and_post_reads_its_probes_file() {
             "gauges.csv",
             "surface.csv",
             "mid_vertical.csv",
+            "runup.csv",
             "summary.txt",
         ],
     );
@@ -252,6 +272,32 @@ fn the_solitary_wave_runs_briefly_and_post_reads_its_probes_file() {
         signal.starts_with("time [s],displacement [m]\n"),
         "{signal}"
     );
+    let runup = std::fs::read_to_string(dir.join("post").join("runup.csv")).unwrap();
+    let mut lines = runup.lines();
+    assert_eq!(
+        lines.next(),
+        Some("time [s],shoreline x [m],run-up R above still water [m]"),
+        "{runup}"
+    );
+    let mut rows = 0;
+    for l in lines {
+        let cells: Vec<f64> = l.split(',').map(|c| c.parse().unwrap()).collect();
+        // the still shoreline: z = 0.15 m on the 1:10 slope from x = 0.45 m, at x = 1.95 m
+        assert!(cells[2].abs() <= dp, "R {} m at t = {} s", cells[2], cells[0]);
+        assert!((cells[1] - 1.95).abs() <= dp / 0.1, "x {} m", cells[1]);
+        rows += 1;
+    }
+    assert!(rows >= 6, "{runup}");
+    let summary = std::fs::read_to_string(dir.join("post").join("summary.txt")).unwrap();
+    for want in [
+        "maximum run-up R = ",
+        "Synolakis (1987), non-breaking solitary wave: R/d = 2.831",
+        "H = 0.03 m (the paddle's solitary wave)",
+        "0.818 (cot beta)^(-10/9) = 0.06333",
+        "above it: the wave breaks",
+    ] {
+        assert!(summary.contains(want), "{want}: {summary}");
+    }
 }
 
 #[test]

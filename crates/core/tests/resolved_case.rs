@@ -71,7 +71,19 @@ fn gencase_output_is_valid() {
         e.starts_with("initial.vtk: holds 1795 particles") && e.contains("1796"),
         "{e}"
     );
-    assert!(load(FLUME).unwrap().paddle.is_some());
+    let flume = load(FLUME).unwrap();
+    assert!(flume.paddle.is_some());
+    let beach = flume.beach.expect("the flume's beach");
+    assert_eq!((beach.toe, beach.slope, beach.length), ([11.0, 0.0], 0.1, 17.0));
+    // a case.yaml written before the beach was recorded still reads, without one
+    assert_eq!(load(TANK).unwrap().beach, None);
+    let l = |s| Some(line_of(FLUME, s));
+    refused(
+        &edit(FLUME, "slope: 0.1", "slope: -0.1"),
+        "beach.slope",
+        l("slope:"),
+        "positive",
+    );
 }
 
 #[test]
