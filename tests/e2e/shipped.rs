@@ -283,7 +283,12 @@ fn the_solitary_wave_runs_briefly_and_post_reads_its_probes_file() {
     for l in lines {
         let cells: Vec<f64> = l.split(',').map(|c| c.parse().unwrap()).collect();
         // the still shoreline: z = 0.15 m on the 1:10 slope from x = 0.45 m, at x = 1.95 m
-        assert!(cells[2].abs() <= dp, "R {} m at t = {} s", cells[2], cells[0]);
+        assert!(
+            cells[2].abs() <= dp,
+            "R {} m at t = {} s",
+            cells[2],
+            cells[0]
+        );
         assert!((cells[1] - 1.95).abs() <= dp / 0.1, "x {} m", cells[1]);
         rows += 1;
     }

@@ -74,7 +74,10 @@ fn gencase_output_is_valid() {
     let flume = load(FLUME).unwrap();
     assert!(flume.paddle.is_some());
     let beach = flume.beach.expect("the flume's beach");
-    assert_eq!((beach.toe, beach.slope, beach.length), ([11.0, 0.0], 0.1, 17.0));
+    assert_eq!(
+        (beach.toe, beach.slope, beach.length),
+        ([11.0, 0.0], 0.1, 17.0)
+    );
     // a case.yaml written before the beach was recorded still reads, without one
     assert_eq!(load(TANK).unwrap().beach, None);
     let l = |s| Some(line_of(FLUME, s));
