@@ -80,7 +80,7 @@ use std::process::ExitCode;
 /// Kr in waves_reflection.csv and summary.txt.
 ///
 /// `runup: {}` measures the run-up on the case's beach in every selected frame: the shoreline
-/// is the highest fluid particle within `band_dp` dp (default 2) of the slope, joined to the
+/// is the highest fluid particle within `band_dp` dp (default 3) of the slope, joined to the
 /// water at the toe by gaps of at most `gap_h` h (default 2) along it (splashes left out),
 /// plus dp/2; runup.csv has time, shoreline x and R above still water, summary.txt the maximum
 /// against Synolakis' (1987) law for a non-breaking solitary wave, R/d = 2.831 sqrt(cot beta)

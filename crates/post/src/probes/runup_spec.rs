@@ -5,7 +5,7 @@
 //!
 //! ```yaml
 //! runup: {}                                  # a flume's beach, its still water and solitary wave
-//! runup: {toe: [8, 0], slope: 0.1, still_level: 0.5, height: 0.025, band_dp: 2, gap_h: 2}
+//! runup: {toe: [8, 0], slope: 0.1, still_level: 0.5, height: 0.025, band_dp: 3, gap_h: 2}
 //! ```
 
 use super::*;
@@ -29,7 +29,7 @@ pub struct RunupSpec {
     /// wave when it is solitary; otherwise without it no law is compared).
     pub height: Option<f64>,
     /// How far from the slope's surface a fluid particle counts as wetting it, in dp
-    /// (default 2).
+    /// (default 3: with DBC the water keeps about 2 dp off a dry beach's surface).
     pub band_dp: Option<f64>,
     /// The largest gap along the slope between wetting particles that still joins them to
     /// the water, in h (default 2: the kernel's support); past a wider gap particles are
@@ -38,7 +38,7 @@ pub struct RunupSpec {
 }
 
 /// Default [`RunupSpec::band_dp`].
-pub const RUNUP_BAND_DP: f64 = 2.0;
+pub const RUNUP_BAND_DP: f64 = 3.0;
 /// Default [`RunupSpec::gap_h`].
 pub const RUNUP_GAP_H: f64 = 2.0;
 
@@ -249,7 +249,7 @@ mod tests {
         assert_eq!((s.toe, s.slope, s.still_level), ([0.45, 0.0], 0.1, 0.15));
         assert!((s.depth - 0.15).abs() < 1e-12);
         assert_eq!(s.height, Some((0.009, HeightSource::SolitaryPaddle)));
-        assert!((s.band - 0.02).abs() < 1e-12);
+        assert!((s.band - 0.03).abs() < 1e-12);
         assert!((s.gap - 2.0 * case.derived.h).abs() < 1e-12);
         // given keys win
         let s = setup(
