@@ -6,8 +6,8 @@
 # = 0.266 (R = 0.040 m), which post reports beside the measured one (`runup:` in
 # cases/solitary_lines.yaml; docs/physics.md §9.10).
 # c = sqrt(g (d + H)) = 1.25 m/s; with xi_edge 3.0 (sech^2 3 = 1 % of H at the motion's ends)
-# the crest passes the paddle's rest position at t0 = 1.73 s, the toe at about 2.1 s and the
-# still shoreline (x = 1.95 m) at about 4.6 s. dp = 0.003 m is gencase's coarsest for this
+# the crest passes the paddle's rest position at t0 = 1.73 s, the toe at 2.1 s and x = 1.8 m
+# (near the still shoreline, x = 1.95 m) at 3.7 s; the run-up peaks at 4.1 s. dp = 0.003 m is gencase's coarsest for this
 # wave (H = 3 dp): 23,744 particles, 63 min of solver on the shared 2-core VM; it measured
 # R/d = 0.158, 0.59 of the law (docs/results/README.md, "Solitary wave run-up").
 name: solitary
