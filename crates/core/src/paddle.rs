@@ -68,6 +68,17 @@ pub struct SignalComponent {
     pub phase: f64,
 }
 
+impl SignalComponent {
+    /// The component of [amplitude, omega, phase].
+    pub fn of([amplitude, omega, phase]: [f64; 3]) -> Self {
+        Self {
+            amplitude,
+            omega,
+            phase,
+        }
+    }
+}
+
 /// A sum of components with ramps (docs/physics.md §8.6.3):
 /// `X(t) = F(t) sum_i A_i cos(omega_i t + phi_i)`, `F(t) = f(t) f(duration - t)` (only the
 /// start ramp without a duration), the second-order terms added to the sum in the same form
@@ -102,11 +113,7 @@ impl ComponentLaw {
             components: sig
                 .components
                 .iter()
-                .map(|c| SignalComponent {
-                    amplitude: c.amplitude,
-                    omega: c.omega,
-                    phase: c.phase,
-                })
+                .map(|c| SignalComponent::of([c.amplitude, c.omega, c.phase]))
                 .collect(),
             duration: Some(sig.duration),
             ramp_time: sig.ramp_time,
@@ -114,11 +121,7 @@ impl ComponentLaw {
             second_order: sig
                 .second_order
                 .iter()
-                .map(|c| SignalComponent {
-                    amplitude: c.amplitude,
-                    omega: c.omega,
-                    phase: c.phase,
-                })
+                .map(|c| SignalComponent::of([c.amplitude, c.omega, c.phase]))
                 .collect(),
         }
     }
@@ -430,25 +433,15 @@ fn bound_waves(
     depth: f64,
     g: f64,
 ) -> Vec<[f64; 4]> {
-    let mut out = Vec::new();
-    for i in 0..components.len() {
-        for j in 0..i {
-            let (n, m) = if components[i].omega > components[j].omega {
-                (i, j)
-            } else {
-                (j, i)
-            };
+    use crate::wavegen::subharmonic::{bound_long_wave, difference_pairs};
+    difference_pairs(|i| components[i].omega, components.len())
+        .map(|(n, m)| {
             let (cn, cm) = (&components[n], &components[m]);
-            if cn.omega == cm.omega {
-                continue;
-            }
             let ((an, kn), (am, km)) = (waves[n], waves[m]);
-            let b =
-                crate::wavegen::subharmonic::bound_long_wave(cn.omega, kn, cm.omega, km, depth, g);
-            out.push([b.elevation * an * am, b.omega, cn.phase - cm.phase, b.k]);
-        }
-    }
-    out
+            let b = bound_long_wave(cn.omega, kn, cm.omega, km, depth, g);
+            [b.elevation * an * am, b.omega, cn.phase - cm.phase, b.k]
+        })
+        .collect()
 }
 
 impl Drive {
@@ -530,36 +523,31 @@ impl PaddleLaw {
     /// Every number finite (and the lengths positive): `Err((field, message))`, the field
     /// relative to `paddle.law`.
     pub fn check(&self) -> Result<(), (String, String)> {
-        let finite = |name: &str, v: f64| {
-            if v.is_finite() {
+        // `v` must be a finite number meeting `bound` (`""`, `> 0` or `>= 0`)
+        let need = |name: &str, v: f64, bound: &str| {
+            let ok = v.is_finite()
+                && match bound {
+                    "> 0" => v > 0.0,
+                    ">= 0" => v >= 0.0,
+                    _ => true,
+                };
+            if ok {
                 Ok(())
             } else {
+                let b = if bound.is_empty() {
+                    String::new()
+                } else {
+                    format!(" {bound}")
+                };
                 Err((
                     name.to_string(),
-                    format!("must be a finite number, got {v}"),
+                    format!("must be a finite number{b}, got {v}"),
                 ))
             }
         };
-        let positive = |name: &str, v: f64| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err((
-                    name.to_string(),
-                    format!("must be a finite number > 0, got {v}"),
-                ))
-            }
-        };
-        let non_negative = |name: &str, v: f64| {
-            if v.is_finite() && v >= 0.0 {
-                Ok(())
-            } else {
-                Err((
-                    name.to_string(),
-                    format!("must be a finite number >= 0, got {v}"),
-                ))
-            }
-        };
+        let finite = |name: &str, v: f64| need(name, v, "");
+        let positive = |name: &str, v: f64| need(name, v, "> 0");
+        let non_negative = |name: &str, v: f64| need(name, v, ">= 0");
         match self {
             PaddleLaw::Regular(l) => {
                 for (f, v) in [

@@ -86,6 +86,18 @@ pub fn ramp(t: f64, ramp_time: f64) -> (f64, f64) {
     (f, df)
 }
 
+/// Simpson's rule for `f` over [a, b] with `n` (even) intervals (the wave-generation tests'
+/// quadrature over the depth).
+#[cfg(test)]
+pub(crate) fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
+    let h = (b - a) / n as f64;
+    let mut sum = f(a) + f(b);
+    for i in 1..n {
+        sum += if i % 2 == 1 { 4.0 } else { 2.0 } * f(a + i as f64 * h);
+    }
+    sum * h / 3.0
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -187,28 +187,33 @@ pub fn subharmonics(
             "the second-order correction adds a term per pair of components: at most {MAX_SECOND_ORDER_COMPONENTS} components, got {len}"
         )));
     }
-    let mut out = Vec::with_capacity(len * len.saturating_sub(1) / 2);
-    for i in 0..len {
-        for j in 0..i {
-            let (n, m) = if components[i].omega > components[j].omega {
-                (i, j)
-            } else {
-                (j, i)
-            };
+    Ok(difference_pairs(|i| components[i].omega, len)
+        .map(|(n, m)| {
             let (cn, cm) = (&components[n], &components[m]);
-            if cn.omega == cm.omega {
-                continue;
-            }
-            out.push(SubharmonicTerm {
+            SubharmonicTerm {
                 n,
                 m,
                 omega: cn.omega - cm.omega,
                 amplitude: paddle_subharmonic(wm, cn, cm, depth, g),
                 phase: cn.phase - cm.phase - FRAC_PI_2,
-            });
-        }
-    }
-    Ok(out)
+            }
+        })
+        .collect())
+}
+
+/// Every pair (n, m) of `len` components with distinct frequencies, `omega(n) > omega(m)`,
+/// once each (the pairs whose difference frequency a second-order term has).
+pub fn difference_pairs(
+    omega: impl Fn(usize) -> f64,
+    len: usize,
+) -> impl Iterator<Item = (usize, usize)> {
+    (0..len)
+        .flat_map(|i| (0..i).map(move |j| (i, j)))
+        .filter_map(move |(i, j)| match omega(i).partial_cmp(&omega(j)) {
+            Some(std::cmp::Ordering::Greater) => Some((i, j)),
+            Some(std::cmp::Ordering::Less) => Some((j, i)),
+            _ => None,
+        })
 }
 
 #[cfg(test)]

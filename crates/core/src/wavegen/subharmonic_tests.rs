@@ -37,15 +37,7 @@ fn dft(t: &[f64], x: &[f64], omega: f64) -> (f64, f64) {
     (2.0 * re / m, 2.0 * im / m)
 }
 
-/// Simpson's rule for `f` over [a, b] with `n` (even) intervals.
-fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
-    let h = (b - a) / n as f64;
-    let mut sum = f(a) + f(b);
-    for i in 1..n {
-        sum += if i % 2 == 1 { 4.0 } else { 2.0 } * f(a + i as f64 * h);
-    }
-    sum * h / 3.0
-}
+use crate::wavegen::simpson;
 
 /// (a) G tends to Longuet-Higgins & Stewart's set-down `-g (2 c_g/c - 1/2) / (g d - c_g^2)` as
 /// omega_n -> omega_m (relative error under 3 delta for omega_n = (1 + delta) omega_m, and

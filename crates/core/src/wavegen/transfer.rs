@@ -144,15 +144,7 @@ mod tests {
     use super::*;
     use crate::waves::{piston_transfer, LinearWave, PistonLaw};
 
-    /// Simpson's rule for `f` over [a, b] with `n` (even) intervals.
-    fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
-        let h = (b - a) / n as f64;
-        let mut sum = f(a) + f(b);
-        for i in 1..n {
-            sum += if i % 2 == 1 { 4.0 } else { 2.0 } * f(a + i as f64 * h);
-        }
-        sum * h / 3.0
-    }
+    use crate::wavegen::simpson;
 
     /// The second-order correction: the piston's is Madsen's (`PistonLaw::madsen`'s e2), a
     /// flap's tends to it as the hinge goes to -inf (within 1e-5 at l = -1e6 d), and in
