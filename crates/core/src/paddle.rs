@@ -523,31 +523,20 @@ impl PaddleLaw {
     /// Every number finite (and the lengths positive): `Err((field, message))`, the field
     /// relative to `paddle.law`.
     pub fn check(&self) -> Result<(), (String, String)> {
-        // `v` must be a finite number meeting `bound` (`""`, `> 0` or `>= 0`)
-        let need = |name: &str, v: f64, bound: &str| {
-            let ok = v.is_finite()
-                && match bound {
-                    "> 0" => v > 0.0,
-                    ">= 0" => v >= 0.0,
-                    _ => true,
-                };
-            if ok {
+        // `v` must be finite and meet `ok` (the bound `what` names, for the message)
+        let need = |name: &str, v: f64, ok: bool, what: &str| {
+            if v.is_finite() && ok {
                 Ok(())
             } else {
-                let b = if bound.is_empty() {
-                    String::new()
-                } else {
-                    format!(" {bound}")
-                };
                 Err((
                     name.to_string(),
-                    format!("must be a finite number{b}, got {v}"),
+                    format!("must be a finite number{what}, got {v}"),
                 ))
             }
         };
-        let finite = |name: &str, v: f64| need(name, v, "");
-        let positive = |name: &str, v: f64| need(name, v, "> 0");
-        let non_negative = |name: &str, v: f64| need(name, v, ">= 0");
+        let finite = |name: &str, v: f64| need(name, v, true, "");
+        let positive = |name: &str, v: f64| need(name, v, v > 0.0, " > 0");
+        let non_negative = |name: &str, v: f64| need(name, v, v >= 0.0, " >= 0");
         match self {
             PaddleLaw::Regular(l) => {
                 for (f, v) in [

@@ -120,13 +120,11 @@ pub(super) fn write_runup(
         }
         files.extend(plot::write(
             &out_dir.join("plots").join("runup"),
-            &Chart {
-                title: "run-up on the slope above the still water against time",
-                x_label: "time [s]",
-                y_label: "R [m]",
-                curves: &curves,
-                markers: false,
-            },
+            &Chart::time_series(
+                "run-up on the slope above the still water against time",
+                "R [m]",
+                &curves,
+            ),
         )?);
     }
     Ok(files)
