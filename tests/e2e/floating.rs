@@ -111,10 +111,11 @@ fn a_box_of_density_500_floats_at_half_its_height() {
 
 /// A 0.1 m square box of the water's density, fully submerged in the middle of water 0.25 m
 /// deep: it should stay put. The target was a drift below 0.1 dp over 2 s; measured it drifts
-/// about 0.6 dp (down, then back): the fluid's force on it is noisy (+-20 % of its weight from
-/// the weakly compressible pressure's acoustic waves) and its mean falls short of the weight
-/// by a few 1e-4, which 2 s integrate to some mm. The assertion is the measured bound with a
-/// margin, 1 dp (docs/results.md), and no tilt beyond 0.02 rad.
+/// about 0.6 dp (sinks for 1.4 s, then stays): two steady parts of opposite sign, the water's
+/// compressibility at the body's depth (about -1.1 dp, as 1/c0^2) and DBC's gap around the
+/// body (about +0.6 dp), not a start-up transient (a `hold` does not remove it; the table in
+/// docs/results/README.md). The assertion is the measured bound with a margin, 1 dp, and no
+/// tilt beyond 0.02 rad.
 #[test]
 fn a_neutral_box_stays_nearly_in_place() {
     let tmp = tempfile::tempdir().unwrap();
