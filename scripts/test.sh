@@ -39,5 +39,8 @@ echo "== cargo fmt --check"
 cargo fmt --all -- --check
 echo "== cargo clippy"
 cargo clippy --workspace --all-targets -- -D warnings
+echo "== shape rules and file references (docs/architecture.md §7)"
+python3 scripts/code_shape.py --check
+python3 scripts/file_refs.py --check
 echo "== cargo test"
 cargo test --workspace

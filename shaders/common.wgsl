@@ -141,6 +141,30 @@ struct Particle {
 // Every pass binds the constants at group 0, binding 0.
 @group(0) @binding(0) var<uniform> K: Consts;
 
+// The cell (x, z) of a sorted key (2 * cell index, + 1 for a fluid particle).
+fn key_cell(key: u32) -> vec2<i32> {
+    let c = i32(key >> 1u);
+    return vec2<i32>(c % K.nx, c / K.nx);
+}
+
+// The 3 x 3 block of cells around cell `c`, clipped to the grid: (x0, z0, x1, z1).
+fn cell_block(c: vec2<i32>) -> vec4<i32> {
+    return vec4<i32>(max(c - 1, vec2<i32>(0)), min(c + 1, vec2<i32>(K.nx - 1, K.nz - 1)));
+}
+
+// Offset `o` in cell `c` seen in the frame of cell (x, z).
+fn cell_shift(o: vec2<f32>, c: vec2<i32>, x: i32, z: i32) -> vec2<f32> {
+    return vec2<f32>(o.x - f32(x - c.x) * K.cell, o.y - f32(z - c.y) * K.cell);
+}
+
+// The offset of a, at `s` in the frame of neighbour b's cell, from b (`h0`: b's hot0 entry):
+// (dx, dz, dx^2 + dz^2).
+fn pair_offset(h0: vec4<f32>, s: vec2<f32>) -> vec3<f32> {
+    let dx = s.x - h0.x;
+    let dz = s.y - h0.y;
+    return vec3<f32>(dx, dz, dx * dx + dz * dz);
+}
+
 fn kind_of(tag: u32) -> u32 {
     return tag >> 30u;
 }
@@ -209,6 +233,16 @@ fn renormalize(cell: vec2<i32>, off: vec2<f32>) -> CellPos {
     if (o.x < 0.0) { o.x += K.cell; c.x -= 1; }
     if (o.y < 0.0) { o.y += K.cell; c.y -= 1; }
     return CellPos(c, o);
+}
+
+// Particle `p` moved to (cell, off), renormalized, with velocity `vel`.
+fn placed(p0: Particle, cell: vec2<i32>, off: vec2<f32>, vel: vec2<f32>) -> Particle {
+    var p = p0;
+    let q = renormalize(cell, off);
+    p.cell = q.cell;
+    p.off = q.off;
+    p.vel = vel;
+    return p;
 }
 
 // Whether an f32 is finite, from its bits (WGSL may assume floats are finite; integers are

@@ -18,10 +18,7 @@ fn corrected(p0: Particle, r: vec4<f32>) -> Particle {
     let rho = p.pre_rho - (K.rho0 + p.pre_rho) * (2.0 * eps / (2.0 + eps));
     if (kind_of(p.tag) == FLUID) {
         let v = p.pre_vel + S.dt * vec2<f32>(r.x, r.y - K.g);
-        let q = renormalize(p.pre_cell, p.pre_off + (0.5 * S.dt) * (p.pre_vel + v));
-        p.cell = q.cell;
-        p.off = q.off;
-        p.vel = v;
+        p = placed(p, p.pre_cell, p.pre_off + (0.5 * S.dt) * (p.pre_vel + v), v);
         p.rho = rho;
     } else if (K.boundary == BC_DBC) {
         p.rho = max(rho, 0.0);

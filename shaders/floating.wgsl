@@ -39,10 +39,8 @@ fn main(inv: Invocation) {
         if (id >= b.first && id - b.first < b.count) {
             let r0 = vec2<f32>(parts[i].rest_cell - b.c0_cell) * K.cell + (parts[i].rest_off - b.c0_off);
             let r = vec2<f32>(b.cs.x * r0.x - b.cs.y * r0.y, b.cs.y * r0.x + b.cs.x * r0.y);
-            let q = renormalize(b.cell, b.off + r);
-            parts[i].cell = q.cell;
-            parts[i].off = q.off;
-            parts[i].vel = b.vel + b.omega * vec2<f32>(-r.y, r.x);
+            let v = b.vel + b.omega * vec2<f32>(-r.y, r.x);
+            parts[i] = placed(parts[i], b.cell, b.off + r, v);
             return;
         }
     }

@@ -34,21 +34,13 @@ struct Acc {
     div: f32,
 }
 
-// The offset of a, at (sx, sz) in the frame of neighbour b's cell, from b (`h0`: b's hot0
-// entry): (dx, dz, dx^2 + dz^2).
-fn pair_offset(h0: vec4<f32>, sx: f32, sz: f32) -> vec3<f32> {
-    let dx = sx - h0.x;
-    let dz = sz - h0.y;
-    return vec3<f32>(dx, dz, dx * dx + dz * dz);
-}
-
-// Fluid particle a against the neighbours b in [b0, b1) (fluid ones if fb), (sx, sz) being a's
+// Fluid particle a against the neighbours b in [b0, b1) (fluid ones if fb), `s` being a's
 // offset shifted into their cell's frame; with sums, the shifting sums too.
-fn pairs(acc: ptr<function, Acc>, b0: u32, b1: u32, fb: bool, sx: f32, sz: f32, va: vec2<f32>,
+fn pairs(acc: ptr<function, Acc>, b0: u32, b1: u32, fb: bool, s: vec2<f32>, va: vec2<f32>,
          ra: f32, pa: f32, ira: f32, sums: bool) {
     for (var b = b0; b < b1; b++) {
         let h0 = hot0[b];
-        let d = pair_offset(h0, sx, sz);
+        let d = pair_offset(h0, s);
         if (d.z >= K.support2) {
             continue;
         }
@@ -112,31 +104,24 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec
     var mine = vec4<u32>(0u);
     if (i < S.n_alive) {
         let key = skey[i];
-        let c = i32(key >> 1u);
-        let cx = c % K.nx;
-        let cz = c / K.nx;
+        let c = key_cell(key);
         let ha = hot0[i];
         let oa = ha.xy;
         let va = ha.zw;
         let ra = hot1[i].x;
-        let z0 = max(cz - 1, 0);
-        let z1 = min(cz + 1, K.nz - 1);
-        let x0 = max(cx - 1, 0);
-        let x1 = min(cx + 1, K.nx - 1);
+        let block = cell_block(c);
         let sums = K.shift_a != 0.0 && G.stage == 1u;
         if ((key & 1u) == 1u) {
             let pa = hot1[i].y;
             let ira = 1.0 / ra;
             var acc = Acc(0.0, 0.0, 0.0, 0.0, 0.0, false, 0.0, 0.0, 0.0);
-            for (var z = z0; z <= z1; z++) {
-                for (var x = x0; x <= x1; x++) {
+            for (var z = block.y; z <= block.w; z++) {
+                for (var x = block.x; x <= block.z; x++) {
                     let cc = u32(z * K.nx + x);
-                    let sx = oa.x - f32(x - cx) * K.cell;
-                    let sz = oa.y - f32(z - cz) * K.cell;
-                    pairs(&acc, starts[2u * cc], starts[2u * cc + 1u], false, sx, sz, va, ra, pa, ira,
+                    let s = cell_shift(oa, c, x, z);
+                    pairs(&acc, starts[2u * cc], starts[2u * cc + 1u], false, s, va, ra, pa, ira, sums);
+                    pairs(&acc, starts[2u * cc + 1u], starts[2u * cc + 2u], true, s, va, ra, pa, ira,
                           sums);
-                    pairs(&acc, starts[2u * cc + 1u], starts[2u * cc + 2u], true, sx, sz, va, ra, pa,
-                          ira, sums);
                 }
             }
             var dr = K.mass * ra * acc.ar;
@@ -157,15 +142,14 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec
                              max_key(acc.visc), select(1u, 0u, ok));
         } else {
             var ar = 0.0;
-            for (var z = z0; z <= z1; z++) {
-                for (var x = x0; x <= x1; x++) {
+            for (var z = block.y; z <= block.w; z++) {
+                for (var x = block.x; x <= block.z; x++) {
                     let cc = u32(z * K.nx + x);
-                    let sx = oa.x - f32(x - cx) * K.cell;
-                    let sz = oa.y - f32(z - cz) * K.cell;
+                    let s = cell_shift(oa, c, x, z);
                     let b1 = starts[2u * cc + 2u];
                     for (var b = starts[2u * cc + 1u]; b < b1; b++) {
                         let h0 = hot0[b];
-                        let d = pair_offset(h0, sx, sz);
+                        let d = pair_offset(h0, s);
                         if (d.z >= K.support2) {
                             continue;
                         }

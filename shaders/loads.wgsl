@@ -46,9 +46,7 @@ fn forces(inv: Invocation) {
         return;
     }
     let bd = bodies[u32(body)];
-    let c = i32(key >> 1u);
-    let cx = c % K.nx;
-    let cz = c / K.nx;
+    let c = key_cell(key);
     let hb = hot0[i];
     let ob = hb.xy;
     let vb = hb.zw;
@@ -57,22 +55,21 @@ fn forces(inv: Invocation) {
     let pb = hot1[i].y;
     let laminar = K.lam != 0.0;
     var f = vec2<f32>(0.0);
-    for (var z = max(cz - 1, 0); z <= min(cz + 1, K.nz - 1); z++) {
-        for (var x = max(cx - 1, 0); x <= min(cx + 1, K.nx - 1); x++) {
+    let block = cell_block(c);
+    for (var z = block.y; z <= block.w; z++) {
+        for (var x = block.x; x <= block.z; x++) {
             let cc = u32(z * K.nx + x);
-            let sx = ob.x - f32(x - cx) * K.cell;
-            let sz = ob.y - f32(z - cz) * K.cell;
+            let s = cell_shift(ob, c, x, z);
             let a1 = starts[2u * cc + 2u];
             for (var a = starts[2u * cc + 1u]; a < a1; a++) {
                 let h0 = hot0[a];
-                let dx = sx - h0.x;
-                let dz = sz - h0.y;
-                let r2 = dx * dx + dz * dz;
-                if (r2 >= K.support2) {
+                let d = pair_offset(h0, s);
+                if (d.z >= K.support2) {
                     continue;
                 }
+                let r2 = d.z;
                 let fac = grad_factor(sqrt(r2));
-                let r = vec2<f32>(-dx, -dz);
+                let r = vec2<f32>(-d.x, -d.y);
                 let ra = hot1[a].x;
                 let dv = vec2<f32>(h0.z - vb.x, h0.w - vb.y);
                 let inv_r2e = 1.0 / (r2 + K.eta2);

@@ -37,14 +37,9 @@ fn main(inv: Invocation) {
         let c = cos(doff);
         let s = sin(doff);
         let rp = vec2<f32>(r.x * c + r.y * s, -r.x * s + r.y * c);
-        let qf = renormalize(hc, ho + rp);
-        parts[i].cell = qf.cell;
-        parts[i].off = qf.off;
-        parts[i].vel = vel * vec2<f32>(rp.y, -rp.x);
+        parts[i] = placed(parts[i], hc, ho + rp, vel * vec2<f32>(rp.y, -rp.x));
         return;
     }
-    let q = renormalize(vec2<i32>(rc.x + dcell, rc.y), vec2<f32>(ro.x + doff, ro.y));
-    parts[i].cell = q.cell;
-    parts[i].off = q.off;
-    parts[i].vel = vec2<f32>(vel, 0.0);
+    let moved = vec2<f32>(ro.x + doff, ro.y);
+    parts[i] = placed(parts[i], vec2<i32>(rc.x + dcell, rc.y), moved, vec2<f32>(vel, 0.0));
 }

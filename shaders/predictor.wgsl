@@ -17,10 +17,8 @@ fn predicted(p0: Particle, r: vec4<f32>) -> Particle {
     p.pre_rho = p.rho;
     p.rho = p.pre_rho + S.half_dt * r.z;
     if (kind_of(p.tag) == FLUID) {
-        let q = renormalize(p.pre_cell, p.pre_off + S.half_dt * p.pre_vel);
-        p.cell = q.cell;
-        p.off = q.off;
-        p.vel = p.pre_vel + S.half_dt * vec2<f32>(r.x, r.y - K.g);
+        let v = p.pre_vel + S.half_dt * vec2<f32>(r.x, r.y - K.g);
+        p = placed(p, p.pre_cell, p.pre_off + S.half_dt * p.pre_vel, v);
     } else {
         p.rho = max(p.rho, 0.0);
     }

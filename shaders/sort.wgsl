@@ -28,8 +28,7 @@ fn main(inv: Invocation) {
     if (k == K.removed_key) {
         return;
     }
-    let c = i32(k >> 1u);
-    let cg = vec2<i32>(c % K.nx, c / K.nx);
+    let cg = key_cell(k);
     let off = p.off + vec2<f32>(p.cell - cg) * K.cell;
     hot0[j] = vec4<f32>(off, p.vel);
     hot1[j] = vec2<f32>(K.rho0 + p.rho, tait_pressure_delta(p.rho));

@@ -63,11 +63,7 @@ impl Default for InterpSettings {
 impl InterpSettings {
     /// Checks the settings; `prefix` is the dotted field of this section.
     pub fn validate(&self, file: &Path, text: &str, prefix: &str) -> Result<(), CaseError> {
-        for (k, v) in [
-            ("threshold", self.threshold),
-            ("surface_threshold", self.surface_threshold),
-            ("step_dp", self.step_dp),
-        ] {
+        for (k, v) in crate::named_fields!(self; threshold, surface_threshold, step_dp) {
             if !(v.is_finite() && v > 0.0) {
                 return Err(CaseError::at_field(
                     file,

@@ -34,5 +34,18 @@ pub mod waves;
 pub mod yaml_input;
 
 pub use case::{CaseError, CaseFile};
+
+/// `[("a", s.a), ("b", s.b), ...]`: fields of `s` paired with their names, each name written
+/// once, for the checks that name the field of a bad value. With a literal prefix first,
+/// `named_fields!("derived.", d; h, c0)` gives `[("derived.h", d.h), ("derived.c0", d.c0)]`.
+#[macro_export]
+macro_rules! named_fields {
+    ($prefix:literal, $s:expr; $($f:ident),+ $(,)?) => {
+        [$((concat!($prefix, stringify!($f)), $s.$f)),+]
+    };
+    ($s:expr; $($f:ident),+ $(,)?) => {
+        [$((stringify!($f), $s.$f)),+]
+    };
+}
 pub use particles::{Kind, ParticleSet};
 pub use resolve::ResolvedCase;

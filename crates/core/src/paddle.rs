@@ -539,12 +539,7 @@ impl PaddleLaw {
         let non_negative = |name: &str, v: f64| need(name, v, v >= 0.0, " >= 0");
         match self {
             PaddleLaw::Regular(l) => {
-                for (f, v) in [
-                    ("stroke", l.stroke),
-                    ("e2", l.e2),
-                    ("omega", l.omega),
-                    ("phase", l.phase),
-                ] {
+                for (f, v) in crate::named_fields!(l; stroke, e2, omega, phase) {
                     finite(f, v)?;
                 }
                 non_negative("ramp_time", l.ramp_time)?;
@@ -602,18 +597,46 @@ mod tests {
     use super::*;
     use crate::wavegen::{discretise, Jonswap, PaddleSignal, Spacing, Wavemaker};
 
-    #[test]
-    fn the_target_wave_is_the_generators_own() {
-        let (d, g) = (0.7, 9.81);
-        // components: wavegen's far-field elevation on the envelope's plateau
-        let s = Jonswap::new(0.1, 1.3, 3.3).unwrap();
-        let comps = discretise(&s, 0.4, 2.0, 40, Spacing::EqualFrequency, 7).unwrap();
-        for wm in [Wavemaker::Piston, Wavemaker::Flap { hinge_height: 0.1 }] {
-            let sig = PaddleSignal::new(&comps, wm, d, g, 30.0, 2.0).unwrap();
+    /// A JONSWAP sea (`hs`, `tp`, gamma 3.3) cut into `n` equal-frequency components over
+    /// `band` [Hz] (`seed`), in water `d` deep, as the signal of a piston and of a flap hinged
+    /// `hinge` above the bed (`duration`, `ramp` [s]), each with its lever (None, d - hinge).
+    #[allow(clippy::too_many_arguments)]
+    fn piston_and_flap(
+        (hs, tp): (f64, f64),
+        band: [f64; 2],
+        n: usize,
+        seed: u64,
+        (d, g): (f64, f64),
+        hinge: f64,
+        (duration, ramp): (f64, f64),
+    ) -> Vec<(Wavemaker, PaddleSignal, Option<f64>)> {
+        let s = Jonswap::new(hs, tp, 3.3).unwrap();
+        let comps = discretise(&s, band[0], band[1], n, Spacing::EqualFrequency, seed).unwrap();
+        [
+            Wavemaker::Piston,
+            Wavemaker::Flap {
+                hinge_height: hinge,
+            },
+        ]
+        .into_iter()
+        .map(|wm| {
+            let sig = PaddleSignal::new(&comps, wm, d, g, duration, ramp).unwrap();
             let lever = match wm {
                 Wavemaker::Piston => None,
                 Wavemaker::Flap { hinge_height } => Some(d - hinge_height),
             };
+            (wm, sig, lever)
+        })
+        .collect()
+    }
+
+    #[test]
+    fn the_target_wave_is_the_generators_own() {
+        let (d, g) = (0.7, 9.81);
+        // components: wavegen's far-field elevation on the envelope's plateau
+        for (wm, sig, lever) in
+            piston_and_flap((0.1, 1.3), [0.4, 2.0], 40, 7, (d, g), 0.1, (30.0, 2.0))
+        {
             let law = PaddleLaw::Components(ComponentLaw::from_signal(&sig, lever));
             let target = TargetWave::new(&law, d, g).unwrap();
             for i in 0..100 {
@@ -665,17 +688,10 @@ mod tests {
     fn the_target_adds_the_bound_long_waves_of_a_second_order_law() {
         use crate::wavegen::subharmonic::bound_long_wave;
         let (d, g) = (0.5, 9.81);
-        let s = Jonswap::new(0.08, 1.6, 3.3).unwrap();
-        let comps = discretise(&s, 0.4, 1.2, 6, Spacing::EqualFrequency, 4).unwrap();
-        for wm in [Wavemaker::Piston, Wavemaker::Flap { hinge_height: 0.05 }] {
-            let sig = PaddleSignal::new(&comps, wm, d, g, 40.0, 3.0)
-                .unwrap()
-                .with_second_order(g)
-                .unwrap();
-            let lever = match wm {
-                Wavemaker::Piston => None,
-                Wavemaker::Flap { hinge_height } => Some(d - hinge_height),
-            };
+        for (wm, sig, lever) in
+            piston_and_flap((0.08, 1.6), [0.4, 1.2], 6, 4, (d, g), 0.05, (40.0, 3.0))
+        {
+            let sig = sig.with_second_order(g).unwrap();
             let law = ComponentLaw::from_signal(&sig, lever);
             assert_eq!(law.second_order.len(), 15);
             let target = TargetWave::new(&PaddleLaw::Components(law.clone()), d, g).unwrap();

@@ -279,21 +279,18 @@ impl ResolvedCase {
                 e.message = format!("{} (is this a case.yaml written by gencase?)", e.message);
                 e
             })?;
+        let err = |field: &str, msg: String| Err(CaseError::at_field(path, &text, field, msg));
         if rc.format != RESOLVED_FORMAT {
-            return Err(CaseError::at_field(
-                path,
-                &text,
+            return err(
                 "format",
                 format!("expected `{RESOLVED_FORMAT}`, got `{}`", rc.format),
-            ));
+            );
         }
         if rc.version != RESOLVED_VERSION {
-            return Err(CaseError::at_field(
-                path,
-                &text,
+            return err(
                 "version",
                 format!("this program reads version {RESOLVED_VERSION}, the file is version {}: run gencase again", rc.version),
-            ));
+            );
         }
         rc.validate(path, &text)?;
         Ok(rc)
@@ -315,11 +312,7 @@ impl ResolvedCase {
         positive("dp", self.dp)?;
         let c = &self.constants;
         c.validate(path, text)?;
-        for (field, v) in [
-            ("constants.coefh", c.coefh),
-            ("constants.hdp", c.hdp),
-            ("constants.hswl", c.hswl),
-        ] {
+        for (field, v) in crate::named_fields!("constants.", c; coefh, hdp, hswl) {
             if v.is_none() {
                 return err(
                     field,
@@ -344,11 +337,7 @@ impl ResolvedCase {
             }
         }
         let e = &self.estimates;
-        for (field, v) in [
-            ("estimates.memory_mb", e.memory_mb),
-            ("estimates.frame_mb", e.frame_mb),
-            ("estimates.disk_mb", e.disk_mb),
-        ] {
+        for (field, v) in crate::named_fields!("estimates.", e; memory_mb, frame_mb, disk_mb) {
             check_non_negative(path, text, field, v)?;
         }
         self.counts.validate(path, text)?;
@@ -438,16 +427,9 @@ impl ResolvedCase {
         let positive = |field: &str, v: f64| crate::case::check_positive(path, text, field, v);
         let c = &self.constants;
         let d = &self.derived;
-        for (field, v) in [
-            ("derived.h", d.h),
-            ("derived.hdp", d.hdp),
-            ("derived.support", d.support),
-            ("derived.c0", d.c0),
-            ("derived.b", d.b),
-            ("derived.mass", d.mass),
-            ("derived.dt_initial", d.dt_initial),
-            ("derived.dt_min", d.dt_min),
-        ] {
+        let named =
+            crate::named_fields!("derived.", d; h, hdp, support, c0, b, mass, dt_initial, dt_min);
+        for (field, v) in named {
             positive(field, v)?;
         }
         // What follows from dp and the constants must agree with them (a hand edit of dp alone
@@ -561,12 +543,7 @@ impl PaddleMotion {
             _ => {}
         }
         check_non_negative(path, text, "paddle.wave_height", p.wave_height)?;
-        for (field, v) in [
-            ("paddle.period", p.period),
-            ("paddle.depth", p.depth),
-            ("paddle.wavelength", p.wavelength),
-            ("paddle.k", p.k),
-        ] {
+        for (field, v) in crate::named_fields!("paddle.", p; period, depth, wavelength, k) {
             positive(field, v)?;
         }
         if let Some(a) = &p.absorption {

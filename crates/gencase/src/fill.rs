@@ -113,7 +113,7 @@ const EPS: f64 = 1e-9;
 pub fn fill(scene: &Scene, law: DensityLaw) -> Filled {
     let dp = scene.dp;
     let mut taken: HashSet<Key> = HashSet::new();
-    // (a u32 body index keeps an entry at 40 bytes, as without bodies: tests/alloc_bound.rs)
+    // (a u32 body index keeps an entry at 40 bytes, as without bodies: crates/gencase/tests/alloc_bound.rs)
     let mut walls: Vec<(Key, Kind, [f64; 2], u32)> = Vec::new();
     let mut nbodies = 0;
     for wall in &scene.walls {

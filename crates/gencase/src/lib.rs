@@ -27,19 +27,27 @@ use flume_core::resolve::{
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-/// Command-line overrides of the case file.
-#[derive(Debug, Clone, Default)]
+/// Command-line overrides of the case file (gencase's options; each field's doc comment is
+/// its `--help` text).
+#[derive(Debug, Clone, Default, clap::Args)]
 pub struct Overrides {
-    /// Particle spacing [m].
+    /// Override the particle spacing dp [m] (a positive number).
+    #[arg(long, allow_negative_numbers = true)]
     pub dp: Option<f64>,
-    /// Output directory.
+    /// Override the output (case) directory.
+    #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Simulated time [s].
+    /// Override the simulated time run.tmax [s] (a positive number).
+    #[arg(long, allow_negative_numbers = true)]
     pub tmax: Option<f64>,
-    /// Any other key, as (dotted key, YAML value): `constants.density_diffusion=fourtakas`.
+    /// Override any key of the case file: `--set constants.density_diffusion=fourtakas`
+    /// (dotted key, YAML value; repeatable). For variants without copying the file. Errors
+    /// about a key set this way name the --set.
+    #[arg(long = "set", value_name = "KEY=VALUE", allow_hyphen_values = true)]
     pub set: Vec<String>,
-    /// Generate even when the memory estimate exceeds the available memory (never beyond the
-    /// hard bounds of [`estimate`]).
+    /// Generate even when the memory estimate exceeds the available memory (MemAvailable);
+    /// the hard bounds (2^31 particles, 1e7 spacings along an axis) still apply.
+    #[arg(long)]
     pub force: bool,
 }
 

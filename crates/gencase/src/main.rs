@@ -24,24 +24,8 @@ use std::process::ExitCode;
 struct Cli {
     /// The case file (YAML).
     case: PathBuf,
-    /// Override the particle spacing dp [m] (a positive number).
-    #[arg(long, allow_negative_numbers = true)]
-    dp: Option<f64>,
-    /// Override the output (case) directory.
-    #[arg(long)]
-    out: Option<PathBuf>,
-    /// Override the simulated time run.tmax [s] (a positive number).
-    #[arg(long, allow_negative_numbers = true)]
-    tmax: Option<f64>,
-    /// Override any key of the case file: `--set constants.density_diffusion=fourtakas`
-    /// (dotted key, YAML value; repeatable). For variants without copying the file. Errors
-    /// about a key set this way name the --set.
-    #[arg(long = "set", value_name = "KEY=VALUE", allow_hyphen_values = true)]
-    set: Vec<String>,
-    /// Generate even when the memory estimate exceeds the available memory (MemAvailable);
-    /// the hard bounds (2^31 particles, 1e7 spacings along an axis) still apply.
-    #[arg(long)]
-    force: bool,
+    #[command(flatten)]
+    overrides: gencase::Overrides,
     /// Print nothing but errors and warnings.
     #[arg(long, short)]
     quiet: bool,
@@ -49,14 +33,7 @@ struct Cli {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let ov = gencase::Overrides {
-        dp: cli.dp,
-        out: cli.out,
-        tmax: cli.tmax,
-        set: cli.set,
-        force: cli.force,
-    };
-    match gencase::run(&cli.case, &ov, cli.quiet) {
+    match gencase::run(&cli.case, &cli.overrides, cli.quiet) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => flume_core::message::failure("gencase", e.as_ref()),
     }

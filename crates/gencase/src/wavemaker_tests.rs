@@ -470,7 +470,7 @@ fn second_order_adds_the_difference_frequency_terms_to_the_signal() {
     for (i, n) in comps.iter().enumerate() {
         for m in &comps[..i] {
             let (n, m) = if n.omega > m.omega { (n, m) } else { (m, n) };
-            let e = paddle_subharmonic(Wavemaker::Piston, n, m, d, g);
+            let e = paddle_subharmonic(Wavemaker::Piston, (n, m), d, g);
             let ph = n.phase - m.phase - PI / 2.0;
             let bin = ((n.f - m.f) / 0.1).round() as usize;
             bins[bin].0 += e * ph.cos();

@@ -171,36 +171,60 @@ impl SolverError {
     }
 }
 
-/// What the user asked for.
-#[derive(Debug, Clone, PartialEq, Default)]
+/// What the user asked for: the solver's command line (each field's doc comment is its
+/// `--help` text).
+#[derive(Debug, Clone, PartialEq, Default, clap::Args)]
 pub struct Options {
-    /// The case directory; default: the last one gencase wrote from the current directory.
+    /// The case directory gencase wrote (default: the last one gencase wrote from here).
     pub case_dir: Option<PathBuf>,
-    /// Override of `run.tmax` [s].
+    /// Simulated time to run to [s] (overrides run.tmax).
+    #[arg(long, allow_negative_numbers = true)]
     pub tmax: Option<f64>,
-    /// Override of `run.tout` [s].
+    /// Interval between VTK frames [s] (overrides run.tout).
+    #[arg(long, allow_negative_numbers = true)]
     pub tout: Option<f64>,
-    /// Worker threads (default: all cores).
+    /// Worker threads (default: all cores; more than the machine's cores are capped, with a
+    /// warning).
+    #[arg(long, allow_negative_numbers = true)]
     pub threads: Option<usize>,
-    /// Device.
+    /// Where to run: cpu (rayon), gpu (wgpu: Vulkan, Metal, DX12 or GL) or auto (the GPU when a
+    /// real one is found, not a CPU implementation such as lavapipe; the CPU otherwise).
+    #[arg(long, value_enum, default_value_t = Device::Auto)]
     pub device: Device,
-    /// No progress or summary output.
+    /// Print nothing but errors.
+    #[arg(long, short)]
     pub quiet: bool,
-    /// Run the benchmark for this many steps instead of the case.
+    /// Benchmark: run this many steps (default 200) from the initial state without output and
+    /// print particle-steps per second and the time by phase. Put it after the case directory,
+    /// or write --bench=STEPS.
+    #[arg(long, value_name = "STEPS", num_args = 0..=1, default_missing_value = "200")]
     pub bench: Option<u64>,
-    /// Let the benchmark run the GPU backend on a CPU implementation (lavapipe), labelled as
-    /// not a GPU figure.
+    /// Let --bench measure the GPU backend on a CPU implementation of the GPU API (lavapipe);
+    /// the figure is labelled as not a GPU figure.
+    #[arg(long)]
     pub bench_allow_cpu_adapter: bool,
-    /// With the benchmark on the GPU, wait after each phase to time the phases apart.
+    /// With --bench on the GPU: wait for the GPU after each phase (six times a step instead of
+    /// once) so that the sort, the interaction and the integration are timed apart; the
+    /// throughput then includes those waits, and the difference from a plain --bench is the
+    /// cost of synchronising.
+    #[arg(long)]
     pub bench_phases: bool,
-    /// Continue from the newest good checkpoint in the case's checkpoint directory.
+    /// Continue from the newest good checkpoint in the case's checkpoints/ directory (written
+    /// every run.checkpoint_wall seconds of wall time, every run.checkpoint_every simulated
+    /// seconds, at the end and when the run is interrupted by Ctrl-C or SIGTERM).
+    #[arg(long)]
     pub restart: bool,
-    /// Override of `run.checkpoint_wall` [s].
+    /// Wall-clock interval between checkpoints [s], 0 for none (overrides run.checkpoint_wall).
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
     pub checkpoint_wall: Option<f64>,
-    /// Override of `run.checkpoint_every` [s].
+    /// Simulated-time interval between checkpoints [s], 0 for none (overrides
+    /// run.checkpoint_every).
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
     pub checkpoint_every: Option<f64>,
-    /// Run even where the resource estimate says the run does not fit, and over an earlier
-    /// run's outputs.
+    /// Run even if the memory and disk estimate says the run does not fit, or over an earlier
+    /// run in the case directory (its frames, gauges, checkpoints and logs are replaced;
+    /// without --force the solver refuses to start over them: --restart continues a run).
+    #[arg(long)]
     pub force: bool,
 }
 

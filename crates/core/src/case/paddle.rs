@@ -379,12 +379,7 @@ impl PaddleSpec {
             return err("active absorption needs the target wave of a generated wave: a motion file has none (use `motion: wave`)");
         }
         let f = |k: &str| format!("flume.paddle.absorption.{k}");
-        for (k, v) in [
-            ("offset", a.offset),
-            ("interval", a.interval),
-            ("drift", a.drift),
-            ("max_stroke", a.max_stroke),
-        ] {
+        for (k, v) in crate::named_fields!(a; offset, interval, drift, max_stroke) {
             if let Some(v) = v {
                 super::check_positive(file, text, &f(k), v)?;
             }
@@ -424,30 +419,17 @@ impl PaddleSpec {
                 );
             }
         }
-        for (k, v) in [
-            ("height", w.height),
-            ("period", w.period),
-            ("hs", w.hs),
-            ("tp", w.tp),
-            ("duration", w.duration),
-            ("amplitude", w.amplitude),
-            ("f_min", w.f_min),
-            ("f_max", w.f_max),
-            ("xi_edge", w.xi_edge),
-        ] {
+        let named = crate::named_fields!(w;
+            height, period, hs, tp, duration, amplitude, f_min, f_max, xi_edge);
+        for (k, v) in named {
             positive(k, v)?;
         }
-        for (k, v) in [
-            ("ramp_periods", w.ramp_periods),
-            ("ramp", w.ramp),
-            ("start", w.start),
-            ("focus_t", w.focus_t),
-        ] {
+        for (k, v) in crate::named_fields!(w; ramp_periods, ramp, start, focus_t) {
             if let Some(v) = v {
                 super::check_non_negative(file, text, &f(k), v)?;
             }
         }
-        for (k, v) in [("phase", w.phase), ("focus_x", w.focus_x)] {
+        for (k, v) in crate::named_fields!(w; phase, focus_x) {
             if matches!(v, Some(x) if !x.is_finite()) {
                 return err(&f(k), "must be a finite number".into());
             }

@@ -124,12 +124,9 @@ impl RunSettings {
         check_positive(file, text, "run.tout", self.tout)?;
         check_positive(file, text, "run.dt_min_factor", self.dt_min_factor)?;
         self.csv.validate(file, text, "run.csv")?;
-        for (name, v) in [
-            ("run.checkpoint_wall", self.checkpoint_wall),
-            ("run.checkpoint_every", self.checkpoint_every),
-            ("run.blowup_removed_step", self.blowup_removed_step),
-            ("run.blowup_removed_total", self.blowup_removed_total),
-        ] {
+        let named = crate::named_fields!("run.", self;
+            checkpoint_wall, checkpoint_every, blowup_removed_step, blowup_removed_total);
+        for (name, v) in named {
             if !(v.is_finite() && v >= 0.0) {
                 return err(name, format!("must be a number >= 0 (0: off), got {v}"));
             }

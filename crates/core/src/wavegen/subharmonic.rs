@@ -92,18 +92,22 @@ pub fn set_down(k: f64, d: f64, g: f64) -> f64 {
 
 /// The paddle-side flux terms of a pair (n, m) at the difference frequency: the coefficient P
 /// of `cos(theta_n - theta_m)` in `X1 eta1_t`, the first-order paddle's second-order flux
-/// through its mean plane, and the bound wave there.
+/// through its mean plane, and the bound wave there; None for equal frequencies (no
+/// difference-frequency wave).
 fn pair_terms(
     n: &PaddleComponent,
     m: &PaddleComponent,
     d: f64,
     g: f64,
-) -> (BoundLongWave, f64, f64) {
+) -> Option<(BoundLongWave, f64, f64)> {
+    if n.omega == m.omega {
+        return None;
+    }
     let bound = bound_long_wave(n.omega, n.k, m.omega, m.k, d, g);
     let aa = n.wave_amplitude * m.wave_amplitude;
     // X1 = sum A_j cos(theta_j), eta1_t = -sum a_j omega_j cos(theta_j) at x = 0
     let taylor = -0.5 * aa * (m.omega / n.transfer + n.omega / m.transfer);
-    (bound, aa, taylor)
+    Some((bound, aa, taylor))
 }
 
 /// The paddle's subharmonic displacement at the still-water level for the pair (n, m) of a
@@ -118,15 +122,13 @@ fn pair_terms(
 /// way; 0 for equal frequencies. `depth` and `g` as the components were made with.
 pub fn paddle_subharmonic(
     wm: Wavemaker,
-    n: &PaddleComponent,
-    m: &PaddleComponent,
+    (n, m): (&PaddleComponent, &PaddleComponent),
     depth: f64,
     g: f64,
 ) -> f64 {
-    if n.omega == m.omega {
+    let Some((bound, aa, taylor)) = pair_terms(n, m, depth, g) else {
         return 0.0;
-    }
-    let (bound, aa, taylor) = pair_terms(n, m, depth, g);
+    };
     (bound.flux * aa - taylor) / (wm.flux_depth(depth) * bound.omega)
 }
 
@@ -139,16 +141,14 @@ pub fn paddle_subharmonic(
 /// with the same approximations (docs/physics.md §8.6.8).
 pub fn free_long_wave(
     wm: Wavemaker,
-    n: &PaddleComponent,
-    m: &PaddleComponent,
+    (n, m): (&PaddleComponent, &PaddleComponent),
     depth: f64,
     g: f64,
     e: f64,
 ) -> f64 {
-    if n.omega == m.omega {
+    let Some((bound, aa, taylor)) = pair_terms(n, m, depth, g) else {
         return 0.0;
-    }
-    let (bound, aa, taylor) = pair_terms(n, m, depth, g);
+    };
     let paddle = wm.flux_depth(depth) * bound.omega * e + taylor;
     let w = bound.omega.abs();
     let celerity = w / wavenumber(w, depth, g);
@@ -194,7 +194,7 @@ pub fn subharmonics(
                 n,
                 m,
                 omega: cn.omega - cm.omega,
-                amplitude: paddle_subharmonic(wm, cn, cm, depth, g),
+                amplitude: paddle_subharmonic(wm, (cn, cm), depth, g),
                 phase: cn.phase - cm.phase - FRAC_PI_2,
             }
         })

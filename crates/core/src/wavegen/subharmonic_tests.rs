@@ -168,8 +168,8 @@ fn the_correction_balances_the_bound_waves_flux() {
         let (cn, cm) = (&sig.components[term.n], &sig.components[term.m]);
         assert!(cn.omega > cm.omega);
         let e = term.amplitude;
-        assert_eq!(e, paddle_subharmonic(wm, cn, cm, d, G));
-        assert_eq!(-e, paddle_subharmonic(wm, cm, cn, d, G));
+        assert_eq!(e, paddle_subharmonic(wm, (cn, cm), d, G));
+        assert_eq!(-e, paddle_subharmonic(wm, (cm, cn), d, G));
         let b = bound_long_wave(cn.omega, cn.k, cm.omega, cm.k, d, G);
         let aa = cn.wave_amplitude * cm.wave_amplitude;
         let lower = match wm {
@@ -230,9 +230,9 @@ fn the_correction_balances_the_bound_waves_flux() {
         let scale = (br * br + bi * bi).sqrt();
         let err = ((pr - br).powi(2) + (pi - bi).powi(2)).sqrt() / scale;
         assert!(err < 1e-8, "{wm:?}: ({pr}, {pi}) vs ({br}, {bi})");
-        assert!(free_long_wave(wm, cn, cm, d, G, e).abs() < 1e-12);
+        assert!(free_long_wave(wm, (cn, cm), d, G, e).abs() < 1e-12);
         if wm == Wavemaker::Piston {
-            let spurious = free_long_wave(wm, cn, cm, d, G, 0.0);
+            let spurious = free_long_wave(wm, (cn, cm), d, G, 0.0);
             for (got, want, what) in [
                 (e, -0.0210632106, "E"),
                 (b.elevation * aa, -0.0037325222, "G a^2"),
@@ -269,7 +269,7 @@ fn shallow_water_limit_is_the_long_wave_flux_balance() {
         ];
         let sig = PaddleSignal::new(&c, Wavemaker::Piston, d, G, 100.0, 5.0).unwrap();
         let (n, m) = (&sig.components[0], &sig.components[1]);
-        let e = paddle_subharmonic(Wavemaker::Piston, n, m, d, G);
+        let e = paddle_subharmonic(Wavemaker::Piston, (n, m), d, G);
         let cel = (G * d).sqrt();
         let (kn, km) = (n.omega / cel, m.omega / cel);
         let want = -1.5 * 2e-8 / (d.powi(4) * kn * km * (kn - km));
@@ -359,7 +359,7 @@ fn uniform_weight_is_close_to_the_projection_on_the_free_long_wave() {
         ];
         let sig = PaddleSignal::new(&c, Wavemaker::Piston, d, G, 100.0, 5.0).unwrap();
         let (n, m) = (&sig.components[0], &sig.components[1]);
-        let e = paddle_subharmonic(Wavemaker::Piston, n, m, d, G);
+        let e = paddle_subharmonic(Wavemaker::Piston, (n, m), d, G);
         let b = bound_long_wave(n.omega, n.k, m.omega, m.k, d, G);
         let kappa = wavenumber(b.omega, d, G);
         let aa = n.wave_amplitude * m.wave_amplitude;

@@ -6,8 +6,8 @@ use crate::cpu::CpuBackend;
 use crate::device::layout as types;
 use crate::equations::integration::paddle_place;
 use crate::equations::mdbc::{
-    beyond_support, clone_pressure, extrapolate, paddle_wall, slip_velocity, Method, Neighbour,
-    SlipMode, Tait,
+    beyond_support, ghost_value, paddle_wall, slip_velocity, GhostModel, Method, Neighbour,
+    SlipMode,
 };
 use crate::gpu::tests::{dam_break, gpu_or_skip, lcg, side_by_side};
 use crate::gpu::GpuBackend;
@@ -158,7 +158,7 @@ fn mdbc_tank(dp: f64, seed: u64, slip: SlipMode) -> (ParticleSet, Vec<[f32; 2]>,
 /// (measured: 3.5 eps here, 12.4 eps at worst over 30 random inputs: a Shepard average of
 /// different velocities whose weights sit near the kernel's edge, where W ~ (1 - q/2)^4
 /// amplifies the f32 rounding of positions by 4 (2h)/(2h - r)). The same bounds hold against
-/// a direct evaluation of [`extrapolate`] / [`slip_velocity`] over all fluid particles at
+/// a direct evaluation of [`ghost_value`] / [`slip_velocity`] over all fluid particles at
 /// their f64 positions, which also shows that the input exercises every branch: corrected,
 /// Shepard and rho0 values, and extrapolated densities below rho0 (clamped). The last two
 /// inputs make the paddle a flap hinged at its foot (0, 0), turned by 0.02 rad (its top 5 mm
@@ -266,29 +266,12 @@ fn mdbc_pass_matches_cpu() {
                 deep += 1;
                 (p.rho0, wall, None)
             } else {
-                let gv = match form {
-                    MdbcForm::Extrapolated => {
-                        extrapolate(pos, nv, fluid.iter().copied(), &kernel, p.mass, p.rho0)
-                    }
-                    MdbcForm::Clone => {
-                        let eos = Tait {
-                            rho0: p.rho0,
-                            b: p.b,
-                            gamma: p.gamma,
-                        };
-                        let body = [-acc[0], -p.g - acc[1]];
-                        clone_pressure(
-                            pos,
-                            nv,
-                            fluid.iter().copied(),
-                            &kernel,
-                            p.mass,
-                            eos,
-                            body,
-                            p.dp,
-                        )
-                    }
+                let model = GhostModel {
+                    form,
+                    ..GhostModel::of(&p, &kernel)
                 };
+                let body = [-acc[0], -p.g - acc[1]];
+                let gv = ghost_value(&model, pos, nv, fluid.iter().copied(), body);
                 methods[gv.method as usize] += 1;
                 clamped += (gv.rho < p.rho0) as usize;
                 let v = slip_velocity(slip, wall, gv.vel, nv);

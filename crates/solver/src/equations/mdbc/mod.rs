@@ -135,25 +135,68 @@ fn ghost_sums(
     })
 }
 
+/// What the ghost-node interpolation needs beside a particle's geometry and neighbours.
+#[derive(Debug, Clone, Copy)]
+pub struct GhostModel<'k> {
+    /// The interpolation: `extrapolated` or `clone` (docs/physics.md §6.3).
+    pub form: flume_core::case::MdbcForm,
+    /// The kernel.
+    pub kernel: &'k Wendland<f64>,
+    /// The fluid particles' mass [kg/m].
+    pub mass: f64,
+    /// The equation of state (rho0 for a particle without fluid; the clone form's pressure).
+    pub eos: Tait,
+    /// The particle spacing [m] (the clone form's condition number is scaled by dp^2).
+    pub dp: f64,
+}
+
+impl<'k> GhostModel<'k> {
+    /// The run's model: its form, mass, equation of state and spacing, with `kernel`.
+    pub fn of(p: &crate::step::params::SimParams, kernel: &'k Wendland<f64>) -> Self {
+        GhostModel {
+            form: p.mdbc_form,
+            kernel,
+            mass: p.mass,
+            eos: Tait {
+                rho0: p.rho0,
+                b: p.b,
+                gamma: p.gamma,
+            },
+            dp: p.dp,
+        }
+    }
+}
+
 /// Density and ghost velocity for a boundary particle at `pos` with interface vector
-/// `normal`, from the fluid `neighbours` of its ghost node (any superset of those within 2h).
-pub fn extrapolate(
+/// `normal`, from the fluid `neighbours` of its ghost node (any superset of those within 2h),
+/// by `m.form`: the `extrapolated` or the `clone` form (whose `body` is g - a_wall; the
+/// extrapolated form ignores it); rho0 and no ghost velocity without fluid at the ghost.
+pub fn ghost_value(
+    m: &GhostModel,
     pos: [f64; 2],
     normal: [f64; 2],
     neighbours: impl IntoIterator<Item = Neighbour>,
-    kernel: &Wendland<f64>,
-    mass: f64,
-    rho0: f64,
+    body: [f64; 2],
 ) -> GhostValue {
+    use flume_core::case::MdbcForm;
     let g = ghost_node(pos, normal);
-    let Some(Sums { a, rhs, vel }) = ghost_sums(g, neighbours, kernel, mass) else {
-        return no_fluid(rho0);
+    let Some(sums) = ghost_sums(g, neighbours, m.kernel, m.mass) else {
+        return no_fluid(m.eos.rho0);
     };
+    match m.form {
+        MdbcForm::Extrapolated => extrapolate([pos[0] - g[0], pos[1] - g[1]], sums),
+        MdbcForm::Clone => clone_pressure(m, normal, sums, body),
+    }
+}
+
+/// mDBC's `extrapolated` form: the ghost node's density by the corrected interpolation
+/// extrapolated back to the particle, `back` = r_a - r_g from the ghost, along its gradient
+/// (Shepard's where |det| < [`DET_MIN`] or the solve fails).
+fn extrapolate(back: [f64; 2], Sums { a, rhs, vel }: Sums) -> GhostValue {
     let shepard = a[(0, 0)];
     let vel = Some(vel);
     if a.determinant().abs() >= DET_MIN {
         if let Some(x) = a.lu().solve(&rhs) {
-            let back = [pos[0] - g[0], pos[1] - g[1]];
             let rho = x[0] + x[1] * back[0] + x[2] * back[1];
             if rho.is_finite() {
                 return GhostValue {
@@ -195,23 +238,11 @@ pub struct Tait {
 /// [`CLONE_COND_MAX`]; else Shepard's, at least rho0 where the kernel sum is small), and the
 /// particle's pressure that of the ghost carried along the wall's momentum gradient:
 /// `p_a = p_g + rho0 (body . n_hat) ((r_a - r_g) . n_hat)`, `body` = g - a_wall (the vector
-/// acceleration of gravity less the wall's), density from the Tait law. `dp` scales the
+/// acceleration of gravity less the wall's), density from the Tait law. `m.dp` scales the
 /// condition number.
-#[allow(clippy::too_many_arguments)]
-pub fn clone_pressure(
-    pos: [f64; 2],
-    normal: [f64; 2],
-    neighbours: impl IntoIterator<Item = Neighbour>,
-    kernel: &Wendland<f64>,
-    mass: f64,
-    eos: Tait,
-    body: [f64; 2],
-    dp: f64,
-) -> GhostValue {
-    let g = ghost_node(pos, normal);
-    let Some(Sums { a, rhs, vel }) = ghost_sums(g, neighbours, kernel, mass) else {
-        return no_fluid(eos.rho0);
-    };
+fn clone_pressure(m: &GhostModel, normal: [f64; 2], sums: Sums, body: [f64; 2]) -> GhostValue {
+    let (eos, dp) = (m.eos, m.dp);
+    let Sums { a, rhs, vel } = sums;
     let shepard = a[(0, 0)];
     let vel = Some(vel);
     let shep = rhs[0] / shepard;
@@ -328,13 +359,8 @@ pub(crate) fn cpu_pass(
     kernel: &Wendland<f64>,
     paddle: crate::motion::PaddleKinematics,
 ) {
-    use flume_core::case::MdbcForm;
     use flume_core::particles::Kind;
-    let eos = Tait {
-        rho0: p.rho0,
-        b: p.b,
-        gamma: p.gamma,
-    };
+    let model = GhostModel::of(p, kernel);
     use rayon::prelude::*;
     let n = parts.len();
     {
@@ -390,13 +416,8 @@ pub(crate) fn cpu_pass(
                             })
                         })
                     });
-                let gv = match p.mdbc_form {
-                    MdbcForm::Extrapolated => extrapolate(rel, nv, nbrs, kernel, p.mass, p.rho0),
-                    MdbcForm::Clone => {
-                        let body = [-wall_acc[0], -p.g - wall_acc[1]];
-                        clone_pressure(rel, nv, nbrs, kernel, p.mass, eos, body, p.dp)
-                    }
-                };
+                let body = [-wall_acc[0], -p.g - wall_acc[1]];
+                let gv = ghost_value(&model, rel, nv, nbrs, body);
                 let v = slip_velocity(p.slip, wall, gv.vel, nv);
                 // Clamped to rho0 as DBC's: where the ghost's support is cut by a free surface
                 // (walls at the waterline, a thin surge over the bed) the extrapolated density
@@ -471,17 +492,15 @@ mod tests {
             f.rho = rho_at(f.pos[1]);
         }
         let p_of = |gv: GhostValue| flume_core::eos::tait_pressure(gv.rho, rho0, b, gamma);
+        let model = GhostModel {
+            form: flume_core::case::MdbcForm::Clone,
+            kernel: &k,
+            mass: rho0 * dp * dp,
+            eos,
+            dp,
+        };
         let at = |pos: [f64; 2], normal: [f64; 2], body: [f64; 2]| {
-            clone_pressure(
-                pos,
-                normal,
-                fluid.iter().copied(),
-                &k,
-                rho0 * dp * dp,
-                eos,
-                body,
-                dp,
-            )
+            ghost_value(&model, pos, normal, fluid.iter().copied(), body)
         };
         for (pos, normal) in [
             ([0.5, -0.5 * dp], [0.0, 0.5 * dp]),
@@ -510,23 +529,31 @@ mod tests {
         );
     }
 
+    /// The extrapolated form's model for water of rho0 1000 at spacing `dp`.
+    fn extrapolated_model(k: &Wendland<f64>, dp: f64) -> GhostModel<'_> {
+        GhostModel {
+            form: flume_core::case::MdbcForm::Extrapolated,
+            kernel: k,
+            mass: 1000.0 * dp * dp,
+            eos: Tait {
+                rho0: 1000.0,
+                b: 1000.0 * 37.06f64.powi(2) / 7.0,
+                gamma: 7.0,
+            },
+            dp,
+        }
+    }
+
     #[test]
     fn linear_density_is_extrapolated_exactly() {
         let dp = 0.02;
         let k = Wendland::new(1.2 * 2f64.sqrt() * dp);
         let field = |z: f64| 1000.0 + 9.81 * 1000.0 / (37.06f64 * 37.06) * (1.0 - z) * 1.0;
         let fluid = lattice(dp, 1.0, field);
+        let m = extrapolated_model(&k, dp);
         for layer in 0..4 {
             let z = -(layer as f64 + 0.5) * dp;
-            let pos = [0.5, z];
-            let g = extrapolate(
-                pos,
-                [0.0, -z],
-                fluid.iter().copied(),
-                &k,
-                1000.0 * dp * dp,
-                1000.0,
-            );
+            let g = ghost_value(&m, [0.5, z], [0.0, -z], fluid.iter().copied(), [0.0; 2]);
             assert_eq!(g.method, Method::Corrected);
             // first-order consistency: the linear field at the particle, to 1e-6 relative
             assert!(
@@ -539,14 +566,7 @@ mod tests {
         }
         // near the free surface, where the support is truncated, still exact for a linear field
         let wall = [1.0 + 0.5 * dp, 0.99];
-        let g = extrapolate(
-            wall,
-            [-0.5 * dp, 0.0],
-            fluid.iter().copied(),
-            &k,
-            1000.0 * dp * dp,
-            1000.0,
-        );
+        let g = ghost_value(&m, wall, [-0.5 * dp, 0.0], fluid.iter().copied(), [0.0; 2]);
         assert!((g.rho - field(0.99)).abs() < 1e-6 * 1000.0, "{}", g.rho);
     }
 
@@ -559,10 +579,12 @@ mod tests {
             rho: 1010.0,
             vel: [0.0, 0.0],
         }];
-        let g = extrapolate([0.5, -0.01], [0.0, 0.01], one, &k, 1000.0 * dp * dp, 1000.0);
+        let m = extrapolated_model(&k, dp);
+        let g = ghost_value(&m, [0.5, -0.01], [0.0, 0.01], one, [0.0; 2]);
         assert_eq!(g.method, Method::Shepard);
         assert!((g.rho - 1010.0).abs() < 1e-9);
-        let g = extrapolate([0.5, -0.01], [0.0, 0.01], [], &k, 0.4, 1000.0);
+        let m = GhostModel { mass: 0.4, ..m };
+        let g = ghost_value(&m, [0.5, -0.01], [0.0, 0.01], [], [0.0; 2]);
         assert_eq!((g.rho, g.method), (1000.0, Method::Reference));
     }
 

@@ -18,6 +18,18 @@ struct Params {
     _p: [u32; 2],
 }
 
+impl Params {
+    /// The uniform buffer of one level: `n` items, with or without a block offset.
+    fn uniform(gpu: &Gpu, n: u32, has_offset: bool) -> wgpu::Buffer {
+        let p = Params {
+            n,
+            has_offset: has_offset as u32,
+            _p: [0; 2],
+        };
+        gpu.uniform("scan params", &p)
+    }
+}
+
 /// One dispatch of the scan.
 #[derive(Debug)]
 struct Op {
@@ -69,53 +81,55 @@ impl Scan {
     ) {
         let groups = n.div_ceil(WG).max(1);
         if groups == 1 {
-            let p = gpu.uniform(
-                "scan params",
-                &Params {
-                    n,
-                    has_offset: 0,
-                    _p: [0; 2],
-                },
-            );
-            let bind = self
-                .scan
-                .bind(gpu, "scan top", &[consts, &p, input, output, dummy]);
-            self.ops.push(Op {
-                reduce: false,
-                bind,
+            let p = Params::uniform(gpu, n, false);
+            self.push(
+                gpu,
+                false,
+                "scan top",
+                &[consts, &p, input, output, dummy],
                 groups,
-            });
+            );
             self._buffers.push(p);
             return;
         }
         let sums = gpu.storage("scan sums", groups as u64 * 4);
         let scanned = gpu.storage("scan sums scanned", groups as u64 * 4);
-        let p = gpu.uniform(
-            "scan params",
-            &Params {
-                n,
-                has_offset: 1,
-                _p: [0; 2],
-            },
+        let p = Params::uniform(gpu, n, true);
+        self.push(
+            gpu,
+            true,
+            "scan reduce",
+            &[consts, &p, input, dummy, &sums],
+            groups,
         );
-        let bind = self
-            .reduce
-            .bind(gpu, "scan reduce", &[consts, &p, input, dummy, &sums]);
-        self.ops.push(Op {
-            reduce: true,
-            bind,
-            groups,
-        });
         self.build(gpu, consts, &sums, &scanned, groups, dummy);
-        let bind = self
-            .scan
-            .bind(gpu, "scan block", &[consts, &p, input, output, &scanned]);
+        self.push(
+            gpu,
+            false,
+            "scan block",
+            &[consts, &p, input, output, &scanned],
+            groups,
+        );
+        self._buffers.extend([sums, scanned, p]);
+    }
+
+    /// Appends one dispatch of the reduce (`reduce`) or the scan entry point over `groups`
+    /// workgroups with these bindings.
+    fn push(
+        &mut self,
+        gpu: &Gpu,
+        reduce: bool,
+        label: &str,
+        buffers: &[&wgpu::Buffer],
+        groups: u32,
+    ) {
+        let pass = if reduce { &self.reduce } else { &self.scan };
+        let bind = pass.bind(gpu, label, buffers);
         self.ops.push(Op {
-            reduce: false,
+            reduce,
             bind,
             groups,
         });
-        self._buffers.extend([sums, scanned, p]);
     }
 
     /// Records the scan's dispatches.
