@@ -320,6 +320,7 @@ pub fn dry_notes(sets: &[ProbeSet], values: &[Vec<Vec<f64>>]) -> Vec<String> {
 mod tests {
     use super::*;
     use crate::probes::{Probe, Variable};
+    use crate::testutil::read_csv;
 
     fn set() -> ProbeSet {
         ProbeSet {
@@ -341,20 +342,6 @@ mod tests {
             z_top: 0.0,
             note: String::new(),
         }
-    }
-
-    /// Reads a CSV back with the csv crate: header and rows.
-    pub(crate) fn read_back(p: &Path, sep: u8) -> (Vec<String>, Vec<Vec<String>>) {
-        let mut r = csv::ReaderBuilder::new()
-            .delimiter(sep)
-            .from_path(p)
-            .unwrap();
-        let h = r.headers().unwrap().iter().map(String::from).collect();
-        let rows = r
-            .records()
-            .map(|x| x.unwrap().iter().map(String::from).collect())
-            .collect();
-        (h, rows)
     }
 
     #[test]
@@ -422,14 +409,14 @@ mod tests {
         };
         st.check().unwrap();
         write_set(&p, &set(), &[16.78], &vals, &st, false).unwrap();
-        let (h, rows) = read_back(&p, b'\t');
+        let (h, rows) = read_csv(&p, b'\t');
         assert_eq!(h.len(), 5);
         assert_eq!(h[1], "u at (x=1 z=0.5) m [m/s]");
         assert_eq!(rows, vec![vec!["16,78", "0,25", "1000,5", "nan", "-3,5"]]);
         // the points file too
         let q = dir.path().join("a_points.csv");
         write_points(&q, &set(), &st).unwrap();
-        let (h, rows) = read_back(&q, b'\t');
+        let (h, rows) = read_csv(&q, b'\t');
         assert_eq!(h, vec!["point", "label", "x [m]", "z [m]"]);
         assert_eq!(rows[0], vec!["0", "p0", "1", "0,5"]);
     }
@@ -481,7 +468,7 @@ mod tests {
         let vals = vec![vec![1.0; 2 * 8192]];
         let long = write_set(&p, &s, &[0.5], &vals, &CsvStyle::default(), false).unwrap();
         assert!(long);
-        let (h, rows) = read_back(&p, b',');
+        let (h, rows) = read_csv(&p, b',');
         assert_eq!(
             h,
             vec!["time [s]", "point", "x [m]", "z [m]", "u [m/s]", "p [Pa]"]
@@ -492,7 +479,7 @@ mod tests {
         let vals = vec![vec![1.0; 2 * 8191]];
         let long = write_set(&p, &s, &[0.5], &vals, &CsvStyle::default(), false).unwrap();
         assert!(!long);
-        let (h, rows) = read_back(&p, b',');
+        let (h, rows) = read_csv(&p, b',');
         assert_eq!(h.len(), 16_383);
         assert_eq!(rows.len(), 1);
     }

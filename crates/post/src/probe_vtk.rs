@@ -233,7 +233,6 @@ fn write_one(
 mod tests {
     use super::*;
     use crate::probes::Variable;
-    use std::process::Command;
 
     fn set(kind: ProbeKind, vars: Vec<Variable>, pts: &[[f64; 2]]) -> ProbeSet {
         ProbeSet {
@@ -351,28 +350,10 @@ mod tests {
         assert!(text.contains("POINT_DATA 12"));
 
         // read back with the real VTK library
-        let have = Command::new("/usr/bin/python3")
-            .args(["-c", "import vtk"])
-            .output()
-            .map(|o| o.status.success())
-            .unwrap_or(false);
-        if !have {
-            if std::env::var("OPENFLUME_SKIP_VTK").as_deref() == Ok("1") {
-                eprintln!(
-                    "python3-vtk9 missing; skipping the VTK read-back (OPENFLUME_SKIP_VTK=1)"
-                );
-                return;
-            }
-            panic!("/usr/bin/python3 cannot import vtk: install python3-vtk9 (scripts/test.sh does), or set OPENFLUME_SKIP_VTK=1");
+        if !crate::testutil::vtk_or_skip(&f) {
+            return;
         }
-        let script = r#"
-import sys, math, vtk
-r = vtk.vtkStructuredPointsReader()
-r.SetFileName(sys.argv[1])
-r.ReadAllScalarsOn(); r.ReadAllVectorsOn()
-r.Update()
-d = r.GetOutput()
-pd = d.GetPointData()
+        let body = r#"
 print(d.GetClassName())
 print(d.IsA('vtkImageData'))
 print(d.GetNumberOfPoints())
@@ -383,17 +364,8 @@ u = pd.GetArray('u')
 print(sum(1 for i in range(u.GetNumberOfTuples()) if math.isnan(u.GetValue(i))))
 print('%.6g' % u.GetValue(1))
 "#;
-        let out = Command::new("/usr/bin/python3")
-            .args(["-c", script])
-            .arg(&f)
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let text = String::from_utf8_lossy(&out.stdout).into_owned();
+        let script = crate::testutil::vtk_script("vtkStructuredPointsReader", body);
+        let text = crate::testutil::python_on(&script, &f, "VTK");
         let l: Vec<&str> = text.lines().collect();
         assert_eq!(l[0], "vtkStructuredPoints", "{text}");
         assert_eq!(l[1], "1", "{text}");

@@ -6,8 +6,15 @@ use flume_core::vtk::{write_frame, write_series, FrameOptions, SeriesEntry};
 use flume_core::{Kind, ParticleSet, ResolvedCase};
 use std::path::Path;
 
+mod read_back;
 mod synthetic_case;
+pub use read_back::{python_on, read_csv, vtk_or_skip, vtk_script};
 pub use synthetic_case::case;
+
+/// [`case`] over the domain from `min` to `max`.
+pub fn case_in(dp: f64, depth: f64, min: [f64; 2], max: [f64; 2]) -> ResolvedCase {
+    case(dp, depth, flume_core::case::BoxSpec { min, max })
+}
 
 /// Fluid on a lattice, columns from `x0` (first column at x0 + dp/2) to `x1`, rows from
 /// z = dp/2 up; a column's surface (its top row + dp/2) is the largest multiple of dp not
@@ -86,19 +93,14 @@ pub fn write_case_with(
 
 #[cfg(test)]
 mod tests {
-    use flume_core::case::BoxSpec;
-
-    /// The synthetic case is one a program accepts: saved and loaded back, it validates.
+    /// The synthetic case is one a program accepts: written as a case directory and loaded
+    /// back, it validates.
     #[test]
     fn the_synthetic_case_validates() {
-        let domain = BoxSpec {
-            min: [-0.1, -0.1],
-            max: [2.0, 1.0],
-        };
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("case.yaml");
-        super::case(0.02, 0.5, domain).save(&path).unwrap();
-        let back = flume_core::ResolvedCase::load(&path).unwrap();
+        let tmp = tempfile::tempdir().unwrap();
+        let case = super::case_in(0.02, 0.5, [-0.1, -0.1], [2.0, 1.0]);
+        let dir = super::write_case(tmp.path(), &case, &[], true);
+        let back = flume_core::ResolvedCase::load(&dir.case_file()).unwrap();
         assert_eq!(back.dp, 0.02);
     }
 }
