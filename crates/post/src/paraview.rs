@@ -579,15 +579,7 @@ mod tests {
             // the range over every frame, fixed after the ColorBy calls (which rescale)
             "for t in scan:\n    fluid.UpdatePipeline(t)",
             "'AutomaticRescaleRangeMode', 'Never'",
-        ] {
-            assert!(text.contains(want), "{want}");
-        }
-        let rescale = text.find("f.RescaleTransferFunction(lo, hi)").unwrap();
-        let last_color_by = text.rfind("ColorBy(").unwrap();
-        assert!(rescale > last_color_by, "a later ColorBy resets the range");
-        assert!(!text.contains("RescaleTransferFunctionToDataRange("));
-        // velocity magnitude by default, a titled colour bar, a 2-D x-z camera
-        for want in [
+            // velocity magnitude by default, a titled colour bar, a 2-D x-z camera
             "OPTS.color or next((a for a in ('Vel'",
             "'Vel': 'm/s', 'Press': 'Pa'",
             "bar.Title = title",
@@ -599,6 +591,10 @@ mod tests {
         ] {
             assert!(text.contains(want), "{want}");
         }
+        let rescale = text.find("f.RescaleTransferFunction(lo, hi)").unwrap();
+        let last_color_by = text.rfind("ColorBy(").unwrap();
+        assert!(rescale > last_color_by, "a later ColorBy resets the range");
+        assert!(!text.contains("RescaleTransferFunctionToDataRange("));
         for opt in [
             "--png",
             "--animation",

@@ -609,18 +609,10 @@ mod tests {
     #[test]
     fn a_written_report_reads_back_and_writes_again_the_same() {
         use crate::testutil;
-        use flume_core::case::BoxSpec;
         use std::f64::consts::PI;
         let tmp = tempfile::tempdir().unwrap();
         let (dp, depth, a, l, period) = (0.01, 0.3, 0.05, 1.2, 0.9);
-        let mut case = testutil::case(
-            dp,
-            depth,
-            BoxSpec {
-                min: [-0.1, -0.1],
-                max: [3.1, 0.6],
-            },
-        );
+        let mut case = testutil::case_in(dp, depth, [-0.1, -0.1], [3.1, 0.6]);
         let mut frames = Vec::new();
         for k in 0..=24 {
             let t = k as f64 * 0.05;

@@ -190,7 +190,6 @@ pub fn resolve_runup(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use flume_core::case::BoxSpec;
     use flume_core::paddle::{MotionSource, PaddleKind, SolitaryLaw};
     use flume_core::resolve::{PaddleMotion, ResolvedBeach};
     use std::path::Path;
@@ -198,14 +197,7 @@ mod tests {
     /// A flume case: dp 0.01, still water 0.15 m, a 1:10 beach from x = 0.45 m and a
     /// solitary paddle of H = 0.009 m.
     fn beach_case() -> ResolvedCase {
-        let mut c = crate::testutil::case(
-            0.01,
-            0.15,
-            BoxSpec {
-                min: [-0.1, -0.05],
-                max: [2.5, 0.4],
-            },
-        );
+        let mut c = crate::testutil::case_in(0.01, 0.15, [-0.1, -0.05], [2.5, 0.4]);
         c.beach = Some(ResolvedBeach {
             toe: [0.45, 0.0],
             slope: 0.1,

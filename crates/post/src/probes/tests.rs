@@ -1,5 +1,4 @@
 use super::*;
-use flume_core::case::BoxSpec;
 use flume_core::case::CaseError;
 use std::path::Path;
 
@@ -13,14 +12,7 @@ fn parse(text: &str) -> Result<LinesFile, CaseError> {
 /// The case the probe sets are checked against: dp 0.02, depth 1.4, domain (-0.5, -0.5) to
 /// (12, 2).
 fn flume_case() -> flume_core::ResolvedCase {
-    crate::testutil::case(
-        0.02,
-        1.4,
-        BoxSpec {
-            min: [-0.5, -0.5],
-            max: [12.0, 2.0],
-        },
-    )
+    crate::testutil::case_in(0.02, 1.4, [-0.5, -0.5], [12.0, 2.0])
 }
 
 fn expand_all(text: &str) -> Result<Vec<ProbeSet>, CaseError> {
@@ -30,10 +22,19 @@ fn expand_all(text: &str) -> Result<Vec<ProbeSet>, CaseError> {
         file: Path::new("lines.yaml"),
         text,
     };
+    expand_sets(&lf, &case, &src)
+}
+
+/// Every probe set of `lf` expanded against `case` (the file's text in `src`).
+fn expand_sets(
+    lf: &LinesFile,
+    case: &flume_core::ResolvedCase,
+    src: &Source<'_>,
+) -> Result<Vec<ProbeSet>, CaseError> {
     lf.probes
         .iter()
         .enumerate()
-        .map(|(i, p)| expand(p, i, &case, &lf.interp, &src))
+        .map(|(i, p)| expand(p, i, case, &lf.interp, src))
         .collect()
 }
 
@@ -129,25 +130,13 @@ fn expansion_of_each_kind() {
 fn the_sample_lines_file_fits_the_papers_flume() {
     let text = include_str!("../../../../cases/lines.yaml");
     let lf = parse(text).unwrap();
-    let mut case = crate::testutil::case(
-        0.02,
-        1.4,
-        BoxSpec {
-            min: [-0.6, -0.2],
-            max: [28.2, 2.4],
-        },
-    );
+    let mut case = crate::testutil::case_in(0.02, 1.4, [-0.6, -0.2], [28.2, 2.4]);
     case.still_water_level = Some(1.4);
     let src = Source {
         file: Path::new("cases/lines.yaml"),
         text,
     };
-    let sets: Vec<ProbeSet> = lf
-        .probes
-        .iter()
-        .enumerate()
-        .map(|(i, p)| expand(p, i, &case, &lf.interp, &src).unwrap())
-        .collect();
+    let sets = expand_sets(&lf, &case, &src).unwrap();
     assert_eq!(sets[0].points.len(), 10);
     assert_eq!(sets[1].points.len(), 501);
     assert_eq!(sets[2].points.len(), 81);
@@ -386,30 +375,17 @@ fn crest_and_report_sizes_are_capped() {
 
 #[test]
 fn empty_and_non_finite_times_are_refused_where_they_are_written() {
-    let probe = ONE_GAUGE;
-    for (times, field, want) in [
-        (
-            "times: {list: []}\n",
-            "times.list",
-            "an empty list selects no output time",
-        ),
-        ("times: {nearest: []}\n", "times.nearest", "an empty list"),
-        (
-            "times: {list: [1, .nan]}\n",
-            "times.list",
-            "item 1 is NaN, not a time",
-        ),
-        (
-            "times: {nearest: [.inf]}\n",
-            "times.nearest",
-            "item 0 is inf, not a time",
-        ),
-        ("times: {from: .nan}\n", "times.from", "NaN is not a time"),
-        ("times: {to: -.inf}\n", "times.to", "-inf is not a time"),
+    // (the key under `times`, its value, what the message says)
+    for (key, value, want) in [
+        ("list", "[]", "an empty list selects no output time"),
+        ("nearest", "[]", "an empty list"),
+        ("list", "[1, .nan]", "item 1 is NaN, not a time"),
+        ("nearest", "[.inf]", "item 0 is inf, not a time"),
+        ("from", ".nan", "NaN is not a time"),
+        ("to", "-.inf", "-inf is not a time"),
     ] {
-        let e = parse(&format!("{times}{probe}")).unwrap_err();
-        assert_eq!((e.field.as_str(), e.line), (field, Some(1)), "{e}");
-        assert!(e.message.contains(want), "{e}");
+        let text = format!("times: {{{key}: {value}}}\n{ONE_GAUGE}");
+        refused(&text, &format!("times.{key}"), Some(1), want);
     }
 }
 
@@ -613,12 +589,7 @@ fn face_sets_and_points_relative_to_a_body() {
     assert_eq!(f.end, [8.0, 1.6]);
     assert_eq!(f.normal, [-1.0, 0.0]);
     assert!((f.ds - 0.1).abs() < 1e-12 && f.count == 16);
-    let sets: Vec<ProbeSet> = lf
-        .probes
-        .iter()
-        .enumerate()
-        .map(|(i, p)| expand(p, i, &case, &lf.interp, &src).unwrap())
-        .collect();
+    let sets = expand_sets(&lf, &case, &src).unwrap();
     assert_eq!(sets[0].vars, [Variable::Pressure]);
     assert_eq!(sets[0].points.len(), 16);
     // one h (0.024 m) out of the face by default
