@@ -7,6 +7,14 @@ fn parse(text: &str) -> Result<CaseFile, CaseError> {
     Ok(c)
 }
 
+/// The error for `text`, asserted to name `field` at line `line`.
+#[track_caller]
+fn refused_at(text: &str, field: &str, line: usize) -> CaseError {
+    let e = parse(text).unwrap_err();
+    assert_eq!((e.field.as_str(), e.line), (field, Some(line)), "{e}");
+    e
+}
+
 const MIN: &str = "name: t\ndp: 0.02\nflume:\n  depth: 1.4\n  flat_length: 11\n  beach: {slope: 0.1, length: 17}\n  paddle:\n    height: 2.0\n    wave: {height: 0.2, period: 1.31}\n";
 
 #[test]
@@ -25,9 +33,11 @@ fn minimal_flume_gets_defaults() {
 
 #[test]
 fn unknown_key_suggests_nearest() {
-    let e = parse(&format!("{MIN}constants:\n  coefsund: 20\n")).unwrap_err();
-    assert_eq!(e.line, Some(11));
-    assert_eq!(e.field, "constants.coefsund");
+    let e = refused_at(
+        &format!("{MIN}constants:\n  coefsund: 20\n"),
+        "constants.coefsund",
+        11,
+    );
     assert!(
         e.message.contains("did you mean `coefsound`"),
         "{}",
@@ -37,9 +47,7 @@ fn unknown_key_suggests_nearest() {
 
 #[test]
 fn wrong_type_is_located() {
-    let e = parse("name: t\ndp: fine\nflume: {}\n").unwrap_err();
-    assert_eq!(e.line, Some(2));
-    assert_eq!(e.field, "dp");
+    let e = refused_at("name: t\ndp: fine\nflume: {}\n", "dp", 2);
     assert!(e.message.contains("invalid type"), "{}", e.message);
 }
 
@@ -51,15 +59,14 @@ fn syntax_error_is_located() {
 
 #[test]
 fn impossible_values() {
-    let e = parse(&MIN.replace("dp: 0.02", "dp: -0.02")).unwrap_err();
-    assert_eq!((e.field.as_str(), e.line), ("dp", Some(2)));
+    refused_at(&MIN.replace("dp: 0.02", "dp: -0.02"), "dp", 2);
     let e = parse(&MIN.replace("depth: 1.4", "depth: 2.4")).unwrap_err();
     assert_eq!(e.field, "flume.depth");
     assert!(e.message.contains("above the paddle"), "{}", e.message);
-    let e = parse(&MIN.replace("period: 1.31", "period: 0")).unwrap_err();
-    assert_eq!(
-        (e.field.as_str(), e.line),
-        ("flume.paddle.wave.period", Some(9))
+    refused_at(
+        &MIN.replace("period: 1.31", "period: 0"),
+        "flume.paddle.wave.period",
+        9,
     );
     let e = parse("name: t\ndp: 0.02\n").unwrap_err();
     assert!(e.message.contains("flume"), "{e}");
@@ -118,12 +125,7 @@ fn the_name_is_one_folder_name() {
 
 #[test]
 fn layers_are_bounded_with_the_reason() {
-    let e = parse(&format!("{MIN}  layers: 4000000000\n")).unwrap_err();
-    assert_eq!(
-        (e.field.as_str(), e.line),
-        ("flume.layers", Some(10)),
-        "{e}"
-    );
+    let e = refused_at(&format!("{MIN}  layers: 4000000000\n"), "flume.layers", 10);
     assert!(
         e.message.contains("at most 100") && e.message.contains("2h/dp"),
         "{e}"
