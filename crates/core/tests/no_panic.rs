@@ -7,8 +7,8 @@ use flume_core::vtk::{read_frame, write_frame, FrameOptions};
 use proptest::prelude::*;
 use std::path::Path;
 
+#[macro_use]
 mod common;
-use common::splice_line;
 
 const CASE: &str = include_str!("../../../cases/flume.yaml");
 
@@ -34,18 +34,17 @@ fn parse_case(text: &str) {
     }
 }
 
+parser_survives_mangled_text!(
+    case_parser_survives_line_edits,
+    case_parser_survives_arbitrary_text,
+    parse_case,
+    CASE,
+    lines: 30,
+    cut: 40
+);
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
-
-    #[test]
-    fn case_parser_survives_line_edits(line in 0usize..30, cut in 0usize..40, insert in "[ -~]{0,12}") {
-        parse_case(&splice_line(CASE, line, cut, &insert));
-    }
-
-    #[test]
-    fn case_parser_survives_arbitrary_text(text in "[ -~\n]{0,300}") {
-        parse_case(&text);
-    }
 
     #[test]
     fn vtk_reader_survives_corruption(pos in 0usize..4000, byte in any::<u8>(), keep in 0usize..4000) {

@@ -6,8 +6,8 @@ use proptest::prelude::*;
 use std::path::Path;
 
 #[path = "../../core/tests/common/mod.rs"]
+#[macro_use]
 mod common;
-use common::splice_line;
 
 const LINES: &str = include_str!("../../../cases/lines.yaml");
 
@@ -18,16 +18,11 @@ fn parse(text: &str) {
     }
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
-
-    #[test]
-    fn probes_parser_survives_line_edits(line in 0usize..200, cut in 0usize..60, insert in "[ -~]{0,12}") {
-        parse(&splice_line(LINES, line, cut, &insert));
-    }
-
-    #[test]
-    fn probes_parser_survives_arbitrary_text(text in "[ -~\n]{0,300}") {
-        parse(&text);
-    }
-}
+parser_survives_mangled_text!(
+    probes_parser_survives_line_edits,
+    probes_parser_survives_arbitrary_text,
+    parse,
+    LINES,
+    lines: 200,
+    cut: 60
+);
