@@ -10,6 +10,8 @@ pub mod flume;
 pub mod geometry;
 pub mod primitives;
 pub mod runtime;
+#[cfg(test)]
+mod users_folder;
 pub mod wavemaker;
 #[cfg(test)]
 mod wavemaker_tests;
@@ -725,6 +727,7 @@ pub fn blame_overrides(e: CaseError, ov: &Overrides) -> anyhow::Error {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::users_folder::{assert_users_files_kept, users_folder};
     use flume_core::case::parse_yaml;
 
     const FLUME: &str = include_str!("../../../cases/flume.yaml");
@@ -1146,15 +1149,6 @@ mod tests {
         v
     }
 
-    /// A user's folder holding what a case directory holds (frames/, gauges/, ...).
-    fn users_folder(d: &Path) {
-        for sub in ["frames", "gauges", "post", "checkpoints"] {
-            std::fs::create_dir_all(d.join(sub)).unwrap();
-            std::fs::write(d.join(sub).join("mine.txt"), sub).unwrap();
-        }
-        std::fs::write(d.join("run_log.csv"), "my log").unwrap();
-    }
-
     #[test]
     fn a_users_directory_is_never_written_into_or_deleted() {
         let t = tempfile::tempdir().unwrap();
@@ -1187,10 +1181,7 @@ mod tests {
         let w = write_tank(&d).unwrap();
         assert!(w.removed.is_empty());
         assert!(w.warnings[0].contains("older gencase"), "{:?}", w.warnings);
-        for sub in ["frames", "gauges", "post", "checkpoints"] {
-            assert!(d.join(sub).join("mine.txt").is_file(), "{sub} removed");
-        }
-        assert!(d.join("run_log.csv").is_file());
+        assert_users_files_kept(&d);
         // from now on it has a manifest listing only gencase's files
         let m = Manifest::load(&d).unwrap().unwrap();
         assert!(m.contains("case.yaml") && !m.contains("frames") && !m.created_root());
