@@ -26,6 +26,17 @@ fn flume(dp: f64, paddle: &str) -> String {
     )
 }
 
+/// The error gencase gives for [`flume`] at spacing `dp` with `paddle`.
+fn refused(dp: f64, paddle: &str) -> CaseError {
+    gen(&flume(dp, paddle)).unwrap_err()
+}
+
+/// Asserts that the error `e` names line `line` and field `field`.
+#[track_caller]
+fn assert_at(e: &CaseError, line: usize, field: &str) {
+    assert_eq!((e.line, e.field.as_str()), (Some(line), field), "{e}");
+}
+
 /// Writes the case directory and loads its resolved case back, as the solver would.
 fn written(g: &Generated) -> (tempfile::TempDir, ResolvedCase, Drive) {
     let tmp = tempfile::tempdir().unwrap();
@@ -154,7 +165,7 @@ fn bad_motion_files_name_file_line_and_field() {
     };
     let e = try_file("time [s],displacement [m]\n0,0\n0.1,0.01\n0.1,0.02\n0.3,0\n");
     assert!(e.file.ends_with("m.csv"), "{e}");
-    assert_eq!((e.line, e.field.as_str()), (Some(4), "time [s]"), "{e}");
+    assert_at(&e, 4, "time [s]");
     let e = try_file("time [s],displacement [m]\n0,0\n0.1,nan\n0.2,0\n");
     assert_eq!((e.line, e.column), (Some(3), Some(2)), "{e}");
     let e = try_file("time [s],displacement [m]\n0,0\n");
@@ -162,11 +173,7 @@ fn bad_motion_files_name_file_line_and_field() {
     // a stroke that reaches the beach at x = 11 m: the line of the farthest row
     let e = try_file("time [s],displacement [m]\n0,0\n1,0.5\n2,12\n3,0\n");
     assert!(e.file.ends_with("m.csv"), "{e}");
-    assert_eq!(
-        (e.line, e.field.as_str()),
-        (Some(4), "displacement [m]"),
-        "{e}"
-    );
+    assert_at(&e, 4, "displacement [m]");
     assert!(e.message.contains("reaches the beach"), "{e}");
     // one that leaves the tank behind a given back_length
     std::fs::write(tmp.path().join("m.csv"), "t,x\n0,0\n1,-0.4\n2,0.1\n").unwrap();
@@ -176,7 +183,7 @@ fn bad_motion_files_name_file_line_and_field() {
             .replace("flume:\n", "flume:\n  back_length: 0.3\n"),
     )
     .unwrap_err();
-    assert_eq!((e.line, e.field.as_str()), (Some(3), "x"), "{e}");
+    assert_at(&e, 3, "x");
     assert!(e.message.contains("leaves the tank"), "{e}");
     // a missing file: the file named
     let e = gen_at(
@@ -190,58 +197,84 @@ fn bad_motion_files_name_file_line_and_field() {
 /// The case file's new keys: what each kind needs and refuses, and the resolution rule.
 #[test]
 fn wave_keys_are_checked_by_kind() {
-    let bad = |paddle: &str, dp: f64| gen(&flume(dp, paddle)).unwrap_err();
-    let e = bad("    wave: {kind: irregular, hs: 0.1, tp: 1.3}\n", 0.03);
-    assert!(e.message.contains("needs `duration:`"), "{e}");
-    let e = bad(
-        "    wave: {kind: irregular, hs: 0.1, tp: 1.3, duration: 30, period: 1}\n",
-        0.03,
-    );
-    assert_eq!(e.field, "flume.paddle.wave.period");
-    assert!(e.message.contains("regular waves only"), "{e}");
-    let e = bad("    wave: {kind: solitary, height: 1.2}\n", 0.03);
-    assert_eq!(e.field, "flume.paddle.wave.height");
-    assert!(e.message.contains("0.78"), "{e}");
-    // the resolution rule: Hs under 3 dp, a wavelength at Tp under 20 dp
-    let e = bad(
-        "    wave: {kind: irregular, hs: 0.1, tp: 1.3, duration: 30}\n",
-        0.04,
-    );
-    assert_eq!(e.field, "flume.paddle.wave.hs");
-    assert!(e.message.contains("3 dp"), "{e}");
-    let e = bad(
-        "    wave: {kind: irregular, hs: 0.2, tp: 0.6, duration: 30}\n",
-        0.03,
-    );
-    assert_eq!(e.field, "flume.paddle.wave.tp");
-    assert!(e.message.contains("20 dp"), "{e}");
-    let e = bad(
-        "    wave: {kind: focused, amplitude: 0.05, tp: 1.3, focus_x: 5}\n",
-        0.03,
-    );
-    assert!(e.message.contains("needs `focus_t:`"), "{e}");
-    let e = bad(
-        "    kind: flap\n    wave: {height: 0.1, period: 1.3}\n",
-        0.05,
-    );
-    assert_eq!(e.field, "flume.paddle.kind");
-    let e = bad(
-        "    kind: flap\n    hinge: 1.5\n    wave: {height: 0.1, period: 1.3}\n",
-        0.05,
-    );
-    assert_eq!(e.field, "flume.paddle.hinge");
-    let e = bad(
-        "    kind: flap\n    hinge: 0.2\n    wave: {kind: solitary, height: 0.1}\n",
-        0.05,
-    );
-    assert_eq!(e.field, "flume.paddle.wave.kind");
-    let e = bad(
-        "    hinge: 0.2\n    wave: {height: 0.1, period: 1.3}\n",
-        0.05,
-    );
-    assert_eq!(e.field, "flume.paddle.hinge");
-    let e = bad("    motion: file\n", 0.05);
-    assert_eq!(e.field, "flume.paddle.motion");
+    // (dp, the paddle block, the field the error names, words of its message; None: either)
+    for (dp, paddle, field, words) in [
+        (
+            0.03,
+            "    wave: {kind: irregular, hs: 0.1, tp: 1.3}\n",
+            None,
+            Some("needs `duration:`"),
+        ),
+        (
+            0.03,
+            "    wave: {kind: irregular, hs: 0.1, tp: 1.3, duration: 30, period: 1}\n",
+            Some("flume.paddle.wave.period"),
+            Some("regular waves only"),
+        ),
+        (
+            0.03,
+            "    wave: {kind: solitary, height: 1.2}\n",
+            Some("flume.paddle.wave.height"),
+            Some("0.78"),
+        ),
+        // the resolution rule: Hs under 3 dp, a wavelength at Tp under 20 dp
+        (
+            0.04,
+            "    wave: {kind: irregular, hs: 0.1, tp: 1.3, duration: 30}\n",
+            Some("flume.paddle.wave.hs"),
+            Some("3 dp"),
+        ),
+        (
+            0.03,
+            "    wave: {kind: irregular, hs: 0.2, tp: 0.6, duration: 30}\n",
+            Some("flume.paddle.wave.tp"),
+            Some("20 dp"),
+        ),
+        (
+            0.03,
+            "    wave: {kind: focused, amplitude: 0.05, tp: 1.3, focus_x: 5}\n",
+            None,
+            Some("needs `focus_t:`"),
+        ),
+        (
+            0.05,
+            "    kind: flap\n    wave: {height: 0.1, period: 1.3}\n",
+            Some("flume.paddle.kind"),
+            None,
+        ),
+        (
+            0.05,
+            "    kind: flap\n    hinge: 1.5\n    wave: {height: 0.1, period: 1.3}\n",
+            Some("flume.paddle.hinge"),
+            None,
+        ),
+        (
+            0.05,
+            "    kind: flap\n    hinge: 0.2\n    wave: {kind: solitary, height: 0.1}\n",
+            Some("flume.paddle.wave.kind"),
+            None,
+        ),
+        (
+            0.05,
+            "    hinge: 0.2\n    wave: {height: 0.1, period: 1.3}\n",
+            Some("flume.paddle.hinge"),
+            None,
+        ),
+        (
+            0.05,
+            "    motion: file\n",
+            Some("flume.paddle.motion"),
+            None,
+        ),
+    ] {
+        let e = refused(dp, paddle);
+        if let Some(field) = field {
+            assert_eq!(e.field, field, "{paddle}: {e}");
+        }
+        if let Some(words) = words {
+            assert!(e.message.contains(words), "{paddle}: {e}");
+        }
+    }
 }
 
 /// The flap: the plate below a hinge above the bed is fixed, the rest moves; the law is the
@@ -397,7 +430,7 @@ fn absorption_is_resolved_with_its_defaults_and_refused_where_it_cannot_work() {
     let g = gen(&flume(0.05, "    wave: {height: 0.2, period: 2.0}\n")).unwrap();
     assert!(g.resolved.paddle.as_ref().unwrap().absorption.is_none());
 
-    let err = |paddle: &str| gen(&flume(0.05, paddle)).unwrap_err();
+    let err = |paddle: &str| refused(0.05, paddle);
     let e = err("    kind: flap\n    hinge: 0.2\n    wave: {height: 0.1, period: 1.3}\n    absorption: {}\n");
     assert_eq!(e.field, "flume.paddle.absorption");
     assert!(e.message.contains("piston only"), "{e}");
@@ -537,28 +570,18 @@ fn second_order_is_checked_where_it_is_written() {
     )
     .unwrap_err();
     assert_eq!(e.file, file);
-    assert_eq!(
-        (e.line, e.field.as_str()),
-        (Some(14), "flume.paddle.wave.second_order"),
-        "{e}"
-    );
+    assert_at(&e, 14, "flume.paddle.wave.second_order");
     assert!(e.message.contains("irregular and focused"), "{e}");
-    let e = gen(&flume(
+    let e = refused(
         0.03,
         "    wave: {kind: solitary, height: 0.2, second_order: false}\n",
-    ))
-    .unwrap_err();
+    );
     assert_eq!(e.field, "flume.paddle.wave.second_order", "{e}");
-    let e = gen(&flume(
+    let e = refused(
         0.03,
         "    wave:\n      kind: irregular\n      hs: 0.1\n      tp: 1.3\n      duration: 30\n      components: 201\n      second_order: true\n",
-    ))
-    .unwrap_err();
-    assert_eq!(
-        (e.line, e.field.as_str()),
-        (Some(15), "flume.paddle.wave.components"),
-        "{e}"
     );
+    assert_at(&e, 15, "flume.paddle.wave.components");
     assert!(e.message.contains("at most 200"), "{e}");
     // the focused default of 64 components is within the limit, a flap too
     let g = gen(&flume(
