@@ -7,14 +7,15 @@ use crate::testutil::{lcg, push_hydrostatic_block};
 use crate::timestep::TimeStep;
 use flume_core::case::BoxSpec;
 
+/// Test parameters (`dp`, still water `depth`, `coefsound`) in the domain from `min` to `max`.
+fn params(dp: f64, depth: f64, coefsound: f64, min: [f64; 2], max: [f64; 2]) -> SimParams {
+    SimParams::for_test(dp, depth, coefsound, BoxSpec { min, max })
+}
+
 /// Test parameters (dp 0.02, depth 1, coefsound 10) without gravity, in the domain from the
 /// origin to `max`.
 fn weightless(max: [f64; 2]) -> SimParams {
-    let domain = BoxSpec {
-        min: [0.0, 0.0],
-        max,
-    };
-    let mut p = SimParams::for_test(0.02, 1.0, 10.0, domain);
+    let mut p = params(0.02, 1.0, 10.0, [0.0, 0.0], max);
     p.g = 0.0;
     p
 }
@@ -30,11 +31,7 @@ fn single(pos: [f64; 2], vel: [f32; 2]) -> ParticleSet {
 /// w follow z0 - g t^2/2 and -g t to rounding (f32 velocity), with the variable time step.
 #[test]
 fn single_particle_free_fall_is_exact() {
-    let domain = BoxSpec {
-        min: [0.0, 0.0],
-        max: [1.0, 10.0],
-    };
-    let p = SimParams::for_test(0.02, 1.0, 10.0, domain);
+    let p = params(0.02, 1.0, 10.0, [0.0, 0.0], [1.0, 10.0]);
     let mut b = CpuBackend::new(&single([0.5, 9.0], [0.0, 0.0]), p, Default::default()).unwrap();
     let mut ts = TimeStep::for_run(&p);
     let mut t = 0.0;
@@ -90,11 +87,7 @@ fn backend_positions_are_f64() {
 #[test]
 fn pair_forces_conserve_momentum() {
     let dp = 0.02;
-    let domain = BoxSpec {
-        min: [0.0, 0.0],
-        max: [1.0, 1.0],
-    };
-    let mut p = SimParams::for_test(dp, 1.0, 10.0, domain);
+    let mut p = params(dp, 1.0, 10.0, [0.0, 0.0], [1.0, 1.0]);
     p.alpha = 0.5; // make viscosity matter
     let mut s = ParticleSet::default();
     let mut seed = 3;
@@ -151,11 +144,7 @@ fn hydrostatic_pressure_gradient_balances_gravity() {
     let dp = 0.01;
     let n = 40;
     let depth = n as f64 * dp;
-    let domain = BoxSpec {
-        min: [0.0, 0.0],
-        max: [depth, depth + 0.1],
-    };
-    let p = SimParams::for_test(dp, depth, 20.0, domain);
+    let p = params(dp, depth, 20.0, [0.0, 0.0], [depth, depth + 0.1]);
     let mut s = ParticleSet::default();
     push_hydrostatic_block(&mut s, &p, n, dp);
     let mut b = CpuBackend::new(&s, p, Default::default()).unwrap();
@@ -197,11 +186,7 @@ fn with_sliding_paddle(s: &ParticleSet, p: SimParams) -> CpuBackend {
 #[test]
 fn boundary_particles_see_only_fluid() {
     let dp = 0.02;
-    let domain = BoxSpec {
-        min: [0.0, 0.0],
-        max: [1.0, 1.0],
-    };
-    let p = SimParams::for_test(dp, 1.0, 10.0, domain);
+    let p = params(dp, 1.0, 10.0, [0.0, 0.0], [1.0, 1.0]);
     let mut s = ParticleSet::default();
     s.push([0.5, 0.5], 1000.0, Kind::Fixed);
     s.push([0.5 + dp, 0.5], 1000.0, Kind::Moving);
@@ -268,11 +253,7 @@ fn block_on_bed(d: flume_core::case::DensityDiffusion) -> (CpuBackend, SimParams
     let dp = 0.01;
     let n = 30;
     let depth = n as f64 * dp;
-    let domain = BoxSpec {
-        min: [-0.1, -0.1],
-        max: [depth + 0.1, depth + 0.1],
-    };
-    let mut p = SimParams::for_test(dp, depth, 10.0, domain);
+    let mut p = params(dp, depth, 10.0, [-0.1, -0.1], [depth + 0.1, depth + 0.1]);
     p.diffusion = d;
     let mut s = ParticleSet::default();
     push_hydrostatic_block(&mut s, &p, n, dp);
@@ -371,11 +352,7 @@ fn density_diffusion_smooths_a_bump() {
     use flume_core::case::DensityDiffusion as D;
     for d in [D::Molteni, D::Fourtakas, D::FourtakasFull] {
         let dp = 0.01;
-        let domain = BoxSpec {
-            min: [0.0, 0.0],
-            max: [0.3, 0.3],
-        };
-        let mut p = SimParams::for_test(dp, 0.3, 10.0, domain);
+        let mut p = params(dp, 0.3, 10.0, [0.0, 0.0], [0.3, 0.3]);
         p.diffusion = d;
         p.g = 0.0; // no hydrostatic part
         let mut s = ParticleSet::default();
