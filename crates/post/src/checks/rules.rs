@@ -47,6 +47,13 @@ fn trend_item(label: &str, t: &Trend, increasing: bool, s: &Settings, detail: St
     }
 }
 
+/// A trend's fitted slope in an item's detail: `name = slope +- standard error unit`, both
+/// to `digits` decimals.
+fn slope_detail(t: &Trend, name: &str, digits: usize, unit: &str) -> String {
+    let (slope, se) = (t.fit.slope, t.fit.slope_se);
+    format!("{name} = {slope:.digits$} +- {se:.digits$} {unit}")
+}
+
 /// Curve points (value, z) of a profile trend, for a figure with z on the vertical axis.
 fn flip(t: &Trend) -> Vec<(f64, f64)> {
     t.samples.iter().map(|&(z, v)| (v, z)).collect()
@@ -86,6 +93,21 @@ fn v_rule(s: &Settings) -> String {
     )
 }
 
+/// A v = 0 rule on the crest lines or the trough lines (`run`): v against z.
+const fn v_zero_line(
+    id: &'static str,
+    statement: &'static str,
+    run: fn(&Field, &Settings) -> Measured,
+) -> Rule {
+    Rule {
+        id,
+        statement,
+        measure: v_rule,
+        axes: ("v [m/s]", "z [m]"),
+        run,
+    }
+}
+
 /// Constantin's results, in the report's order.
 const RULES: [Rule; 10] = [
     Rule {
@@ -114,20 +136,12 @@ const RULES: [Rule; 10] = [
         axes: ("u [m/s]", "z [m]"),
         run: trough_u_depth,
     },
-    Rule {
-        id: "v_zero_crest",
-        statement: "w = 0 on the crest line",
-        measure: v_rule,
-        axes: ("v [m/s]", "z [m]"),
-        run: |f, s| v_zero_profiles(&f.crests, s),
-    },
-    Rule {
-        id: "v_zero_trough",
-        statement: "w = 0 on the trough line",
-        measure: v_rule,
-        axes: ("v [m/s]", "z [m]"),
-        run: |f, s| v_zero_profiles(&f.troughs, s),
-    },
+    v_zero_line("v_zero_crest", "w = 0 on the crest line", |f, s| {
+        v_zero_profiles(&f.crests, s)
+    }),
+    v_zero_line("v_zero_trough", "w = 0 on the trough line", |f, s| {
+        v_zero_profiles(&f.troughs, s)
+    }),
     Rule {
         id: "v_zero_bed",
         statement: "w = 0 on the bed",
@@ -234,13 +248,8 @@ fn bed_trends(
 
 /// 1. Under the crest, u decreases with depth: u increases with z.
 fn crest_u_depth(f: &Field, s: &Settings) -> Measured {
-    profile_trends(
-        &f.crests,
-        |p| p.flow.u.as_slice(),
-        true,
-        s,
-        |t| format!("du/dz = {:.4} +- {:.4} 1/s", t.fit.slope, t.fit.slope_se),
-    )
+    let detail = |t: &Trend| slope_detail(t, "du/dz", 4, "1/s");
+    profile_trends(&f.crests, |p| p.flow.u.as_slice(), true, s, detail)
 }
 
 /// 2. Along the bed, u decreases from under the crest to under the trough, changing sign once.
@@ -252,10 +261,8 @@ fn bed_u_monotonic(f: &Field, s: &Settings) -> Measured {
         |b, d, t| {
             let (_, ty) = thin(d, &b.flow.u, s.min_spacing);
             let sc = sign_changes(&ty);
-            let detail = format!(
-                "du/dx = {:.4} +- {:.4} 1/s from the crest; {} sign change(s)",
-                t.fit.slope, t.fit.slope_se, sc
-            );
+            let slope = slope_detail(t, "du/dx", 4, "1/s");
+            let detail = format!("{slope} from the crest; {sc} sign change(s)");
             (detail, sc == 1)
         },
     )
@@ -277,9 +284,8 @@ fn trough_u_depth(f: &Field, s: &Settings) -> Measured {
             true,
             s,
             format!(
-                "d|u|/dz = {:.4} +- {:.4} 1/s; u < 0 at {:.0} % of the samples",
-                t.fit.slope,
-                t.fit.slope_se,
+                "{}; u < 0 at {:.0} % of the samples",
+                slope_detail(&t, "d|u|/dz", 4, "1/s"),
                 100.0 * neg
             ),
         );
@@ -352,13 +358,8 @@ fn v_zero_bed(f: &Field, s: &Settings) -> Measured {
 /// 5. Pressure strictly increases with depth (decreases with z).
 fn p_depth(f: &Field, s: &Settings) -> Measured {
     let profs = f.crests.iter().chain(&f.troughs);
-    profile_trends(
-        profs,
-        |p| p.flow.p.as_slice(),
-        false,
-        s,
-        |t| format!("dp/dz = {:.1} +- {:.1} Pa/m", t.fit.slope, t.fit.slope_se),
-    )
+    let detail = |t: &Trend| slope_detail(t, "dp/dz", 1, "Pa/m");
+    profile_trends(profs, |p| p.flow.p.as_slice(), false, s, detail)
 }
 
 /// 6. Pressure strictly decreases horizontally away from the crest line (on the bed).
@@ -367,13 +368,7 @@ fn p_horizontal(f: &Field, s: &Settings) -> Measured {
         &f.beds,
         |b| b.flow.p.as_slice(),
         s,
-        |_, _, t| {
-            let detail = format!(
-                "dp/dx = {:.1} +- {:.1} Pa/m from the crest",
-                t.fit.slope, t.fit.slope_se
-            );
-            (detail, true)
-        },
+        |_, _, t| (slope_detail(t, "dp/dx", 1, "Pa/m from the crest"), true),
     )
 }
 
