@@ -367,29 +367,8 @@ fn gauges(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError> 
                 f4(g.period / r.wave().period)
             );
         }
-        let height = AlongFlume {
-            value: |g| g.height,
-            label: "H (zero down-crossing, steady window)",
-            target: r.wave().height,
-            target_label: "H target",
-            stem: "gauges_height",
-            title: "wave height along the flume",
-            y_label: "H [m]",
-            alt: "wave height",
-        };
-        let period = AlongFlume {
-            value: |g| g.period,
-            label: "T (zero down-crossing)",
-            target: r.wave().period,
-            target_label: "T target",
-            stem: "gauges_period",
-            title: "wave period along the flume",
-            y_label: "T [s]",
-            alt: "wave period",
-        };
-        for q in [height, period] {
-            along_flume(m, figs, r, &q)?;
-        }
+        along_flume(m, figs, r, &HEIGHT, |g| g.height, r.wave().height)?;
+        along_flume(m, figs, r, &PERIOD, |g| g.period, r.wave().period)?;
     }
     match r.json.generation {
         Some(g) => {
@@ -426,49 +405,63 @@ fn gauges(m: &mut String, figs: &mut Figs, r: &Report) -> Result<(), PostError> 
 
 /// A wave quantity at the gauges, drawn along the flume against its target.
 struct AlongFlume {
-    /// The quantity at a gauge.
-    value: fn(&GaugeRow) -> f64,
-    /// Its curve's label.
+    /// Its name: `height` gives the figure `gauges_height`, `wave height along the flume`.
+    name: &'static str,
+    /// Its symbol and unit: the y axis `H [m]`, the target's line `H target`.
+    symbol: &'static str,
+    unit: &'static str,
+    /// The gauges' curve's label.
     label: &'static str,
-    /// The target, and its line's label.
-    target: f64,
-    target_label: &'static str,
-    /// The figure's file stem, title, y axis and image text.
-    stem: &'static str,
-    title: &'static str,
-    y_label: &'static str,
-    alt: &'static str,
 }
 
-/// The figure of `q` at `r`'s gauges (at least one) against its target, linked into `m`.
+/// H along the flume.
+const HEIGHT: AlongFlume = AlongFlume {
+    name: "height",
+    symbol: "H",
+    unit: "m",
+    label: "H (zero down-crossing, steady window)",
+};
+
+/// T along the flume.
+const PERIOD: AlongFlume = AlongFlume {
+    name: "period",
+    symbol: "T",
+    unit: "s",
+    label: "T (zero down-crossing)",
+};
+
+/// The figure of `q` (`value` at a gauge) at `r`'s gauges (at least one) against its
+/// `target`, linked into `m`.
 fn along_flume(
     m: &mut String,
     figs: &mut Figs,
     r: &Report,
     q: &AlongFlume,
+    value: fn(&GaugeRow) -> f64,
+    target: f64,
 ) -> Result<(), PostError> {
     let x_ends = (r.json.gauges[0].x, r.json.gauges[r.json.gauges.len() - 1].x);
     let curves = vec![
         Curve {
             label: q.label.into(),
-            points: r.json.gauges.iter().map(|g| (g.x, (q.value)(g))).collect(),
+            points: r.json.gauges.iter().map(|g| (g.x, value(g))).collect(),
         },
         Curve {
-            label: q.target_label.into(),
-            points: vec![(x_ends.0, q.target), (x_ends.1, q.target)],
+            label: format!("{} target", q.symbol),
+            points: vec![(x_ends.0, target), (x_ends.1, target)],
         },
     ];
     let f = figs.fig(
-        q.stem,
+        &format!("gauges_{}", q.name),
         Chart {
-            title: q.title,
+            title: &format!("wave {} along the flume", q.name),
             x_label: "x [m]",
-            y_label: q.y_label,
+            y_label: &format!("{} [{}]", q.symbol, q.unit),
             curves: &curves,
             markers: true,
         },
     )?;
-    img(m, q.alt, f);
+    img(m, &format!("wave {}", q.name), f);
     Ok(())
 }
 
