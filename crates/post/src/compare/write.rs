@@ -143,9 +143,9 @@ fn section_text(c: &Comparison, heading: &str) -> String {
 /// One of the comparison's plots: its file stem, its chart's text and its curves.
 struct Figure {
     stem: &'static str,
-    title: &'static str,
+    title: String,
     x_label: &'static str,
-    y_label: &'static str,
+    y_label: String,
     markers: bool,
     curves: Vec<Curve>,
 }
@@ -160,29 +160,15 @@ fn write_plots(
     let figures = [
         surface_figure(c),
         height_figure(c),
-        bed_figure(
-            c,
-            "compare_bed_u",
-            "u along the bed line, crest 1 to the next trough",
-            "u [m/s]",
-            |k| &k.bed_u,
-            |b| &b.flow.u,
-        ),
-        bed_figure(
-            c,
-            "compare_bed_v",
-            "w along the bed line, crest 1 to the next trough",
-            "w [m/s]",
-            |k| &k.bed_v,
-            |b| &b.flow.v,
-        ),
+        bed_figure(c, "compare_bed_u", "u", |k| &k.bed_u, |b| &b.flow.u),
+        bed_figure(c, "compare_bed_v", "w", |k| &k.bed_v, |b| &b.flow.v),
         crest_u_figure(c),
     ];
     for f in figures.iter().filter(|f| !f.curves.is_empty()) {
         let chart = Chart {
-            title: f.title,
+            title: &f.title,
             x_label: f.x_label,
-            y_label: f.y_label,
+            y_label: &f.y_label,
             curves: &f.curves,
             markers: f.markers,
         };
@@ -241,9 +227,9 @@ fn surface_figure(c: &Comparison) -> Figure {
     }
     Figure {
         stem: "compare_surface",
-        title: "surface elevation along the flume at each run's analysis time",
+        title: "surface elevation along the flume at each run's analysis time".into(),
         x_label: "x [m]",
-        y_label: "eta [m]",
+        y_label: "eta [m]".into(),
         markers: false,
         curves,
     }
@@ -267,21 +253,20 @@ fn height_figure(c: &Comparison) -> Figure {
     }
     Figure {
         stem: "compare_height",
-        title: "wave height along the flume (zero down-crossing, steady window)",
+        title: "wave height along the flume (zero down-crossing, steady window)".into(),
         x_label: "x [m]",
-        y_label: "H [m]",
+        y_label: "H [m]".into(),
         markers: true,
         curves,
     }
 }
 
-/// Plot 3: a velocity (`pick`, the exact one `exact`) along the bed line, crest to trough, against
-/// the normalised position.
+/// Plot 3: the velocity `name` (`pick`, the exact one `exact`) along the bed line, crest to
+/// trough, against the normalised position.
 fn bed_figure(
     c: &Comparison,
     stem: &'static str,
-    title: &'static str,
-    y_label: &'static str,
+    name: &str,
     pick: fn(&Curves) -> &Vec<(f64, f64)>,
     exact: fn(&BedLine) -> &Vec<f64>,
 ) -> Figure {
@@ -297,9 +282,9 @@ fn bed_figure(
     }
     Figure {
         stem,
-        title,
+        title: format!("{name} along the bed line, crest 1 to the next trough"),
         x_label: "(x - x_crest) / (x_trough - x_crest) [-]",
-        y_label,
+        y_label: format!("{name} [m/s]"),
         markers: false,
         curves,
     }
@@ -316,9 +301,9 @@ fn crest_u_figure(c: &Comparison) -> Figure {
     }
     Figure {
         stem: "compare_crest_u",
-        title: "u under crest 1",
+        title: "u under crest 1".into(),
         x_label: "u [m/s]",
-        y_label: "z [m]",
+        y_label: "z [m]".into(),
         markers: false,
         curves,
     }
