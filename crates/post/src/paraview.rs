@@ -295,14 +295,21 @@ t_first = times[0] if times else 0.0
 parts.UpdatePipeline(t_first)
 arrays = list(parts.PointData.keys())
 
+
+def type_range(name, lo, hi):
+    '''The particles whose Type is lo to hi, a Threshold on parts named name.'''
+    kept = Threshold(Input=parts)
+    kept.Scalars = ['POINTS', 'Type']
+    kept.LowerThreshold = lo
+    kept.UpperThreshold = hi
+    set_prop(kept, 'ThresholdMethod', 'Between')
+    RenameSource(name, kept)
+    return kept
+
+
 # fluid only (Type 0); the boundary on request
 if 'Type' in arrays:
-    fluid = Threshold(Input=parts)
-    fluid.Scalars = ['POINTS', 'Type']
-    fluid.LowerThreshold = 0
-    fluid.UpperThreshold = 0
-    set_prop(fluid, 'ThresholdMethod', 'Between')
-    RenameSource('fluid', fluid)
+    fluid = type_range('fluid', 0, 0)
 else:
     print('open_run.py: the frames have no Type array; showing every particle')
     fluid = parts
@@ -409,12 +416,7 @@ set_prop(bar, 'ScalarBarLength', 0.8)
 disp.SetScalarBarVisibility(view, True)
 
 if OPTS.boundary and 'Type' in arrays:
-    bound = Threshold(Input=parts)
-    bound.Scalars = ['POINTS', 'Type']
-    bound.LowerThreshold = 1
-    bound.UpperThreshold = 255
-    set_prop(bound, 'ThresholdMethod', 'Between')
-    RenameSource('boundary', bound)
+    bound = type_range('boundary', 1, 255)
     bd = Show(bound, view)
     bd.SetRepresentationType('Points')
     bd.PointSize = psize
@@ -570,10 +572,9 @@ mod tests {
         let text = script(Path::new("/tmp/c/frames/parts.vtk.series"), &[]);
         // a Threshold on Type keeping 0 (fluid); the boundary only on --boundary
         for want in [
-            "fluid = Threshold(Input=parts)",
-            "fluid.Scalars = ['POINTS', 'Type']",
-            "fluid.LowerThreshold = 0\n",
-            "fluid.UpperThreshold = 0\n",
+            "    kept = Threshold(Input=parts)\n    kept.Scalars = ['POINTS', 'Type']\n",
+            "    kept.LowerThreshold = lo\n    kept.UpperThreshold = hi\n",
+            "fluid = type_range('fluid', 0, 0)\n",
             "if OPTS.boundary and 'Type' in arrays:",
             "Hide(parts, view)",
             // the range over every frame, fixed after the ColorBy calls (which rescale)
