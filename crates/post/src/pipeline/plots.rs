@@ -45,7 +45,22 @@ pub(super) fn plot_set(
     let col = |t: usize, i: usize, k: usize| values[t][i * nv + k];
     let digits = plot::series_digits(times);
     for (k, var) in set.vars.iter().enumerate() {
-        let ylab = var.header();
+        let header = var.header();
+        let ylab = header.as_str();
+        // the plot `<set>_<var><suffix>` of `curves`, its files added to `files`
+        let mut write =
+            |suffix: &str, title: &str, axes: (&str, &str), curves: &[Curve], markers| {
+                let chart = Chart {
+                    title,
+                    x_label: axes.0,
+                    y_label: axes.1,
+                    curves,
+                    markers,
+                };
+                let stem = format!("{}_{}{suffix}", set.name, var.name());
+                files.extend(plot::write(&dir.join(stem), &chart)?);
+                Ok::<_, PostError>(())
+            };
         match set.kind {
             ProbeKind::Elevation | ProbeKind::Points => {
                 // every probe its curve (split into panels past the palette's size)
@@ -60,29 +75,12 @@ pub(super) fn plot_set(
                     })
                     .collect();
                 let title = format!("{}: {} against time", set.name, var.name());
-                files.extend(plot::write(
-                    &dir.join(format!("{}_{}", set.name, var.name())),
-                    &Chart {
-                        title: &title,
-                        x_label: "time [s]",
-                        y_label: &ylab,
-                        curves: &curves,
-                        markers: times.len() < 30,
-                    },
-                )?);
+                write("", &title, ("time [s]", ylab), &curves, times.len() < 30)?;
                 if set.kind == ProbeKind::Elevation && set.points.len() >= 4 {
                     let curves = snapshot_curves(set, times, digits, |t, i, p| (p.x, col(t, i, k)));
                     let title = format!("{}: eta along the flume", set.name);
-                    files.extend(plot::write(
-                        &dir.join(format!("{}_{}_along_x", set.name, var.name())),
-                        &Chart {
-                            title: &title,
-                            x_label: "x [m]",
-                            y_label: &ylab,
-                            curves: &curves,
-                            markers: set.points.len() < 30,
-                        },
-                    )?);
+                    let markers = set.points.len() < 30;
+                    write("_along_x", &title, ("x [m]", ylab), &curves, markers)?;
                 }
             }
             ProbeKind::Line | ProbeKind::Bed | ProbeKind::Vertical | ProbeKind::Face => {
@@ -115,21 +113,12 @@ pub(super) fn plot_set(
                 } else {
                     "distance along the line [m]"
                 };
-                let (xl, yl) = if vertical {
-                    (ylab.as_str(), a_label)
+                let axes = if vertical {
+                    (ylab, a_label)
                 } else {
-                    (a_label, ylab.as_str())
+                    (a_label, ylab)
                 };
-                files.extend(plot::write(
-                    &dir.join(format!("{}_{}", set.name, var.name())),
-                    &Chart {
-                        title: &title,
-                        x_label: xl,
-                        y_label: yl,
-                        curves: &curves,
-                        markers: set.points.len() < 30,
-                    },
-                )?);
+                write("", &title, axes, &curves, set.points.len() < 30)?;
             }
             ProbeKind::Grid => {}
         }
