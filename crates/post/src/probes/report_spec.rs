@@ -22,13 +22,10 @@ pub struct ReportSpec {
     /// `[x_from, x_to]` [m] along the flat bed: crests, troughs and the phase fit.
     pub x_range: [f64; 2],
     /// Spacing of the elevation along x [m] (default dp).
-    #[serde(default)]
     pub spacing: Option<f64>,
     /// The elevation set whose gauges give H, T and the reflection (none: no gauge section).
-    #[serde(default)]
     pub gauges: Option<String>,
     /// The wave (default: the case's paddle): `{height, period}`.
-    #[serde(default)]
     pub wave: Option<WaveSpec>,
     /// Mean-current convention of the exact wave: `mass_transport` (default: no net flux, as
     /// in a closed flume) or `eulerian` (zero mean current).
@@ -39,14 +36,11 @@ pub struct ReportSpec {
     pub modes: usize,
     /// Where the reflection of the wave front starts [m] (the beach's toe; default the
     /// domain's end, which is later: give it).
-    #[serde(default)]
     pub reflection_x: Option<f64>,
     /// One window `[t_from, t_to]` (seconds, `end` or `end - SECONDS`) for every gauge
     /// instead of the formula; `steady` (the default) is the formula, per gauge.
-    #[serde(default)]
     pub window: Option<WindowSpec>,
     /// The paper's crest and trough positions, for the table.
-    #[serde(default)]
     pub paper: Option<PaperSpec>,
     /// Points on each profile under a crest or trough (default 40).
     #[serde(default = "d_count")]
@@ -70,10 +64,8 @@ pub struct ReportSpec {
     #[serde(default = "d_vtol")]
     pub p_surface_tolerance: f64,
     /// Profiles phase-averaged at a fixed x over several periods (the clean comparison).
-    #[serde(default)]
     pub phase_average: Option<PhaseAverageSpec>,
     /// This run's label in the comparison (default the case directory's name).
-    #[serde(default)]
     pub label: Option<String>,
     /// Other runs to compare with, each `{dir, label}` or `{report, label}`
     /// ([`crate::compare`]): their figures on this report's plots and a table of their
@@ -94,7 +86,6 @@ pub struct PhaseAverageSpec {
     pub x: f64,
     /// `[t_from, t_to]` (seconds, `end` or `end - SECONDS`), or `steady` (the default: the
     /// steady window at x, as for the gauges).
-    #[serde(default)]
     pub window: Option<WindowSpec>,
     /// Points on the vertical line (default 40), from the bed line's height to d + H.
     #[serde(default = "d_count")]
@@ -271,10 +262,8 @@ pub struct CompareSpec {
     /// The run's case directory (relative to the current directory, or absolute); its report
     /// is `<dir>/post/report/report.json` unless `report` is given, its settings from
     /// `<dir>/case.yaml`.
-    #[serde(default)]
     pub dir: Option<PathBuf>,
     /// The run's report directory (holding report.json), e.g. one written with `post --out`.
-    #[serde(default)]
     pub report: Option<PathBuf>,
     /// The legend and table label (`dp 0.04`).
     pub label: String,

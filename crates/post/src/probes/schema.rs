@@ -70,10 +70,8 @@ pub enum BadWindow {
 pub struct LinesFile {
     /// Case directory, relative to the probes file's directory (default: the case gencase
     /// last wrote from the current directory).
-    #[serde(default)]
     pub case: Option<PathBuf>,
     /// Output directory, relative to the probes file's directory (default `<case>/post`).
-    #[serde(default)]
     pub output: Option<PathBuf>,
     /// Which output times to use (default all).
     #[serde(default)]
@@ -97,22 +95,18 @@ pub struct LinesFile {
     #[serde(default)]
     pub probes: Vec<ProbeSpec>,
     /// Wave height and period by zero crossing at elevation gauges.
-    #[serde(default)]
     pub waves: Option<WavesSpec>,
     /// Crests, troughs and the profiles under them at chosen times.
     #[serde(default)]
     pub crests: Vec<CrestSpec>,
     /// The paper-reproduction report ([`crate::report`]).
-    #[serde(default)]
     pub report: Option<ReportSpec>,
     /// The analysis of the loads on bodies (`gauges/forces.csv`, `gauges/bodies.csv` and the
     /// face sets' pressure integrals); without it the loads are analysed with the defaults
     /// wherever the run has them.
-    #[serde(default)]
     pub loads: Option<LoadsSpec>,
     /// The run-up on a plane slope, each frame's shoreline and the maximum against Synolakis'
     /// law (`runup: {}` for a flume's beach; docs/physics.md §9.10).
-    #[serde(default)]
     pub runup: Option<RunupSpec>,
 }
 
@@ -468,49 +462,35 @@ pub struct ProbeSpec {
     /// What kind of set.
     pub kind: ProbeKind,
     /// Variables to record (default `[eta]` for elevation sets, `[u, w, p]` otherwise; the old names `v` and `pressure` are still read).
-    #[serde(default)]
     pub variables: Option<Vec<Variable>>,
     /// Points `[x, z]` [m] (points).
-    #[serde(default)]
     pub points: Option<Vec<[f64; 2]>>,
     /// Start `[x, z]` [m] (line).
-    #[serde(default)]
     pub start: Option<[f64; 2]>,
     /// End `[x, z]` [m] (line).
-    #[serde(default)]
     pub end: Option<[f64; 2]>,
     /// Number of points along a line (at least 2).
-    #[serde(default)]
     pub count: Option<usize>,
     /// Distance between points [m] (line, vertical, bed, elevation along `x_range`, grid).
-    #[serde(default)]
     pub spacing: Option<f64>,
     /// Positions x [m] (vertical, elevation).
-    #[serde(default)]
     pub x: Option<Vec<f64>>,
     /// `[x_from, x_to]` [m] (bed, elevation).
-    #[serde(default)]
     pub x_range: Option<[f64; 2]>,
     /// `[z_from, z_to]` [m]: a vertical line's extent, or an elevation gauge's search range
     /// (default from the bed, z = 0, to above the surface).
-    #[serde(default)]
     pub z_range: Option<[f64; 2]>,
     /// Height of a bed line above the bed's interface, or of a face set's sensors out of the
     /// body's face into the water, in units of h (default 1).
-    #[serde(default)]
     pub height_h: Option<f64>,
     /// Lower-left corner `[x, z]` [m] (grid).
-    #[serde(default)]
     pub min: Option<[f64; 2]>,
     /// Upper-right corner `[x, z]` [m] (grid).
-    #[serde(default)]
     pub max: Option<[f64; 2]>,
     /// Points along x and z (grid, instead of a spacing).
-    #[serde(default)]
     pub counts: Option<[usize; 2]>,
     /// A named body of the case (face; points): the positions are relative to its centre
     /// (`case.yaml`'s `centre`, where gencase put it).
-    #[serde(default)]
     pub body: Option<String>,
 }
 
@@ -527,7 +507,6 @@ pub struct WavesSpec {
     pub crossing: ZeroCrossing,
     /// Incident and reflected irregular waves from three of the set's gauges (Mansard & Funke
     /// 1980, [`crate::reflection_irregular`]).
-    #[serde(default)]
     pub reflection: Option<ThreeGaugeSpec>,
 }
 
@@ -540,7 +519,6 @@ pub struct ThreeGaugeSpec {
     /// `[f_lo, f_hi]` [Hz]; default 0.5 to 1.5 times the peak frequency of the first gauge's
     /// spectrum (short of 2 f_p, where the second-order bound waves, which do not follow the
     /// linear dispersion relation the split assumes, would count as reflected).
-    #[serde(default)]
     pub band: Option<[f64; 2]>,
 }
 
@@ -553,7 +531,6 @@ pub struct CrestSpec {
     /// `[x_from, x_to]` [m] along the flat bed to search.
     pub x_range: [f64; 2],
     /// Spacing of the elevation search along x [m] (default dp).
-    #[serde(default)]
     pub spacing: Option<f64>,
     /// Points on each vertical profile under a crest or trough (default 40).
     #[serde(default = "d_profile_count")]
