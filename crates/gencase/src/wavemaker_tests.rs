@@ -560,7 +560,7 @@ fn second_order_adds_the_difference_frequency_terms_to_the_signal() {
 /// and for more components than its pairs allow; a flap takes it.
 #[test]
 fn second_order_is_checked_where_it_is_written() {
-    let file = Path::new("cases/bad.yaml");
+    let file = Path::new("bad_flume.yaml");
     let e = gen_at(
         file,
         &flume(
