@@ -1,6 +1,9 @@
 //! The `report:` section of the probes file and its `compare:` list: their schema and the
 //! checks that need no frames (the report itself is [`crate::report`], the comparison
 //! [`crate::compare`]).
+//!
+//! As in `schema.rs`, a key left out of an `Option` field reads as `None` without
+//! `#[serde(default)]`.
 
 // `!(b > a)` also rejects NaN, on purpose.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]

@@ -1,4 +1,7 @@
 //! The probes file's schema: the keys of `lines.yaml` and the probe sets they expand to.
+//!
+//! A key left out of an `Option` field reads as `None` (serde's own rule for `Option`, without
+//! `#[serde(default)]`; a field with `deserialize_with` would need the attribute again).
 
 use super::*;
 use flume_core::case::CaseError;
