@@ -235,6 +235,30 @@ fn renormalize(cell: vec2<i32>, off: vec2<f32>) -> CellPos {
     return CellPos(c, o);
 }
 
+// The momentum equation's factor of grad W for fluid a and neighbour b (docs/physics.md §4):
+// `pressure` = (p_a + p_b) / (rho_a rho_b), less the artificial viscosity where the pair
+// approaches and, for the MCG laminar form, the laminar term; dot_rr2 = v_ab . r_ab /
+// (r^2 + eta^2). The interaction and the loads on bodies share it.
+fn momentum_term(pressure: f32, dot_rr2: f32, ra: f32, rb: f32) -> f32 {
+    var term = pressure;
+    if (dot_rr2 < 0.0) {
+        term -= K.visc * dot_rr2 / (ra + rb);
+    }
+    if (K.lam != 0.0 && K.lam_form == LAM_MCG) {
+        // the artificial term's form on every pair, 16 nu for 2 alpha c0 h
+        term -= K.lam * dot_rr2 / (ra + rb);
+    }
+    return term;
+}
+
+// Lo & Shao's laminar factor of v_ab (0 unless that form is chosen), for fac_r2 = F(r) r^2.
+fn lo_shao_factor(fac_r2: f32, inv_r2e: f32, ra: f32, rb: f32) -> f32 {
+    if (K.lam != 0.0 && K.lam_form == LAM_LO_SHAO) {
+        return K.lam * fac_r2 * inv_r2e / (ra + rb);
+    }
+    return 0.0;
+}
+
 // Particle `p` moved to (cell, off), renormalized, with velocity `vel`.
 fn placed(p0: Particle, cell: vec2<i32>, off: vec2<f32>, vel: vec2<f32>) -> Particle {
     var p = p0;

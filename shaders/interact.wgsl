@@ -61,20 +61,12 @@ fn pairs(acc: ptr<function, Acc>, b0: u32, b1: u32, fb: bool, s: vec2<f32>, va: 
         let inv_r2e = 1.0 / (r2 + K.eta2);
         let dot_rr2 = (dvx * dx + dvz * dz) * inv_r2e;
         (*acc).visc = max((*acc).visc, dot_rr2);
-        var term = (pa + h1.y) * ira * irb;
-        if (dot_rr2 < 0.0) {
-            term -= K.visc * dot_rr2 / (ra + rb);
-        }
-        let laminar = K.lam != 0.0;
-        if (laminar && K.lam_form == LAM_MCG) {
-            // the artificial term's form on every pair, 16 nu for 2 alpha c0 h
-            term -= K.lam * dot_rr2 / (ra + rb);
-        }
+        let term = momentum_term((pa + h1.y) * ira * irb, dot_rr2, ra, rb);
         (*acc).ax -= term * frx;
         (*acc).az -= term * frz;
-        if (laminar && K.lam_form == LAM_LO_SHAO) {
-            // Lo & Shao's laminar term, per m_b
-            let lam = K.lam * (fac * r2) * inv_r2e / (ra + rb);
+        // Lo & Shao's laminar term, per m_b
+        let lam = lo_shao_factor(fac * r2, inv_r2e, ra, rb);
+        if (lam != 0.0) {
             (*acc).ax += lam * dvx;
             (*acc).az += lam * dvz;
         }

@@ -53,7 +53,6 @@ fn forces(inv: Invocation) {
     let rb = hot1[i].x;
     let irb = 1.0 / rb;
     let pb = hot1[i].y;
-    let laminar = K.lam != 0.0;
     var f = vec2<f32>(0.0);
     let block = cell_block(c);
     for (var z = block.y; z <= block.w; z++) {
@@ -74,16 +73,11 @@ fn forces(inv: Invocation) {
                 let dv = vec2<f32>(h0.z - vb.x, h0.w - vb.y);
                 let inv_r2e = 1.0 / (r2 + K.eta2);
                 let dot_rr2 = (dv.x * r.x + dv.y * r.y) * inv_r2e;
-                var term = (hot1[a].y + pb) * (1.0 / ra) * irb;
-                if (dot_rr2 < 0.0) {
-                    term -= K.visc * dot_rr2 / (ra + rb);
-                }
-                if (laminar && K.lam_form == LAM_MCG) {
-                    term -= K.lam * dot_rr2 / (ra + rb);
-                }
+                let term = momentum_term((hot1[a].y + pb) * (1.0 / ra) * irb, dot_rr2, ra, rb);
                 f += term * fac * r;
-                if (laminar && K.lam_form == LAM_LO_SHAO) {
-                    f -= K.lam * (fac * r2) * inv_r2e / (ra + rb) * dv;
+                let lam = lo_shao_factor(fac * r2, inv_r2e, ra, rb);
+                if (lam != 0.0) {
+                    f -= lam * dv;
                 }
             }
         }
