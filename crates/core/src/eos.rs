@@ -43,6 +43,33 @@ pub fn hydrostatic_density(z: f64, surface: f64, rho0: f64, g: f64, b: f64, gamm
     tait_density(rho0 * g * depth, rho0, b, gamma)
 }
 
+/// The model's still water: the Tait law and the still surface its hydrostatic density hangs
+/// from (gencase fills the fluid and a floating body's particles at this density, and a
+/// floating body's `density` is taken relative to it, docs/physics.md §6.7).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StillWater {
+    /// Reference density rho0 [kg/m^3].
+    pub rho0: f64,
+    /// Gravity g [m/s^2].
+    pub g: f64,
+    /// Tait stiffness B [Pa].
+    pub b: f64,
+    /// Tait exponent gamma.
+    pub gamma: f64,
+    /// The still surface [m] (minus infinity for no water: rho0 everywhere).
+    pub surface: f64,
+}
+
+impl StillWater {
+    /// The density at height `z`: [`hydrostatic_density`] under the still surface, rho0 above it.
+    pub fn density(&self, z: f64) -> f64 {
+        if z >= self.surface {
+            return self.rho0;
+        }
+        hydrostatic_density(z, self.surface, self.rho0, self.g, self.b, self.gamma)
+    }
+}
+
 /// Height of a fluid row in a column compressed to hydrostatic equilibrium, for the row at
 /// lattice height `z` (rows dp apart) of a column from `base` up to the lattice surface
 /// `surface`.
@@ -183,5 +210,29 @@ mod tests {
         let a = hydrostatic_row_height(0.3, 0.0, 0.5, rho0, g, b, 1.0);
         let c = hydrostatic_row_height(0.3, 0.0, 0.5, rho0, g, b, 1.0 + 1e-6);
         assert!(a.is_finite() && (a - c).abs() < 1e-7 && a < 0.3, "{a} {c}");
+    }
+    #[test]
+    fn still_water_is_hydrostatic_below_its_surface_and_rho0_above() {
+        let b = tait_b(sound_speed(10.0, 9.81, 0.25), 1000.0, 7.0);
+        let w = StillWater {
+            rho0: 1000.0,
+            g: 9.81,
+            b,
+            gamma: 7.0,
+            surface: 0.25,
+        };
+        assert_eq!(w.density(0.3), 1000.0);
+        assert_eq!(w.density(0.25), 1000.0);
+        assert_eq!(
+            w.density(0.1),
+            hydrostatic_density(0.1, 0.25, 1000.0, 9.81, b, 7.0)
+        );
+        // 0.15 m under the surface at coefsound 10: about g 0.15 / c0^2 = 0.6 % denser
+        assert!((w.density(0.1) / 1000.0 - 1.0 - 0.006).abs() < 2e-4);
+        let dry = StillWater {
+            surface: f64::NEG_INFINITY,
+            ..w
+        };
+        assert_eq!(dry.density(-5.0), 1000.0);
     }
 }

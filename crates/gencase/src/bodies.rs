@@ -5,6 +5,7 @@
 
 use crate::fill::{Filled, Region, Scene, Wall};
 use flume_core::case::{BodyMotion, BodySpec, BoxSpec, CaseError, CaseFile};
+use flume_core::eos::StillWater;
 use flume_core::particles::Kind;
 use flume_core::resolve::ResolvedBody;
 use std::path::Path;
@@ -75,10 +76,11 @@ fn shape_key(b: &BodySpec) -> &'static str {
 
 /// Checks each body against what was filled and where it must lie (`within`: the domain
 /// given, the flume's extent or the tank's walls, named by `what`), and returns what
-/// `case.yaml` records of it.
+/// `case.yaml` records of it, a floating body's mass and inertia in the model `water`.
 pub fn resolve(
     case: &CaseFile,
     filled: &Filled,
+    water: &StillWater,
     dp: f64,
     within: (&BoxSpec, &str),
     file: &Path,
@@ -136,7 +138,7 @@ pub fn resolve(
             area,
             centre,
             moment_about: about,
-            floating: b.rigid(),
+            floating: b.rigid(water),
         });
     }
     Ok(out)
@@ -164,8 +166,12 @@ pub fn summary(bodies: &[ResolvedBody]) -> String {
                 .iter()
                 .map(|d| format!("{d:?}").to_lowercase())
                 .collect();
+            let from = r
+                .density
+                .map(|d| format!(" (density {d} relative to the model water it displaces)"))
+                .unwrap_or_default();
             s += &format!(
-                "    floating: mass {:.4} kg/m, inertia {:.5} kg m^2/m about centre ({:.4}, {:.4}) m, free: {}\n",
+                "    floating: mass {:.4} kg/m{from}, inertia {:.5} kg m^2/m about centre ({:.4}, {:.4}) m, free: {}\n",
                 r.mass,
                 r.inertia,
                 r.centre[0],
@@ -226,20 +232,23 @@ mod tests {
         );
     }
 
-    /// A floating box: moving particles after the fixed ones, its mass from the density, the
-    /// inertia of a uniform box (m (a^2 + b^2) / 12), the dofs recorded; a polygon's polar moment
-    /// about a point off its centroid follows the parallel-axis rule.
+    /// A floating box: moving particles after the fixed ones, its mass from the density
+    /// relative to the model water it displaces (core's `BodySpec::rigid`): half of 0.1 m
+    /// submerged under the still surface at 0.2 m (coefsound 10, k = rho0 g / B
+    /// = 7 / (10^2 0.2) = 0.35 /m) holds 0.1 x 1000 (1.035^(8/7) - 1) / (0.35 x 8/7)
+    /// = 10.02475 kg/m of model water, the dry half 10 at rho0, so density 500 gives
+    /// 10.01238 kg/m (not 500 x area = 10) and the inertia 0.0417387 kg m^2/m (a midpoint sum;
+    /// a uniform box, m (a^2 + b^2) / 12, would give 0.0416667); the dofs recorded; a
+    /// polygon's polar moment about a point off its centroid follows the parallel-axis rule.
     #[test]
     fn a_floating_body_is_recorded_with_its_rigid_constants() {
         let raft = "    - name: raft\n      box: {min: [0.4, 0.1], max: [0.5, 0.3]}\n      motion: floating\n      density: 500.0\n      dofs: [heave, pitch]\n";
         let g = gen(&tank(raft, "")).unwrap();
         let b = &g.resolved.bodies[0];
         let r = b.floating.as_ref().unwrap();
-        assert!((r.mass - 10.0).abs() < 1e-9, "{r:?}");
-        assert!(
-            (r.inertia - 10.0 * (0.01 + 0.04) / 12.0).abs() < 1e-9,
-            "{r:?}"
-        );
+        assert!((r.mass - 10.012_376_99).abs() < 1e-7, "{r:?}");
+        assert!((r.inertia - 0.041_738_744).abs() < 1e-8, "{r:?}");
+        assert_eq!(r.density, Some(500.0));
         assert!((r.centre[0] - 0.45).abs() < 1e-12 && (r.centre[1] - 0.2).abs() < 1e-12);
         assert_eq!(
             r.dofs,
@@ -261,7 +270,13 @@ mod tests {
         let j1 = flume_core::case::polar_moment(&square, [0.0, 0.0]);
         assert!((j1 - (j0 + 4.0 * 2.0)).abs() < 1e-12, "{j1}");
         // the summary reports it
-        assert!(crate::bodies::summary(&g.resolved.bodies).contains("mass 10.0000 kg/m"));
+        let text = crate::bodies::summary(&g.resolved.bodies);
+        assert!(
+            text.contains(
+                "mass 10.0124 kg/m (density 500 relative to the model water it displaces), inertia 0.04174"
+            ),
+            "{text}"
+        );
     }
 
     /// Each bad input names its field and says what is wrong.

@@ -77,6 +77,18 @@ pub struct Scene {
     pub walls: Vec<Wall>,
 }
 
+impl Scene {
+    /// The highest still surface of the fluid regions (minus infinity without fluid): a
+    /// floating body's particles start at the hydrostatic density under it, and its `density`
+    /// is taken relative to the still water under it (docs/physics.md §6.7).
+    pub fn still_surface(&self) -> f64 {
+        self.fluid
+            .iter()
+            .map(|f| f.surface)
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+}
+
 /// Constants the fill needs for the initial density.
 #[derive(Debug, Clone, Copy)]
 pub struct DensityLaw {
@@ -88,6 +100,19 @@ pub struct DensityLaw {
     pub b: f64,
     /// Tait gamma.
     pub gamma: f64,
+}
+
+impl DensityLaw {
+    /// The still water of this law under `surface`.
+    pub fn still_water(&self, surface: f64) -> flume_core::eos::StillWater {
+        flume_core::eos::StillWater {
+            rho0: self.rho0,
+            g: self.g,
+            b: self.b,
+            gamma: self.gamma,
+            surface,
+        }
+    }
 }
 
 type Key = (i64, i64);
@@ -183,11 +208,7 @@ pub fn fill(scene: &Scene, law: DensityLaw) -> Filled {
     // highest still surface (DBC particles change density only as the fluid moves against
     // them: at rho0 the body would first sink until the water compressed them, docs/physics.md
     // §6.7); every other boundary particle at rho0.
-    let surface = scene
-        .fluid
-        .iter()
-        .map(|f| f.surface)
-        .fold(f64::NEG_INFINITY, f64::max);
+    let surface = scene.still_surface();
     for kind in [Kind::Fixed, Kind::Moving] {
         for (k, _, n, b) in walls.iter().filter(|(_, kk, _, _)| *kk == kind) {
             let mut rho = rho0;

@@ -175,6 +175,7 @@ pub fn generate_with(
         warnings.push(format!("{why}; generating anyway (--force)"));
     }
     let filled = fill::fill(&scene, law);
+    let water = law.still_water(scene.still_surface());
     let fill_seconds = start.elapsed().as_secs_f64();
 
     let particles = &filled.particles;
@@ -204,7 +205,7 @@ pub fn generate_with(
     // itself (the default domain holds it).
     let in_domain = case
         .domain
-        .map(|d| bodies::resolve(case, &filled, dp, (&d, "the domain"), file, text))
+        .map(|d| bodies::resolve(case, &filled, &water, dp, (&d, "the domain"), file, text))
         .transpose()?;
     let domain = match case.domain {
         Some(d) => {
@@ -217,9 +218,17 @@ pub fn generate_with(
         (Some(b), _) => b,
         (None, Some((lo, hi))) => {
             let flume = BoxSpec { min: lo, max: hi };
-            bodies::resolve(case, &filled, dp, (&flume, "the flume"), file, text)?
+            bodies::resolve(case, &filled, &water, dp, (&flume, "the flume"), file, text)?
         }
-        (None, None) => bodies::resolve(case, &filled, dp, (&domain, "the domain"), file, text)?,
+        (None, None) => bodies::resolve(
+            case,
+            &filled,
+            &water,
+            dp,
+            (&domain, "the domain"),
+            file,
+            text,
+        )?,
     };
     case.gauges.check_in_domain(file, text, &domain)?;
     if let Some(z) = &case.damping {
