@@ -1,5 +1,7 @@
 # A floating box in the paper's flume (cases/flume.yaml): a rectangular pontoon 1 m long and
-# 0.5 m high, of density 500 kg/m^3 (so it floats with half its height, 0.25 m, under water),
+# 0.5 m high, of density 500 kg/m^3 (so it floats with half its height, 0.25 m, under water;
+# the density is relative to the model water it displaces, so its mass is 250.111 kg/m, not
+# 500 x 0.5 = 250: the weakly compressible water is 0.09 % denser than rho0 over the draft),
 # moored by nothing, in the regular wave of the paper. It surges, heaves and pitches freely
 # (docs/physics.md §6.7); the solver writes its motion every gauge interval to
 # gauges/bodies.csv (centre x, z, angle and their rates) and the fluid's loads on it to
@@ -32,6 +34,6 @@ flume:
       box: {min: [6.0, 1.15], max: [7.0, 1.65]}
       motion: floating
       density: 500.0
-      # the defaults, written out: the centroid and the inertia of uniform density
-      # (m (L^2 + H^2) / 12 = 250 x 1.25 / 12 kg m^2/m), every degree of freedom free
+      # the defaults, written out: the centroid, the inertia of the mass spread as the model
+      # water's (26.0544 kg m^2/m, about m (L^2 + H^2) / 12), every degree of freedom free
       dofs: [surge, heave, pitch]

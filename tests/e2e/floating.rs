@@ -197,7 +197,9 @@ fn a_dropped_box_heaves_with_a_decaying_motion() {
 }
 
 /// The shipped floating case generates: its body is floating, recorded with its mass and
-/// inertia.
+/// inertia (density 500 relative to the model water it displaces: 0.5 x (250.2224 kg/m of
+/// still water in the submerged half + 250 at rho0 in the dry half), the inertia of that mass
+/// spread as the model water's; by hand in core's `above_the_still_surface_a_body_counts_rho0`).
 #[test]
 fn the_floating_box_case_generates() {
     let tmp = tempfile::tempdir().unwrap();
@@ -209,12 +211,14 @@ fn the_floating_box_case_generates() {
         tmp.path(),
     );
     let text = std::fs::read_to_string(out.join("case.yaml")).unwrap();
-    for e in ["floating:", "mass: 250.0", "dofs:"] {
+    for e in ["floating:", "mass: 250.111", "density: 500.0", "dofs:"] {
         assert!(text.contains(e), "no `{e}` in case.yaml:\n{text}");
     }
     assert!(
         stdout.contains("body `pontoon`: 1250 particles")
-            && stdout.contains("mass 250.0000 kg/m, inertia 26.04167"),
+            && stdout.contains(
+                "mass 250.1112 kg/m (density 500 relative to the model water it displaces), inertia 26.05441"
+            ),
         "{stdout}"
     );
 }
