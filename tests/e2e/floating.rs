@@ -84,7 +84,7 @@ fn run_box(tmp: &Path, name: &str, yaml: &str) -> (CaseDir, Vec<Vec<f64>>) {
 
 /// A box 0.2 m wide and 0.1 m high of density 500 in water 0.2 m deep, started at its
 /// equilibrium: over 0.5-1.5 s its mean draft is half its height, 0.05 m, within 2 % of the
-/// height plus 0.1 dp (0.003 m; measured -0.0004 m, -0.4 % of the height), and it neither
+/// height plus 0.1 dp (0.003 m; measured -0.00014 m, -0.14 % of the height), and it neither
 /// drifts nor tilts (|x - x0| < 0.5 dp, |angle| < 0.01 rad). (A square box of density 500 is
 /// unstable in pitch, GM < 0: it rolls over, as it should; this one has GM = +0.042 m.)
 #[test]
@@ -110,12 +110,14 @@ fn a_box_of_density_500_floats_at_half_its_height() {
 }
 
 /// A 0.1 m square box of the water's density, fully submerged in the middle of water 0.25 m
-/// deep: it should stay put. The target was a drift below 0.1 dp over 2 s; measured it drifts
-/// about 0.6 dp (sinks for 1.4 s, then stays): two steady parts of opposite sign, the water's
-/// compressibility at the body's depth (about -1.1 dp, as 1/c0^2) and DBC's gap around the
-/// body (about +0.6 dp), not a start-up transient (a `hold` does not remove it; the table in
-/// docs/results/README.md). The assertion is the measured bound with a margin, 1 dp, and no
-/// tilt beyond 0.02 rad.
+/// deep: it should stay put. Its `density` is relative to the model water it displaces (mass
+/// 10.0589 kg/m, not rho0 A = 10: the water 0.15 m deep is 0.59 % denser than rho0 at
+/// coefsound 10). The target was a drift below 0.1 dp over 2 s; measured it sinks 0.75 dp
+/// (0.63 by 1 s, then creeps on): the lattice rows' settling (about -1.2 dp, as 1/c0^2) and a
+/// rise of about +0.45 dp that does not scale with c0 (a discretisation effect around the
+/// body, as dp), not a start-up transient (a `hold` does not remove it), and no setting a user
+/// would pick meets 0.1 dp (the table in docs/results/README.md). The assertion is the measured
+/// bound with a margin, 1 dp, and no tilt beyond 0.02 rad.
 #[test]
 fn a_neutral_box_stays_nearly_in_place() {
     let tmp = tempfile::tempdir().unwrap();
