@@ -113,7 +113,7 @@ fn a_box_of_density_500_floats_at_half_its_height() {
 /// deep: it should stay put. Its `density` is relative to the model water it displaces (mass
 /// 10.0589 kg/m, not rho0 A = 10: the water 0.15 m deep is 0.59 % denser than rho0 at
 /// coefsound 10). The target was a drift below 0.1 dp over 2 s; measured it sinks 0.75 dp
-/// (0.63 by 1 s, then creeps on): the lattice rows' settling (about -1.2 dp, as 1/c0^2) and a
+/// (0.63 by 1 s, then creeps on): a part that sinks it (about -1.2 dp, as 1/c0^2) and a
 /// rise of about +0.45 dp that falls off far more slowly than 1/c0^2 (a discretisation effect
 /// around the body, as dp), not a start-up transient (a `hold` does not remove it), and no
 /// setting a user would pick meets 0.1 dp (the table in docs/results/README.md). The assertion
