@@ -84,7 +84,7 @@ fn run_box(tmp: &Path, name: &str, yaml: &str) -> (CaseDir, Vec<Vec<f64>>) {
 
 /// A box 0.2 m wide and 0.1 m high of density 500 in water 0.2 m deep, started at its
 /// equilibrium: over 0.5-1.5 s its mean draft is half its height, 0.05 m, within 2 % of the
-/// height plus 0.1 dp (0.003 m; measured -0.0004 m, -0.4 % of the height), and it neither
+/// height plus 0.1 dp (0.003 m; measured -0.00014 m, -0.14 % of the height), and it neither
 /// drifts nor tilts (|x - x0| < 0.5 dp, |angle| < 0.01 rad). (A square box of density 500 is
 /// unstable in pitch, GM < 0: it rolls over, as it should; this one has GM = +0.042 m.)
 #[test]
@@ -110,12 +110,14 @@ fn a_box_of_density_500_floats_at_half_its_height() {
 }
 
 /// A 0.1 m square box of the water's density, fully submerged in the middle of water 0.25 m
-/// deep: it should stay put. The target was a drift below 0.1 dp over 2 s; measured it drifts
-/// about 0.6 dp (sinks for 1.4 s, then stays): two steady parts of opposite sign, the water's
-/// compressibility at the body's depth (about -1.1 dp, as 1/c0^2) and DBC's gap around the
-/// body (about +0.6 dp), not a start-up transient (a `hold` does not remove it; the table in
-/// docs/results/README.md). The assertion is the measured bound with a margin, 1 dp, and no
-/// tilt beyond 0.02 rad.
+/// deep: it should stay put. Its `density` is relative to the model water it displaces (mass
+/// 10.0589 kg/m, not rho0 A = 10: the water 0.15 m deep is 0.59 % denser than rho0 at
+/// coefsound 10). The target was a drift below 0.1 dp over 2 s; measured it sinks 0.75 dp
+/// (0.63 by 1 s, then creeps on): a part that sinks it (about -1.2 dp, as 1/c0^2) and a
+/// rise of about +0.45 dp that falls off far more slowly than 1/c0^2 (a discretisation effect
+/// around the body, as dp), not a start-up transient (a `hold` does not remove it), and no
+/// setting a user would pick meets 0.1 dp (the table in docs/results/README.md). The assertion
+/// is the measured bound with a margin, 1 dp, and no tilt beyond 0.02 rad.
 #[test]
 fn a_neutral_box_stays_nearly_in_place() {
     let tmp = tempfile::tempdir().unwrap();
@@ -197,7 +199,9 @@ fn a_dropped_box_heaves_with_a_decaying_motion() {
 }
 
 /// The shipped floating case generates: its body is floating, recorded with its mass and
-/// inertia.
+/// inertia (density 500 relative to the model water it displaces: 0.5 x (250.2224 kg/m of
+/// still water in the submerged half + 250 at rho0 in the dry half), the inertia of that mass
+/// spread as the model water's; by hand in core's `above_the_still_surface_a_body_counts_rho0`).
 #[test]
 fn the_floating_box_case_generates() {
     let tmp = tempfile::tempdir().unwrap();
@@ -209,12 +213,14 @@ fn the_floating_box_case_generates() {
         tmp.path(),
     );
     let text = std::fs::read_to_string(out.join("case.yaml")).unwrap();
-    for e in ["floating:", "mass: 250.0", "dofs:"] {
+    for e in ["floating:", "mass: 250.111", "density: 500.0", "dofs:"] {
         assert!(text.contains(e), "no `{e}` in case.yaml:\n{text}");
     }
     assert!(
         stdout.contains("body `pontoon`: 1250 particles")
-            && stdout.contains("mass 250.0000 kg/m, inertia 26.04167"),
+            && stdout.contains(
+                "mass 250.1112 kg/m (density 500 relative to the model water it displaces), inertia 26.05441"
+            ),
         "{stdout}"
     );
 }
