@@ -225,14 +225,9 @@ fn names_that_are_paths_are_refused() {
     assert_eq!(tree(tmp.path()), ["work", "work/c.yaml"]);
 }
 
-/// A user's folder with the names a case directory has.
-fn users_folder(d: &std::path::Path) {
-    for sub in ["frames", "gauges", "post", "checkpoints"] {
-        std::fs::create_dir_all(d.join(sub)).unwrap();
-        std::fs::write(d.join(sub).join("thesis.txt"), sub).unwrap();
-    }
-    std::fs::write(d.join("run_log.csv"), "mine").unwrap();
-}
+#[path = "../../crates/gencase/src/users_folder.rs"]
+mod users_folder;
+use users_folder::{assert_users_files_kept, users_folder};
 
 #[test]
 fn a_users_directory_survives_every_path() {
@@ -272,13 +267,7 @@ fn a_users_directory_survives_every_path() {
         err.contains("gencase: warning:") && err.contains("nothing is removed"),
         "{err}"
     );
-    for sub in ["frames", "gauges", "post", "checkpoints"] {
-        assert!(
-            cwd.join("old").join(sub).join("thesis.txt").is_file(),
-            "{sub}"
-        );
-    }
-    assert!(cwd.join("old/run_log.csv").is_file());
+    assert_users_files_kept(&cwd.join("old"));
 }
 
 #[test]

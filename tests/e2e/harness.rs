@@ -59,6 +59,28 @@ pub fn bin(name: &str) -> PathBuf {
     p
 }
 
+/// Asserts that `text` (`what`, as the message names it) holds each of `needles`.
+#[track_caller]
+pub fn assert_contains(what: &str, text: &str, needles: &[&str]) {
+    for needle in needles {
+        assert!(text.contains(needle), "{what} lacks `{needle}`:\n{text}");
+    }
+}
+
+/// Copies the folder `from` with everything in it to `to`.
+pub fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap() {
+        let e = e.unwrap();
+        let dst = to.join(e.file_name());
+        if e.file_type().unwrap().is_dir() {
+            copy_dir(&e.path(), &dst);
+        } else {
+            std::fs::copy(e.path(), &dst).unwrap();
+        }
+    }
+}
+
 /// Runs program `name` with `args` in `cwd`.
 pub fn run(name: &str, args: &[&str], cwd: &Path) -> Output {
     Command::new(bin(name))
@@ -94,56 +116,24 @@ pub fn run_ok_stderr(name: &str, args: &[&str], cwd: &Path) -> String {
     err
 }
 
-/// The output of the Python `script` run on the file `path` (its `sys.argv[1]`), asserting
-/// that `what` (the reader the script uses) could read it.
-pub fn python_on(script: &str, path: &Path, what: &str) -> String {
-    let out = Command::new("/usr/bin/python3")
-        .args(["-c", script, path.to_str().unwrap()])
-        .output()
-        .expect("running /usr/bin/python3");
-    assert!(
-        out.status.success(),
-        "{what} could not read {}: {}",
-        path.display(),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
-
-/// Whether the real VTK library is available to Python (python3-vtk9).
-pub fn have_python_vtk() -> bool {
-    Command::new("/usr/bin/python3")
-        .args(["-c", "import vtk"])
-        .output()
-        .map(|o| o.status.success())
-        .unwrap_or(false)
-}
+#[path = "../../crates/post/src/testutil/read_back.rs"]
+mod read_back;
+pub use read_back::{python_on, read_csv, vtk_or_skip, vtk_script};
 
 /// Reads a legacy VTK file with the real VTK library; returns (point count, array names).
 /// Panics if python3-vtk9 is missing unless OPENFLUME_SKIP_VTK=1.
 pub fn vtk_summary(path: &Path) -> Option<(usize, Vec<String>)> {
-    if !have_python_vtk() {
-        if std::env::var("OPENFLUME_SKIP_VTK").as_deref() == Ok("1") {
-            eprintln!(
-                "python3-vtk9 missing; skipping the VTK read-back of {}",
-                path.display()
-            );
-            return None;
-        }
-        panic!("/usr/bin/python3 cannot import vtk: install python3-vtk9 (the test command does), or set OPENFLUME_SKIP_VTK=1");
+    if !vtk_or_skip(path) {
+        return None;
     }
-    let script = r#"
-import sys, vtk
-r = vtk.vtkPolyDataReader()
-r.SetFileName(sys.argv[1])
-r.ReadAllScalarsOn(); r.ReadAllVectorsOn()
-r.Update()
-d = r.GetOutput()
-pd = d.GetPointData()
+    let script = vtk_script(
+        "vtkPolyDataReader",
+        r#"
 print(d.GetNumberOfPoints())
 print(",".join(pd.GetArrayName(i) for i in range(pd.GetNumberOfArrays())))
-"#;
-    let text = python_on(script, path, "VTK");
+"#,
+    );
+    let text = python_on(&script, path, "VTK");
     let mut lines = text.lines();
     let n = lines.next().unwrap().trim().parse().unwrap();
     let names = lines
@@ -154,4 +144,18 @@ print(",".join(pd.GetArrayName(i) for i in range(pd.GetNumberOfArrays())))
         .map(String::from)
         .collect();
     Some((n, names))
+}
+
+/// Prints `what`: `found` against `want` and the deviation, then asserts that `found` is within
+/// the fraction `tol` of `want`, |found / want - 1| < tol (NaN fails).
+#[track_caller]
+pub fn assert_near(what: &str, found: f64, want: f64, tol: f64) {
+    let dev = found / want - 1.0;
+    let shown = format!(
+        "{what}: {found} vs {want} ({:+.2} %, allowed {} %)",
+        100.0 * dev,
+        100.0 * tol
+    );
+    println!("{shown}");
+    assert!(dev.abs() < tol, "{shown}");
 }

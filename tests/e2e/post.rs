@@ -5,7 +5,7 @@
 //! the solver writes), and case.yaml as JSON (YAML's subset), so these tests depend only on
 //! the files' formats, not on the other programs.
 
-use crate::harness::{python_on, run, run_ok};
+use crate::harness::{assert_contains, python_on, read_csv, run, run_ok};
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
@@ -195,19 +195,6 @@ crests:
   - {time: 1.0, x_range: [0.3, 3.7]}
 ";
 
-fn read_csv(path: &Path, sep: u8) -> (Vec<String>, Vec<Vec<String>>) {
-    let mut r = csv::ReaderBuilder::new()
-        .delimiter(sep)
-        .from_path(path)
-        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let header = r.headers().unwrap().iter().map(String::from).collect();
-    let rows = r
-        .records()
-        .map(|rec| rec.unwrap().iter().map(String::from).collect())
-        .collect();
-    (header, rows)
-}
-
 fn num(s: &str) -> f64 {
     s.parse().unwrap_or_else(|_| panic!("not a number: `{s}`"))
 }
@@ -388,6 +375,12 @@ fn post_probes_a_synthetic_wave_into_csv() {
     }
 }
 
+/// A probes file of two gauges (x = 1 and 2.25 m) whose waves are analysed over `window`, then
+/// the `extra` lines.
+fn two_gauges_with_waves(window: &str, extra: &str) -> String {
+    format!("case: case\nprobes:\n  - {{name: gauges, kind: elevation, x: [1.0, 2.25]}}\nwaves: {{probes: gauges, window: {window}}}\n{extra}")
+}
+
 #[test]
 fn post_writes_the_spectra_of_the_wave_gauges() {
     // 10 s of the regular wave (a = 0.03 m, T = 1 s) at frames every 0.05 s: 4 segments of 4 s,
@@ -395,15 +388,8 @@ fn post_writes_the_spectra_of_the_wave_gauges() {
     // Tz = T as the zero crossing gives them; the short default window elsewhere is skipped.
     let tmp = tempfile::tempdir().unwrap();
     let case = synthetic_case_with(tmp.path(), 200, &ALL_ARRAYS);
-    std::fs::write(
-        tmp.path().join("lines.yaml"),
-        "case: case
-probes:
-  - {name: gauges, kind: elevation, x: [1.0, 2.25]}
-waves: {probes: gauges, window: [0.0, 10.0]}
-",
-    )
-    .unwrap();
+    let lines = two_gauges_with_waves("[0.0, 10.0]", "");
+    std::fs::write(tmp.path().join("lines.yaml"), lines).unwrap();
     run_ok("post", &["lines.yaml", "--decimal-comma"], tmp.path());
     let post = case.join("post");
     let summary = std::fs::read_to_string(post.join("summary.txt")).unwrap();
@@ -442,16 +428,8 @@ waves: {probes: gauges, window: [0.0, 10.0]}
     assert!(post.join("plots/waves_spectrum.png").is_file());
 
     // the first test's window of 2 s: no spectrum, one warning, no file
-    std::fs::write(
-        tmp.path().join("short.yaml"),
-        "case: case
-probes:
-  - {name: gauges, kind: elevation, x: [1.0, 2.25]}
-waves: {probes: gauges, window: [1.0, 3.0]}
-output: short
-",
-    )
-    .unwrap();
+    let short = two_gauges_with_waves("[1.0, 3.0]", "output: short\n");
+    std::fs::write(tmp.path().join("short.yaml"), short).unwrap();
     let out = run("post", &["short.yaml"], tmp.path());
     assert!(out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
@@ -1029,7 +1007,7 @@ fn post_report_on_the_exact_nonlinear_wave() {
 
     // The markdown links its figures, which exist.
     let md = std::fs::read_to_string(dir.join("report.md")).unwrap();
-    for needle in [
+    let sections = [
         "## 1. Surface elevation",
         "Fitted phase",
         "## 4. Constantin",
@@ -1039,9 +1017,8 @@ fn post_report_on_the_exact_nonlinear_wave() {
         "## 3b. Phase-averaged profiles",
         "plots/phase_average_u.png",
         "plots/phase_average_bed_u.png",
-    ] {
-        assert!(md.contains(needle), "report.md lacks `{needle}`");
-    }
+    ];
+    assert_contains("report.md", &md, &sections);
     assert!(
         !md.contains("FAIL"),
         "a check failed on the exact wave:\n{md}"
