@@ -4,6 +4,8 @@
 //! re-reflected crest 0.92 of the reflected one at x = 1.5 m, docs/results/README.md); the
 //! absorbing paddle takes it out.
 
+use crate::cases::walled_flume;
+use crate::harness::assert_near;
 use crate::solver::read_csv;
 use flume_core::layout::CaseDir;
 
@@ -26,27 +28,10 @@ fn the_absorbing_paddle_takes_out_the_reflected_wave() {
     let tmp = tempfile::tempdir().unwrap();
     let (d, h, xg): (f64, f64, f64) = (0.3, 0.06, 1.5);
     let file = tmp.path().join("awas.yaml");
-    std::fs::write(
-        &file,
-        format!(
-            "
-name: awas
-dp: 0.02
-constants: {{cfl: 0.2, alpha: 0.01}}
-run: {{tmax: 8.2, tout: 2.0}}
-gauges: {{interval: 0.01, elevation: [{xg}]}}
-flume:
-  depth: {d}
-  flat_length: 4.0
-  beach: {{slope: 0.1, length: 0}}
-  paddle:
-    height: 0.5
-    wave: {{kind: solitary, height: {h}}}
-    absorption: {{}}
-"
-        ),
-    )
-    .unwrap();
+    let settings = format!("constants: {{cfl: 0.2, alpha: 0.01}}\nrun: {{tmax: 8.2, tout: 2.0}}\ngauges: {{interval: 0.01, elevation: [{xg}]}}\n");
+    let wave = format!("{{kind: solitary, height: {h}}}");
+    let yaml = walled_flume("awas", &settings, d, 4.0, &wave) + "    absorption: {}\n";
+    std::fs::write(&file, yaml).unwrap();
     let out = crate::solver::solve_file_on_cpu(tmp.path(), &file, "awas").root;
     let (_, rows) = read_csv(&CaseDir::new(&out).gauges_dir().join("elevation.csv"));
     let c = (9.81 * (d + h)).sqrt();
@@ -60,7 +45,7 @@ flume:
     println!(
         "active absorption, solitary H/d 0.2 at x = {xg} m: out {e1:.4} m at {t1:.2} s, back from the wall {e2:.4} m at {t2m:.2} s, re-reflected {e3:.4} m near {t3:.2} s: Kr {kr:.3}"
     );
-    assert!((e1 / h - 1.0).abs() < 0.1, "outgoing crest {e1} m, H {h} m");
+    assert_near("outgoing crest [m] vs H", e1, h, 0.1);
     assert!(e2 > 0.8 * h, "the wall's reflection {e2} m, H {h} m");
     assert!(kr < 0.1, "the absorbing paddle reflects Kr = {kr:.3}");
 }

@@ -3,7 +3,8 @@
 //! each program ends within seconds with exit 0, or with exit 1 and one `error:` line on
 //! stderr; never a panic, a backtrace, a hang or another exit status.
 
-use crate::harness::{bin, run_ok};
+use crate::cases::dam_break;
+use crate::harness::{bin, copy_dir, run_ok};
 use flume_core::layout::CaseDir;
 use proptest::prelude::*;
 use std::path::Path;
@@ -11,21 +12,12 @@ use std::process::{Command, Stdio};
 use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
-/// A small dam break: 400 fluid particles, a few steps per millisecond of simulated time.
-const DAM: &str = "
-name: dam
-dp: 0.005
-constants: {coefsound: 20, cfl: 0.2}
-run: {tmax: 0.002, tout: 0.001}
-gauges: {interval: 0.001, elevation: [0.05], points: [[0.1, 0.02]]}
-geometry:
-  fluid:
-    - box: {min: [0, 0], max: [0.1, 0.1]}
-  walls:
-    - polyline: [[0, 0.3], [0, 0], [0.8, 0], [0.8, 0.3]]
-";
+/// The small dam break (400 fluid particles), a few steps per millisecond of simulated time.
+fn dam() -> String {
+    dam_break("dam", 0.005, "", "run: {tmax: 0.002, tout: 0.001}\ngauges: {interval: 0.001, elevation: [0.05], points: [[0.1, 0.02]]}\n")
+}
 
-/// A probes file for [`DAM`].
+/// A probes file for [`dam`].
 const LINES: &str = "
 times: {from: 0}
 probes:
@@ -61,7 +53,7 @@ fn template() -> &'static Path {
     static DIR: OnceLock<(tempfile::TempDir, std::path::PathBuf)> = OnceLock::new();
     &DIR.get_or_init(|| {
         let tmp = tempfile::tempdir().unwrap();
-        std::fs::write(tmp.path().join("dam.yaml"), DAM).unwrap();
+        std::fs::write(tmp.path().join("dam.yaml"), dam()).unwrap();
         std::fs::write(tmp.path().join("lines.yaml"), LINES).unwrap();
         let out = tmp.path().join("dam");
         run_ok(
@@ -92,23 +84,10 @@ fn template() -> &'static Path {
     .1
 }
 
-/// Copies the template's files (not its directories' contents deeper than one level) into a
-/// new temporary directory.
+/// Copies the template into a new temporary directory.
 fn copy_template() -> tempfile::TempDir {
-    fn copy(from: &Path, to: &Path) {
-        std::fs::create_dir_all(to).unwrap();
-        for e in std::fs::read_dir(from).unwrap() {
-            let e = e.unwrap();
-            let target = to.join(e.file_name());
-            if e.file_type().unwrap().is_dir() {
-                copy(&e.path(), &target);
-            } else {
-                std::fs::copy(e.path(), target).unwrap();
-            }
-        }
-    }
     let tmp = tempfile::tempdir().unwrap();
-    copy(template(), tmp.path());
+    copy_dir(template(), tmp.path());
     tmp
 }
 

@@ -4,6 +4,7 @@
 //! The binaries are built first (`cargo build --bins` with this test profile, once per run)
 //! and located in the target directory; a missing binary fails loudly.
 
+mod cases;
 mod harness;
 
 mod absorption;

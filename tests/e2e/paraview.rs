@@ -5,24 +5,17 @@
 //! `xauth` for pictures without a display); fails loudly when they are missing unless
 //! OPENFLUME_SKIP_PARAVIEW=1.
 
-use crate::harness::{run_ok, succeeded};
+use crate::cases::dam_break;
+use crate::harness::{copy_dir, run_ok, succeeded};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-/// A small dam break (400 fluid particles), 11 frames to 0.2 s.
-const DAM: &str = "
-name: dam
-dp: 0.005
-constants: {coefsound: 20, cfl: 0.2}
-run: {tmax: 0.2, tout: 0.02}
-geometry:
-  fluid:
-    - box: {min: [0, 0], max: [0.1, 0.1]}
-  walls:
-    - polyline: [[0, 0.3], [0, 0], [0.8, 0], [0.8, 0.3]]
-";
+/// The small dam break (400 fluid particles), 11 frames to 0.2 s.
+fn dam() -> String {
+    dam_break("dam", 0.005, "", "run: {tmax: 0.2, tout: 0.02}\n")
+}
 
 /// A grid probe over the spreading water and a few elevation gauges.
 const PROBES: &str = "
@@ -96,19 +89,6 @@ fn run_headless(prog: &Path, args: &[&str], cwd: &Path, limit: Duration) -> Outp
         status,
         stdout: std::fs::read(&out_file).unwrap_or_default(),
         stderr: std::fs::read(&err_file).unwrap_or_default(),
-    }
-}
-
-fn copy_dir(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for e in std::fs::read_dir(from).unwrap() {
-        let e = e.unwrap();
-        let dst = to.join(e.file_name());
-        if e.file_type().unwrap().is_dir() {
-            copy_dir(&e.path(), &dst);
-        } else {
-            std::fs::copy(e.path(), &dst).unwrap();
-        }
     }
 }
 
@@ -196,7 +176,7 @@ fn open_run_py_saves_pictures_under_pvbatch_from_a_copied_case() {
     };
     let tmp = tempfile::tempdir().unwrap();
     let d = tmp.path();
-    std::fs::write(d.join("dam.yaml"), DAM).unwrap();
+    std::fs::write(d.join("dam.yaml"), dam()).unwrap();
     run_ok("gencase", &["dam.yaml", "--out", "dam"], d);
     run_ok(
         "solver",

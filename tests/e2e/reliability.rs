@@ -2,6 +2,7 @@
 //! on the CPU backend, with a different thread count), SIGKILL and SIGINT mid-run, a second
 //! Ctrl-C, damaged checkpoints and frames, blow-up diagnosis, the resource estimate.
 
+use crate::cases::dam_break;
 use crate::harness::{bin, run, run_ok, run_ok_stderr};
 use crate::solver::generate;
 use flume_core::layout::CaseDir;
@@ -11,19 +12,10 @@ use std::process::{Child, Command, Stdio};
 use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
-/// A small dam break (400 fluid particles, 3766 steps to 0.3 s) with both kinds of gauges.
-const DAM: &str = "
-name: dam
-dp: 0.005
-constants: {coefsound: 20, cfl: 0.2}
-run: {tmax: 0.3, tout: 0.02}
-gauges: {interval: 0.01, elevation: [0.05, 0.2], points: [[0.1, 0.02]]}
-geometry:
-  fluid:
-    - box: {min: [0, 0], max: [0.1, 0.1]}
-  walls:
-    - polyline: [[0, 0.3], [0, 0], [0.8, 0], [0.8, 0.3]]
-";
+/// The small dam break (400 fluid particles, 3766 steps to 0.3 s) with both kinds of gauges.
+fn dam() -> String {
+    dam_break("dam", 0.005, "", "run: {tmax: 0.3, tout: 0.02}\ngauges: {interval: 0.01, elevation: [0.05, 0.2], points: [[0.1, 0.02]]}\n")
+}
 
 /// The solver on `dir` on the CPU with 2 threads and the `extra` arguments, asserting success;
 /// its stderr.
@@ -39,12 +31,12 @@ fn solve_on_2_threads(dir: &CaseDir, extra: &[&str], cwd: &Path) -> String {
     run_ok_stderr("solver", &args, cwd)
 }
 
-/// The uninterrupted reference run of [`DAM`] on 2 threads (made once).
+/// The uninterrupted reference run of [`dam`] on 2 threads (made once).
 fn reference() -> &'static CaseDir {
     static REF: OnceLock<(tempfile::TempDir, CaseDir)> = OnceLock::new();
     &REF.get_or_init(|| {
         let tmp = tempfile::tempdir().unwrap();
-        let dir = generate(tmp.path(), "ref", DAM);
+        let dir = generate(tmp.path(), "ref", &dam());
         solve_on_2_threads(&dir, &["--quiet"], tmp.path());
         (tmp, dir)
     })
@@ -134,7 +126,7 @@ fn assert_same_outputs(a: &CaseDir, b: &CaseDir) {
 fn sigkill_then_restart_equals_the_uninterrupted_run_bitwise() {
     let reference = reference();
     let tmp = tempfile::tempdir().unwrap();
-    let dir = generate(tmp.path(), "killed", DAM);
+    let dir = generate(tmp.path(), "killed", &dam());
     let mut child = spawn(
         &dir,
         &[
@@ -174,7 +166,7 @@ fn sigkill_then_restart_equals_the_uninterrupted_run_bitwise() {
 fn sigint_checkpoints_and_says_how_to_resume() {
     let reference = reference();
     let tmp = tempfile::tempdir().unwrap();
-    let dir = generate(tmp.path(), "int", DAM);
+    let dir = generate(tmp.path(), "int", &dam());
     let mut child = spawn(&dir, &["--threads", "2", "--checkpoint-wall", "0"]);
     wait_for(&mut child, || dir.frame(3).exists());
     signal(&child, "-INT", 1);
@@ -226,7 +218,7 @@ fn sigint_checkpoints_and_says_how_to_resume() {
 #[test]
 fn a_second_ctrl_c_exits_at_once() {
     let tmp = tempfile::tempdir().unwrap();
-    let yaml = DAM
+    let yaml = dam()
         .replace("dp: 0.005", "dp: 0.002")
         .replace("max: [0.1, 0.1]", "max: [0.2, 0.2]");
     let dir = generate(tmp.path(), "twice", &yaml);
@@ -246,7 +238,7 @@ fn a_second_ctrl_c_exits_at_once() {
 fn damaged_checkpoints_and_frames_are_refused_clearly() {
     let tmp = tempfile::tempdir().unwrap();
     let cwd = tmp.path();
-    let dir = generate(cwd, "bad", DAM);
+    let dir = generate(cwd, "bad", &dam());
     let d = dir.root.to_str().unwrap();
     run_ok(
         "solver",
@@ -402,12 +394,12 @@ fn blow_ups_are_diagnosed_with_the_last_good_state() {
     };
     check(
         "cfl5",
-        &DAM.replace("cfl: 0.2", "cfl: 5"),
+        &dam().replace("cfl: 0.2", "cfl: 5"),
         "removed in one step",
     );
     check(
         "floor",
-        &DAM.replace(
+        &dam().replace(
             "run: {tmax: 0.3, tout: 0.02}",
             "run: {tmax: 0.3, tout: 0.02, dt_min_factor: 0.5, blowup_dt_floor_steps: 5}",
         ),
@@ -421,7 +413,7 @@ fn blow_ups_are_diagnosed_with_the_last_good_state() {
 #[test]
 fn a_nan_blow_up_names_the_particle() {
     let tmp = tempfile::tempdir().unwrap();
-    let dir = generate(tmp.path(), "nan", DAM);
+    let dir = generate(tmp.path(), "nan", &dam());
     let mut f = read_frame(&dir.initial_particles()).unwrap();
     let p = &mut f.particles;
     let k = (0..p.len())
@@ -461,7 +453,7 @@ fn a_nan_blow_up_names_the_particle() {
 #[test]
 fn resources_and_options_are_checked_before_running() {
     let tmp = tempfile::tempdir().unwrap();
-    let dir = generate(tmp.path(), "big", DAM);
+    let dir = generate(tmp.path(), "big", &dam());
     let d = dir.root.to_str().unwrap();
     let o = run(
         "solver",
@@ -496,7 +488,7 @@ fn error_lines(err: &str) -> Vec<&str> {
 #[test]
 fn bad_flags_restarts_and_leftovers_are_handled() {
     let tmp = tempfile::tempdir().unwrap();
-    let dir = generate(tmp.path(), "edges", DAM);
+    let dir = generate(tmp.path(), "edges", &dam());
     let d = dir.root.to_str().unwrap();
     // negative values reach the solver's own check (not clap's "unexpected argument")
     for (flag, value) in [
@@ -614,7 +606,7 @@ fn bad_flags_restarts_and_leftovers_are_handled() {
     let other = generate(
         tmp.path(),
         "other",
-        &DAM.replace("max: [0.1, 0.1]", "max: [0.05, 0.1]"),
+        &dam().replace("max: [0.1, 0.1]", "max: [0.05, 0.1]"),
     );
     std::fs::copy(other.initial_particles(), dir.initial_particles()).unwrap();
     let o = run("solver", &[d, "--device", "cpu", "--force"], tmp.path());
@@ -632,7 +624,7 @@ fn bad_flags_restarts_and_leftovers_are_handled() {
 #[test]
 fn the_cases_csv_style_reaches_every_solver_file() {
     let tmp = tempfile::tempdir().unwrap();
-    let yaml = DAM.replace(
+    let yaml = dam().replace(
         "run: {tmax: 0.3, tout: 0.02}",
         "run: {tmax: 0.04, tout: 0.02, csv: {separator: ';', decimal_comma: true}}",
     );
@@ -671,7 +663,7 @@ fn the_cases_csv_style_reaches_every_solver_file() {
     let removed = std::fs::read_to_string(dir.removed_log()).unwrap();
     assert!(removed.starts_with("time [s];id;x [m]"), "{removed}");
     // a decimal comma with `,` between the cells cannot be read back: refused
-    let bad = DAM.replace(
+    let bad = dam().replace(
         "run: {tmax: 0.3, tout: 0.02}",
         "run: {tmax: 0.04, csv: {decimal_comma: true}}",
     );

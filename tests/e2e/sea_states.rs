@@ -3,7 +3,8 @@
 //! paddle's target wave at the same gauge (its linear elevation over the same window, through
 //! the same Welch analysis: post's `target Hm0`).
 
-use crate::harness::run_ok;
+use crate::cases::walled_flume;
+use crate::harness::{assert_near, run_ok};
 
 /// Hs = 0.075 m, Tp = 1.2 s, gamma 3.3 on d = 0.3 m (kd = 1.0 at the peak), dp = 0.02 m (Hs =
 /// 3.75 dp), Fourtakas density diffusion; the flume 3.5 m long with a damping zone over its
@@ -17,24 +18,14 @@ use crate::harness::run_ok;
 fn an_irregular_sea_has_the_target_hm0_at_a_gauge() {
     let tmp = tempfile::tempdir().unwrap();
     let file = tmp.path().join("sea.yaml");
-    std::fs::write(
-        &file,
-        "
-name: sea
-dp: 0.02
-constants: {cfl: 0.2, alpha: 0.01, density_diffusion: fourtakas}
-run: {tmax: 12.0, tout: 0.05}
-flume:
-  depth: 0.3
-  flat_length: 3.5
-  beach: {slope: 0.1, length: 0}
-  paddle:
-    height: 0.5
-    wave: {kind: irregular, hs: 0.075, tp: 1.2, gamma: 3.3, components: 100, seed: 3, duration: 60.0}
-damping: {x: [2.0, 3.5], strength: 10.0}
-",
-    )
-    .unwrap();
+    let yaml = walled_flume(
+        "sea",
+        "constants: {cfl: 0.2, alpha: 0.01, density_diffusion: fourtakas}\nrun: {tmax: 12.0, tout: 0.05}\n",
+        0.3,
+        3.5,
+        "{kind: irregular, hs: 0.075, tp: 1.2, gamma: 3.3, components: 100, seed: 3, duration: 60.0}",
+    ) + "damping: {x: [2.0, 3.5], strength: 10.0}\n";
+    std::fs::write(&file, yaml).unwrap();
     let lines = tmp.path().join("lines.yaml");
     std::fs::write(
         &lines,
@@ -79,16 +70,11 @@ waves:
     };
     let (hm0, tp) = (col("Hm0 [m]"), col("Tp [s]"));
     let (target_hm0, target_tp) = (col("target Hm0 [m]"), col("target Tp [s]"));
-    println!(
-        "irregular sea at x = 1.2 m, 4-12 s: Hm0 {hm0:.4} m vs target {target_hm0:.4} m ({:+.1} %), Tp {tp:.3} s vs target {target_tp:.3} s",
-        100.0 * (hm0 / target_hm0 - 1.0)
+    assert_near(
+        "irregular sea at x = 1.2 m, 4-12 s: Hm0 [m] vs the target's",
+        hm0,
+        target_hm0,
+        0.1,
     );
-    assert!(
-        (hm0 / target_hm0 - 1.0).abs() < 0.1,
-        "Hm0 {hm0} m, target {target_hm0} m"
-    );
-    assert!(
-        (tp / target_tp - 1.0).abs() < 0.15,
-        "Tp {tp} s, target {target_tp} s"
-    );
+    assert_near("irregular sea: Tp [s] vs the target's", tp, target_tp, 0.15);
 }

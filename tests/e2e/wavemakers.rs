@@ -1,7 +1,8 @@
 //! The wavemakers end to end (docs/physics.md §8.6): small CPU runs of a solitary wave made by
 //! Goring's piston and of a flap's regular wave, measured at the solver's own gauges.
 
-use crate::harness::run_ok;
+use crate::cases::walled_flume;
+use crate::harness::{assert_near, run_ok};
 use crate::solver::generate;
 use flume_core::layout::CaseDir;
 use std::path::Path;
@@ -64,21 +65,12 @@ fn a_solitary_wave_keeps_its_height_and_celerity() {
     let dir = generate(
         tmp.path(),
         "solitary",
-        &format!(
-            "
-name: solitary
-dp: 0.02
-constants: {{cfl: 0.2, alpha: 0.01, density_diffusion: fourtakas}}
-run: {{tmax: 2.9, tout: 1.0}}
-gauges: {{interval: 0.005, elevation: [{x1}, {x2}]}}
-flume:
-  depth: {d}
-  flat_length: 3.5
-  beach: {{slope: 0.1, length: 0}}
-  paddle:
-    height: 0.5
-    wave: {{kind: solitary, height: {h}}}
-"
+        &walled_flume(
+            "solitary",
+            &format!("constants: {{cfl: 0.2, alpha: 0.01, density_diffusion: fourtakas}}\nrun: {{tmax: 2.9, tout: 1.0}}\ngauges: {{interval: 0.005, elevation: [{x1}, {x2}]}}\n"),
+            d,
+            3.5,
+            &format!("{{kind: solitary, height: {h}}}"),
         ),
     );
     run_ok("solver", &[dir.root.to_str().unwrap(), "-q"], tmp.path());
@@ -87,22 +79,15 @@ flume:
     let (t2, e2) = crest(&cols[0], &cols[2]);
     let c = (x2 - x1) / (t2 - t1);
     let c_th = (9.81 * (d + h)).sqrt();
-    eprintln!(
-        "solitary H/d = 0.2: crest {e1:.4} m at x = {x1} m ({:+.1} %), {e2:.4} m at x = {x2} m ({:+.1} %); celerity {c:.4} m/s vs sqrt(g (d + H)) = {c_th:.4} m/s ({:+.1} %)",
-        100.0 * (e1 / h - 1.0),
-        100.0 * (e2 / h - 1.0),
-        100.0 * (c / c_th - 1.0)
-    );
     for (x, e) in [(x1, e1), (x2, e2)] {
-        assert!(
-            (e / h - 1.0).abs() < 0.05,
-            "crest {e} m at x = {x} m, target {h} m"
+        assert_near(
+            &format!("solitary H/d = 0.2: crest [m] at x = {x} m vs H"),
+            e,
+            h,
+            0.05,
         );
     }
-    assert!(
-        (c / c_th - 1.0).abs() < 0.05,
-        "celerity {c} m/s, theory {c_th} m/s"
-    );
+    assert_near("solitary: celerity [m/s] vs sqrt(g (d + H))", c, c_th, 0.05);
 }
 
 /// The mean crest-to-trough height (waves between zero up-crossings) of gauge column `c` over
@@ -172,16 +157,11 @@ fn a_flap_makes_its_first_order_wave() {
     let (flap, fh) = mean_height(&regular_wave(tmp.path(), "flap", FLAP, "", 1), 5, WINDOW);
     let (piston, ph) = mean_height(&regular_wave(tmp.path(), "piston", "", "", 1), 5, WINDOW);
     eprintln!(
-        "flap: H at x = 1.5 m {flap:.4} m ({:+.1} % of {H} m) {fh:.4?}; piston {piston:.4} m ({:+.1} %) {ph:.4?}; flap/piston {:+.1} %",
-        100.0 * (flap / H - 1.0),
-        100.0 * (piston / H - 1.0),
-        100.0 * (flap / piston - 1.0)
+        "flap: heights at x = 1.5 m {fh:.4?}; piston {piston:.4} m ({:+.1} % of {H} m) {ph:.4?}",
+        100.0 * (piston / H - 1.0)
     );
-    assert!(
-        (flap / piston - 1.0).abs() < 0.05,
-        "flap {flap} m, piston {piston} m"
-    );
-    assert!((flap / H - 1.0).abs() < 0.05, "flap wave height {flap} m");
+    assert_near("flap's mean height [m] vs the piston's", flap, piston, 0.05);
+    assert_near("flap's mean height [m] vs the target", flap, H, 0.05);
 }
 
 /// The same flap with `boundary: mdbc` (docs/physics.md §6.5.1: its normals and wall
@@ -192,11 +172,13 @@ fn a_flap_with_mdbc_makes_its_wave() {
     let tmp = tempfile::tempdir().unwrap();
     let cols = regular_wave(tmp.path(), "flap_mdbc", FLAP, ", boundary: mdbc", 1);
     let (flap, fh) = mean_height(&cols, 5, WINDOW);
-    eprintln!(
-        "flap with mdbc: H at x = 1.5 m {flap:.4} m ({:+.1} % of {H} m) {fh:.4?}",
-        100.0 * (flap / H - 1.0)
+    eprintln!("flap with mdbc: heights at x = 1.5 m {fh:.4?}");
+    assert_near(
+        "flap with mdbc: mean height [m] vs the target",
+        flap,
+        H,
+        0.05,
     );
-    assert!((flap / H - 1.0).abs() < 0.05, "flap wave height {flap} m");
 }
 
 /// The amplitudes of the first and second harmonics of `period` in gauge column `c` over the
@@ -263,11 +245,6 @@ fn a_second_order_flap_cancels_the_free_second_harmonic() {
     );
     assert!(rms2 < 0.75 * rms1, "order 2 {rms2} m, order 1 {rms1} m");
     for (p, q) in a1.iter().zip(&a2) {
-        assert!(
-            (q[0] / p[0] - 1.0).abs() < 0.03,
-            "first harmonic {} vs {}",
-            q[0],
-            p[0]
-        );
+        assert_near("first harmonic [m] at order 2 vs order 1", q[0], p[0], 0.03);
     }
 }
