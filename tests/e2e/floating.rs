@@ -3,8 +3,8 @@
 //! whose period is compared with the linear estimate. Small tanks at dp = 0.01 m on the CPU
 //! backend (DBC, the default), read back from `gauges/bodies.csv`.
 
-use crate::harness::run_ok;
-use crate::solver::{generate, read_csv};
+use crate::harness::{assert_contains, run_ok};
+use crate::solver::{generate, read_csv, solve_quiet};
 use flume_core::layout::CaseDir;
 use std::path::Path;
 
@@ -56,11 +56,7 @@ geometry:
 /// The body's motion: rows of time, x, z, angle, u, w, omega.
 fn run_box(tmp: &Path, name: &str, yaml: &str) -> (CaseDir, Vec<Vec<f64>>) {
     let dir = generate(tmp, name, yaml);
-    run_ok(
-        "solver",
-        &[dir.root.to_str().unwrap(), "--quiet", "--device", "cpu"],
-        tmp,
-    );
+    solve_quiet(&dir, "cpu", tmp);
     let (h, rows) = read_csv(&dir.gauges_dir().join("bodies.csv"));
     assert_eq!(
         h,
@@ -209,14 +205,12 @@ fn the_floating_box_case_generates() {
         tmp.path(),
     );
     let text = std::fs::read_to_string(out.join("case.yaml")).unwrap();
-    for e in ["floating:", "mass: 250.0", "dofs:"] {
-        assert!(text.contains(e), "no `{e}` in case.yaml:\n{text}");
-    }
-    assert!(
-        stdout.contains("body `pontoon`: 1250 particles")
-            && stdout.contains("mass 250.0000 kg/m, inertia 26.04167"),
-        "{stdout}"
-    );
+    assert_contains("case.yaml", &text, &["floating:", "mass: 250.0", "dofs:"]);
+    let recorded = [
+        "body `pontoon`: 1250 particles",
+        "mass 250.0000 kg/m, inertia 26.04167",
+    ];
+    assert_contains("gencase's stdout", &stdout, &recorded);
 }
 
 /// The dropped box on both backends for 0.1 s (500 steps): the GPU's `bodies.csv` follows the
@@ -224,21 +218,16 @@ fn the_floating_box_case_generates() {
 /// to the file's 6 decimals). Skips without an adapter (fails so under CI=true).
 #[test]
 fn the_dropped_box_moves_alike_on_the_gpu() {
-    if !crate::gpu::adapter_or_skip("the_dropped_box_moves_alike_on_the_gpu") {
+    let Some(tmp) = crate::gpu::gpu_dir_or_skip("the_dropped_box_moves_alike_on_the_gpu") else {
         return;
-    }
-    let tmp = tempfile::tempdir().unwrap();
+    };
     let yaml = box_case("gdecay", 0.2, [0.2, 0.16], [0.4, 0.26], 500.0, 0.1);
     let mut rows = Vec::new();
     for device in ["cpu", "gpu"] {
         let sub = tmp.path().join(device);
         std::fs::create_dir_all(&sub).unwrap();
         let dir = generate(&sub, "gdecay", &yaml);
-        run_ok(
-            "solver",
-            &[dir.root.to_str().unwrap(), "--quiet", "--device", device],
-            &sub,
-        );
+        solve_quiet(&dir, device, &sub);
         rows.push(read_csv(&dir.gauges_dir().join("bodies.csv")).1);
     }
     let (c, g) = (&rows[0], &rows[1]);

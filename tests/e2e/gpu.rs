@@ -26,6 +26,12 @@ pub(crate) fn adapter_or_skip(test: &str) -> bool {
     }
 }
 
+/// A temporary directory for the GPU test `test`, or `None` where it skips without an adapter
+/// ([`adapter_or_skip`]).
+pub(crate) fn gpu_dir_or_skip(test: &str) -> Option<tempfile::TempDir> {
+    adapter_or_skip(test).then(|| tempfile::tempdir().unwrap())
+}
+
 const TANK: &str = "
 name: gputank
 dp: 0.025
@@ -65,10 +71,9 @@ fn generate(cwd: &Path, name: &str) -> CaseDir {
 /// rounding differences of a few hundred steps of a flow that is not chaotic this early.
 #[test]
 fn gpu_matches_cpu_on_a_collapsing_column() {
-    if !adapter_or_skip("gpu_matches_cpu_on_a_collapsing_column") {
+    let Some(tmp) = gpu_dir_or_skip("gpu_matches_cpu_on_a_collapsing_column") else {
         return;
-    }
-    let tmp = tempfile::tempdir().unwrap();
+    };
     let cpu = generate(tmp.path(), "cpu");
     let gpu = generate(tmp.path(), "gpu");
     run_ok(
@@ -129,11 +134,10 @@ fn gpu_matches_cpu_on_a_collapsing_column() {
 /// then labels it; `--bench-phases` times the sort, interaction and integration apart.
 #[test]
 fn gpu_benchmark_refuses_cpu_adapters() {
-    if !adapter_or_skip("gpu_benchmark_refuses_cpu_adapters") {
+    let Some(tmp) = gpu_dir_or_skip("gpu_benchmark_refuses_cpu_adapters") else {
         return;
-    }
+    };
     let a = solver::device::probe_adapter().unwrap();
-    let tmp = tempfile::tempdir().unwrap();
     let d = generate(tmp.path(), "bench");
     let dir = d.root.to_str().unwrap();
     let o = run("solver", &[dir, "--device", "gpu", "--bench=5"], tmp.path());
@@ -179,10 +183,9 @@ fn gpu_benchmark_refuses_cpu_adapters() {
 /// in CI) the probe runs; stderr holds only the solver's own lines.
 #[test]
 fn the_adapter_probe_is_quiet_without_a_runtime_dir() {
-    if !adapter_or_skip("the_adapter_probe_is_quiet_without_a_runtime_dir") {
+    let Some(tmp) = gpu_dir_or_skip("the_adapter_probe_is_quiet_without_a_runtime_dir") else {
         return;
-    }
-    let tmp = tempfile::tempdir().unwrap();
+    };
     let dir = generate(tmp.path(), "quiet");
     let out = std::process::Command::new(crate::harness::bin("solver"))
         .args([dir.root.to_str().unwrap(), "--bench=1", "--device", "auto"])

@@ -2,8 +2,8 @@
 //! fluid and the bed, DBC against mDBC, and the pressure next to the bed) and Martin & Moyce's
 //! dam break with `boundary: mdbc`.
 
-use crate::harness::run_ok;
-use crate::solver::{frames, generate, mean};
+use crate::gpu::gpu_dir_or_skip;
+use crate::solver::{frames, generate, mean, solve_quiet};
 use flume_core::particles::Kind;
 use flume_core::resolve::ResolvedCase;
 use std::path::Path;
@@ -23,6 +23,15 @@ fn read_rows(path: &Path) -> Vec<Vec<f64>> {
 
 /// The gap at the bed per frame, (t, gap [dp]): the mean z of the lowest fluid row with x in
 /// `xs` minus the bed's interface z = 0; and the most fluid particles lost by any frame.
+/// The gaps [dp] by time as `t:gap`, to `td` and `gd` decimals.
+fn gap_series(gaps: &[(f64, f64)], td: usize, gd: usize) -> String {
+    let pairs: Vec<String> = gaps
+        .iter()
+        .map(|(t, g)| format!("{t:.td$}:{g:.gd$}"))
+        .collect();
+    pairs.join(" ")
+}
+
 fn bed_gaps(
     dir: &flume_core::layout::CaseDir,
     rc: &ResolvedCase,
@@ -111,11 +120,7 @@ fn still_tank(tmp: &Path, boundary: &str, rows: &str, coefsound: f64, window: [f
         &tank_yaml_with(boundary, rows, coefsound, window[1]),
     );
     let rc = ResolvedCase::load(&dir.case_file()).unwrap();
-    run_ok(
-        "solver",
-        &[dir.root.to_str().unwrap(), "--quiet", "--device", "cpu"],
-        tmp,
-    );
+    solve_quiet(&dir, "cpu", tmp);
     let inside = |t: f64| t >= window[0] - 1e-9 && t <= window[1] + 1e-9;
     let (gaps, lost) = bed_gaps(&dir, &rc, 0.2..=0.8);
     let elev = read_rows(&dir.gauges_dir().join("elevation.csv"));
@@ -181,12 +186,10 @@ fn mdbc_closes_the_gap_in_a_still_tank() {
         ("dbc", &d),
         ("mdbc from the lattice start", &l),
     ] {
-        let series: Vec<String> = t
-            .gaps
-            .iter()
-            .map(|(t, g)| format!("{t:.1}:{g:.3}"))
-            .collect();
-        eprintln!("still tank {name}: gap [dp] by time: {}", series.join(" "));
+        eprintln!(
+            "still tank {name}: gap [dp] by time: {}",
+            gap_series(&t.gaps, 1, 3)
+        );
         eprintln!(
             "still tank {name}: settled gap {:.3} dp; p at interface + h {:.1} Pa vs rho0 g (surface - z) {:.1} Pa ({:+.2} %), vs the weight above {:.1} Pa ({:+.2} %); {} lost",
             t.gap,
@@ -255,17 +258,9 @@ fn mdbc_dam_break_follows_martin_moyce() {
 /// on lavapipe on a loaded 2-core machine.
 #[test]
 fn mdbc_on_the_gpu_closes_the_gap() {
-    match solver::device::probe_adapter() {
-        Ok(a) => eprintln!("mdbc_on_the_gpu_closes_the_gap: adapter {a}"),
-        Err(e) if std::env::var("CI").as_deref() == Ok("true") => {
-            panic!("CI=true but no GPU adapter (is mesa-vulkan-drivers installed?): {e}")
-        }
-        Err(e) => {
-            eprintln!("mdbc_on_the_gpu_closes_the_gap: skipped, no GPU adapter: {e}");
-            return;
-        }
-    }
-    let tmp = tempfile::tempdir().unwrap();
+    let Some(tmp) = gpu_dir_or_skip("mdbc_on_the_gpu_closes_the_gap") else {
+        return;
+    };
     let yaml = "
 name: tank_gpu
 dp: 0.02
@@ -284,18 +279,8 @@ geometry:
     let dir = generate(tmp.path(), "tank_gpu", yaml);
     let cpu = generate(tmp.path(), "tank_cpu", yaml);
     let rc = ResolvedCase::load(&dir.case_file()).unwrap();
-    let t0 = std::time::Instant::now();
-    run_ok(
-        "solver",
-        &[dir.root.to_str().unwrap(), "--quiet", "--device", "gpu"],
-        tmp.path(),
-    );
-    let wall = t0.elapsed().as_secs_f64();
-    run_ok(
-        "solver",
-        &[cpu.root.to_str().unwrap(), "--quiet", "--device", "cpu"],
-        tmp.path(),
-    );
+    let wall = solve_quiet(&dir, "gpu", tmp.path());
+    solve_quiet(&cpu, "cpu", tmp.path());
     // The probe at the interface + h over t in [0.5, 1] s on both backends.
     let probe = |d: &flume_core::layout::CaseDir| {
         let rows = read_rows(&d.gauges_dir().join("points.csv"));
@@ -320,22 +305,15 @@ geometry:
         "probe pressure on the GPU {pg:.1} Pa vs the weight above {weight:.1} Pa"
     );
     let (gaps, lost) = bed_gaps(&dir, &rc, 0.1..=0.4);
-    let series: Vec<String> = gaps.iter().map(|(t, g)| format!("{t:.2}:{g:.3}")).collect();
     let settled: Vec<f64> = gaps.iter().filter(|g| g.0 >= 0.5).map(|g| g.1).collect();
     let gap = mean(&settled);
     eprintln!(
         "gpu still tank mdbc: gap [dp] by time: {}",
-        series.join(" ")
+        gap_series(&gaps, 2, 3)
     );
-    eprintln!(
-        "gpu still tank mdbc: settled gap {gap:.3} dp over {} frames, {lost} lost, solver {wall:.1} s",
-        settled.len()
-    );
-    assert!(
-        settled.len() >= 10,
-        "{} frames in [0.5, 1] s",
-        settled.len()
-    );
+    let n = settled.len();
+    eprintln!("gpu still tank mdbc: settled gap {gap:.3} dp over {n} frames, {lost} lost, solver {wall:.1} s");
+    assert!(n >= 10, "{n} frames in [0.5, 1] s");
     assert_eq!(lost, 0, "mdbc on the GPU lost particles");
     assert!(
         (0.4..=0.6).contains(&gap),
@@ -397,11 +375,7 @@ fn run_paddle(tmp: &Path, boundary: &str, form: &str) -> PaddleRun {
     else {
         panic!("a regular wave keeps Madsen's law")
     };
-    run_ok(
-        "solver",
-        &[dir.root.to_str().unwrap(), "--quiet", "--device", "cpu"],
-        tmp,
-    );
+    solve_quiet(&dir, "cpu", tmp);
     let dp = rc.dp;
     let init = flume_core::vtk::read_frame(&dir.initial_particles())
         .unwrap()
@@ -487,12 +461,10 @@ fn mdbc_on_the_moving_paddle() {
     let c = run_paddle(tmp.path(), "mdbc", "clone");
     for (name, r) in [("mdbc", &m), ("mdbc clone", &c)] {
         let g: Vec<f64> = r.gaps.iter().map(|g| g.1).collect();
-        let series: Vec<String> = r
-            .gaps
-            .iter()
-            .map(|(t, g)| format!("{t:.2}:{g:.2}"))
-            .collect();
-        eprintln!("paddle {name}: gap [dp] by time: {}", series.join(" "));
+        eprintln!(
+            "paddle {name}: gap [dp] by time: {}",
+            gap_series(&r.gaps, 2, 2)
+        );
         eprintln!(
             "paddle {name}: mean gap {:.3} dp, max {:.3} dp; {} behind the face, {} lost; H at x = 1 m {:.4} m; law error {:.1e} m; dt floored {} times; boundary density up to {:.1} kg/m^3",
             mean(&g),

@@ -37,6 +37,14 @@ pub(crate) fn solve_file_on_cpu(cwd: &Path, file: &Path, name: &str) -> CaseDir 
     CaseDir::new(out)
 }
 
+/// The solver on `dir` on `device`, quiet, asserting success: its wall-clock time [s].
+pub(crate) fn solve_quiet(dir: &CaseDir, device: &str, cwd: &Path) -> f64 {
+    let t0 = std::time::Instant::now();
+    let d = dir.root.to_str().unwrap();
+    run_ok("solver", &[d, "--quiet", "--device", device], cwd);
+    t0.elapsed().as_secs_f64()
+}
+
 /// Writes `yaml` as `<name>.yaml` in `cwd`, runs gencase on it and returns the case directory.
 pub(crate) fn generate(cwd: &Path, name: &str, yaml: &str) -> CaseDir {
     let file = cwd.join(format!("{name}.yaml"));
@@ -315,19 +323,7 @@ pub(crate) fn dam_break_follows_martin_moyce(
     label: &str,
 ) {
     let tmp = tempfile::tempdir().unwrap();
-    let yaml = format!(
-        "
-name: {name}
-dp: 0.0025
-constants: {{coefsound: 20, cfl: 0.2{constants}}}
-run: {{tmax: 0.32, tout: 0.01}}
-geometry:
-  fluid:
-    - box: {{min: [0, 0], max: [0.1, 0.1]}}
-  walls:
-    - polyline: [[0, 0.3], [0, 0], [0.8, 0], [0.8, 0.3]]
-"
-    );
+    let yaml = crate::cases::dam_break(name, 0.0025, constants, "run: {tmax: 0.32, tout: 0.01}\n");
     let dir = generate(tmp.path(), name, &yaml);
     let rc = ResolvedCase::load(&dir.case_file()).unwrap();
     let mut args = vec![dir.root.to_str().unwrap(), "--quiet"];

@@ -1,8 +1,8 @@
 //! Structures and loads end to end (#17): the force of still water on a body that is a tank's
 //! end wall, and the overtopping count of a dam break over a low weir.
 
-use crate::harness::run_ok;
-use crate::solver::{generate, read_csv};
+use crate::harness::{assert_near, run_ok};
+use crate::solver::{generate, read_csv, solve_quiet};
 use flume_core::particles::Kind;
 use flume_core::vtk::{read_frame, read_series};
 
@@ -40,11 +40,7 @@ geometry:
         case.contains("name: end_wall") && case.contains("count: 460"),
         "{case}"
     );
-    run_ok(
-        "solver",
-        &[dir.root.to_str().unwrap(), "--quiet", "--device", "cpu"],
-        tmp.path(),
-    );
+    solve_quiet(&dir, "cpu", tmp.path());
     let (h, rows) = read_csv(&dir.gauges_dir().join("forces.csv"));
     assert_eq!(
         h,
@@ -60,13 +56,8 @@ geometry:
     let (rho, g, d) = (1000.0, 9.81, 0.2);
     let (fx, m) = (mean(1), mean(3));
     let (fx0, m0) = (rho * g * d * d / 2.0, -rho * g * d * d * d / 6.0);
-    println!(
-        "wall force: Fx {fx:.3} N/m vs {fx0:.3} ({:+.2} %), M {m:.4} vs {m0:.4} ({:+.2} %)",
-        100.0 * (fx / fx0 - 1.0),
-        100.0 * (m / m0 - 1.0)
-    );
-    assert!((fx / fx0 - 1.0).abs() < 0.02, "Fx {fx} vs {fx0}");
-    assert!((m / m0 - 1.0).abs() < 0.03, "M {m} vs {m0}");
+    assert_near("wall force: Fx [N/m] vs rho g d^2 / 2", fx, fx0, 0.02);
+    assert_near("wall force: M [N m/m] vs -rho g d^3 / 6", m, m0, 0.03);
 }
 
 /// A 0.3 m dam break over a 0.1 m weir at x = 0.5-0.55 m into a closed basin: the section at
@@ -92,11 +83,7 @@ geometry:
     - box: {min: [0.5, 0.0], max: [0.55, 0.1]}
 "#;
     let dir = generate(tmp.path(), "weir", yaml);
-    run_ok(
-        "solver",
-        &[dir.root.to_str().unwrap(), "--quiet", "--device", "cpu"],
-        tmp.path(),
-    );
+    solve_quiet(&dir, "cpu", tmp.path());
     let (h, rows) = read_csv(&dir.gauges_dir().join("overtopping.csv"));
     assert_eq!(
         h,
@@ -128,9 +115,11 @@ geometry:
         100.0 * (counted / behind - 1.0)
     );
     assert!(behind > 0.01, "little water went over: {behind}");
-    assert!(
-        (counted / behind - 1.0).abs() < 0.02,
-        "{counted} vs {behind}"
+    assert_near(
+        "counted [m^3/m] vs behind the section",
+        counted,
+        behind,
+        0.02,
     );
 }
 
@@ -225,13 +214,7 @@ flume:
         xe = xw + 0.1,
     );
     let dir = generate(tmp.path(), "wall_waves", &yaml);
-    let t0 = std::time::Instant::now();
-    run_ok(
-        "solver",
-        &[dir.root.to_str().unwrap(), "--quiet", "--device", "cpu"],
-        tmp.path(),
-    );
-    let solve_s = t0.elapsed().as_secs_f64();
+    let solve_s = solve_quiet(&dir, "cpu", tmp.path());
     let case = flume_core::ResolvedCase::load(&dir.case_file()).unwrap();
     let h = case.derived.h;
     let lines = tmp.path().join("wall_lines.yaml");
@@ -288,11 +271,7 @@ loads: {window: [end - 3.6, end], smooth: 0.1}
         100.0 * (famp / amp - 1.0),
     );
     assert!(e.stats.waves >= 2, "the standing wave: {:?}", e.stats);
-    assert!(
-        (amp / s.amplitude() - 1.0).abs() < 0.15,
-        "Fx amplitude {amp} N/m vs Sainflou {}",
-        s.amplitude()
-    );
-    assert!((fmean / mean - 1.0).abs() < 0.05, "mean {fmean} vs {mean}");
-    assert!((famp / amp - 1.0).abs() < 0.05, "amplitude {famp} vs {amp}");
+    assert_near("Fx amplitude [N/m] vs Sainflou", amp, s.amplitude(), 0.15);
+    assert_near("face integral's mean vs the loads'", fmean, mean, 0.05);
+    assert_near("face integral's amplitude vs the loads'", famp, amp, 0.05);
 }

@@ -3,7 +3,7 @@
 //! nu damps it, exp(-2 nu k^2 t), and oscillates with the linear period (docs/physics.md §4.2.1);
 //! and the dam break keeps its front with the laminar viscosity.
 
-use crate::harness::run_ok;
+use crate::harness::{assert_near, run_ok};
 use flume_core::layout::CaseDir;
 use std::path::Path;
 
@@ -144,7 +144,7 @@ fn damped_fit_recovers_a_known_signal() {
         .collect();
     let (g, w, rms) = fit_damped(&s, w0);
     assert!((g - 0.175).abs() < 0.005, "gamma {g}");
-    assert!((w / (1.02 * w0) - 1.0).abs() < 1e-3, "omega {w}");
+    assert_near("omega", w, 1.02 * w0, 1e-3);
     assert!(rms < 0.002, "rms {rms}");
 }
 
@@ -163,17 +163,14 @@ fn laminar_standing_wave_decays_at_two_nu_k_squared() {
     assert!(fit.len() > 300, "{} samples", fit.len());
     let (gamma, w, rms) = fit_damped(&fit, w0);
     let want = 2.0 * nu * K * K;
-    println!(
-        "standing wave, nu {nu:.3e}: gamma {gamma:.4} 1/s vs 2 nu k^2 {want:.4} ({:+.1} %), \
-         omega {w:.4} vs linear {w0:.4} ({:+.2} %), rms residual {rms:.4} m",
-        100.0 * (gamma / want - 1.0),
-        100.0 * (w / w0 - 1.0)
+    println!("standing wave, nu {nu:.3e}: rms residual of the fit {rms:.4} m");
+    assert_near(
+        "standing wave: damping rate [1/s] vs 2 nu k^2",
+        gamma,
+        want,
+        0.2,
     );
-    assert!(
-        (gamma / want - 1.0).abs() < 0.2,
-        "damping rate {gamma} vs {want}"
-    );
-    assert!((w / w0 - 1.0).abs() < 0.01, "omega {w} vs {w0}");
+    assert_near("standing wave: omega [1/s] vs linear", w, w0, 0.01);
 }
 
 /// The laminar viscosity keeps the dam break right: with water's nu, no artificial viscosity
