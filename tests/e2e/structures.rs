@@ -6,6 +6,14 @@ use crate::solver::{generate, read_csv, solve_quiet};
 use flume_core::particles::Kind;
 use flume_core::vtk::{read_frame, read_series};
 
+/// The head of a small case at dp 0.01 and CFL 0.2: its name, the run to `tmax` with frames
+/// every `tout` and gauges every `interval` [s]; the gauges' lists and the geometry follow.
+fn small_case(name: &str, tmax: f64, tout: f64, interval: f64) -> String {
+    format!(
+        "\nname: {name}\ndp: 0.01\nconstants: {{cfl: 0.2}}\nrun: {{tmax: {tmax}, tout: {tout}}}\ngauges:\n  interval: {interval}\n"
+    )
+}
+
 /// Still water 0.2 m deep against a body that closes the tank on the right (its box reaches
 /// below the bed, so it carries the whole corner: the bed polyline ends at its face). DBC (the
 /// default: the pair forces balance the water's weight either way, and DBC is the cheaper), rows
@@ -16,14 +24,8 @@ use flume_core::vtk::{read_frame, read_series};
 #[test]
 fn still_water_pushes_on_a_wall_body_with_rho_g_d2_over_2() {
     let tmp = tempfile::tempdir().unwrap();
-    let yaml = r#"
-name: wall_force
-dp: 0.01
-constants: {cfl: 0.2}
-run: {tmax: 2.0, tout: 1.0}
-gauges:
-  interval: 0.01
-  moments: [{body: end_wall, about: [0.5, 0.0]}]
+    let yaml = small_case("wall_force", 2.0, 1.0, 0.01)
+        + r#"  moments: [{body: end_wall, about: [0.5, 0.0]}]
 geometry:
   fluid:
     - box: {min: [0.0, 0.0], max: [0.5, 0.2]}
@@ -34,7 +36,7 @@ geometry:
     - name: end_wall
       box: {min: [0.5, -0.06], max: [0.6, 0.4]}
 "#;
-    let dir = generate(tmp.path(), "wall_force", yaml);
+    let dir = generate(tmp.path(), "wall_force", &yaml);
     let case = std::fs::read_to_string(dir.case_file()).unwrap();
     assert!(
         case.contains("name: end_wall") && case.contains("count: 460"),
@@ -67,14 +69,8 @@ geometry:
 #[test]
 fn overtopping_counts_what_lands_behind_the_weir() {
     let tmp = tempfile::tempdir().unwrap();
-    let yaml = r#"
-name: weir
-dp: 0.01
-constants: {cfl: 0.2}
-run: {tmax: 1.2, tout: 0.6}
-gauges:
-  interval: 0.005
-  overtopping: [{x: 0.525, z_min: 0.1}]
+    let yaml = small_case("weir", 1.2, 0.6, 0.005)
+        + r#"  overtopping: [{x: 0.525, z_min: 0.1}]
 geometry:
   fluid:
     - box: {min: [0.0, 0.0], max: [0.3, 0.3]}
@@ -82,7 +78,7 @@ geometry:
     - polyline: [[0.0, 0.8], [0.0, 0.0], [1.0, 0.0], [1.0, 0.8]]
     - box: {min: [0.5, 0.0], max: [0.55, 0.1]}
 "#;
-    let dir = generate(tmp.path(), "weir", yaml);
+    let dir = generate(tmp.path(), "weir", &yaml);
     solve_quiet(&dir, "cpu", tmp.path());
     let (h, rows) = read_csv(&dir.gauges_dir().join("overtopping.csv"));
     assert_eq!(

@@ -213,9 +213,12 @@ pub fn generate_with(
     // A body must lie in the domain given (checked before the particles are, for the clearer
     // message), or in the flume; in a `geometry:` case without a domain it may close the tank
     // itself (the default domain holds it).
+    let resolve_bodies = |within: &BoxSpec, what: &str| {
+        bodies::resolve(case, &filled, &water, dp, (within, what), file, text)
+    };
     let in_domain = case
         .domain
-        .map(|d| bodies::resolve(case, &filled, &water, dp, (&d, "the domain"), file, text))
+        .map(|d| resolve_bodies(&d, "the domain"))
         .transpose()?;
     let domain = match case.domain {
         Some(d) => {
@@ -226,19 +229,8 @@ pub fn generate_with(
     };
     let bodies = match (in_domain, extent) {
         (Some(b), _) => b,
-        (None, Some((lo, hi))) => {
-            let flume = BoxSpec { min: lo, max: hi };
-            bodies::resolve(case, &filled, &water, dp, (&flume, "the flume"), file, text)?
-        }
-        (None, None) => bodies::resolve(
-            case,
-            &filled,
-            &water,
-            dp,
-            (&domain, "the domain"),
-            file,
-            text,
-        )?,
+        (None, Some((lo, hi))) => resolve_bodies(&BoxSpec { min: lo, max: hi }, "the flume")?,
+        (None, None) => resolve_bodies(&domain, "the domain")?,
     };
     case.gauges.check_in_domain(file, text, &domain)?;
     if let Some(z) = &case.damping {

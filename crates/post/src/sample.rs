@@ -432,6 +432,11 @@ mod tests {
         }
     }
 
+    /// A set of point probes at `pts` measuring `vars`.
+    fn points(vars: Vec<Variable>, pts: &[[f64; 2]]) -> ProbeSet {
+        set(ProbeKind::Points, vars, pts, 0.0)
+    }
+
     fn set(kind: ProbeKind, vars: Vec<Variable>, pts: &[[f64; 2]], z_top: f64) -> ProbeSet {
         ProbeSet {
             name: "t".into(),
@@ -487,11 +492,7 @@ mod tests {
             exact.push([x - 0.5 * DP * (i % 2) as f64, z]); // nodes: (k + 1/2) dp
             exact.push([x + 0.5 * DP, z + 0.5 * DP]); // cell centres: k dp
         }
-        let got = sample_set(
-            &smp,
-            &set(ProbeKind::Points, vars.clone(), &exact, 0.0),
-            0.0,
-        );
+        let got = sample_set(&smp, &points(vars.clone(), &exact), 0.0);
         for (k, q) in exact.iter().enumerate() {
             let (u, v, ks) = (got[3 * k], got[3 * k + 1], got[3 * k + 2]);
             assert!((ks - 1.0).abs() < 0.02, "kernel sum {ks} at {q:?}");
@@ -517,7 +518,7 @@ mod tests {
                 ]
             })
             .collect();
-        let got = sample_set(&smp, &set(ProbeKind::Points, vars, &pts, 0.0), 0.0);
+        let got = sample_set(&smp, &points(vars, &pts), 0.0);
         for (k, q) in pts.iter().enumerate() {
             let eu = (got[3 * k] - fu(q[0], q[1])).abs();
             let ev = (got[3 * k + 1] - fv(q[0], q[1])).abs();
@@ -563,12 +564,7 @@ mod tests {
         let pts: Vec<[f64; 2]> = (0..12)
             .map(|i| [1.0 + 0.013 * i as f64, 0.1 + 0.061 * i as f64])
             .collect();
-        let st = set(
-            ProbeKind::Points,
-            vec![Variable::Pressure, Variable::Density],
-            &pts,
-            0.0,
-        );
+        let st = points(vec![Variable::Pressure, Variable::Density], &pts);
         let out = sample_all(
             &frames,
             std::slice::from_ref(&st),
@@ -661,18 +657,8 @@ mod tests {
         let case = testutil::case(DP, 1.0, dom());
         let (s, p) = testutil::block(DP, 0.0, 2.0, |_| 1.0, 2, |_, _| (0.3, 0.1, 1001.0, 5.0));
         let pts = [[1.0, 0.5]];
-        let uvp = set(
-            ProbeKind::Points,
-            vec![Variable::U, Variable::Pressure],
-            &pts,
-            0.0,
-        );
-        let p_only = set(
-            ProbeKind::Points,
-            vec![Variable::Pressure, Variable::Density],
-            &pts,
-            0.0,
-        );
+        let uvp = points(vec![Variable::U, Variable::Pressure], &pts);
+        let p_only = points(vec![Variable::Pressure, Variable::Density], &pts);
         let lines = |text: &str| -> crate::probes::LinesFile {
             flume_core::case::parse_yaml(std::path::Path::new("l.yaml"), text).unwrap()
         };
