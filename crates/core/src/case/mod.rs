@@ -196,24 +196,8 @@ impl CaseFile {
         }
         let (list, bodies) = self.bodies();
         check_bodies(file, text, list, bodies)?;
-        if let Some((i, b)) = bodies
-            .iter()
-            .enumerate()
-            .find(|(_, b)| b.motion == BodyMotion::Floating)
-        {
-            if self.constants.boundary == BoundaryCondition::Mdbc {
-                return Err(CaseError::at_field(
-                    file,
-                    text,
-                    &format!("{list}.motion"),
-                    format!(
-                        "body {} (`{}`): floating bodies need `constants.boundary: dbc` (mDBC's wall velocity is the paddle's only)",
-                        i + 1,
-                        b.name
-                    ),
-                ));
-            }
-        }
+        // Floating bodies with mDBC run on the CPU backend only (the GPU backend refuses them
+        // when the bodies are installed: `StateError::FloatingMdbcGpu`; experiment, #17).
         let names: Vec<&str> = bodies.iter().map(|b| b.name.as_str()).collect();
         check_moments(file, text, &self.gauges.moments, &names)?;
         if let Some(d) = &self.domain {

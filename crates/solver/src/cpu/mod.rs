@@ -279,6 +279,7 @@ impl CpuBackend {
             &self.params,
             &m.kernel,
             paddle,
+            &self.floating,
         );
         self.times.interaction += t0.elapsed();
     }

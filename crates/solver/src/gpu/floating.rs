@@ -18,6 +18,10 @@ impl GpuBackend {
             self.floating = None;
             return Ok(());
         }
+        if self.passes.mdbc.is_some() {
+            // shaders/mdbc.wgsl gives moving particles the paddle's wall only (experiment, #17)
+            return Err(StateError::FloatingMdbcUnsupported);
+        }
         let b = &self.bufs;
         let sorted = neighbours::gpu::Sorted {
             starts: &b.starts,

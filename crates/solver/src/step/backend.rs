@@ -238,6 +238,9 @@ pub enum StateError {
     /// The backend cannot move floating bodies.
     #[error("floating bodies are not supported on the {0} backend yet (use --device cpu)")]
     FloatingUnsupported(&'static str),
+    /// Floating bodies with `boundary: mdbc` on a backend whose mDBC pass has no body wall.
+    #[error("mDBC on floating bodies runs on the CPU backend only (use --device cpu, or `constants.boundary: dbc`)")]
+    FloatingMdbcUnsupported,
     /// An id the backend cannot hold.
     #[error("particle id {0} is too large for the GPU backend")]
     IdTooLarge(u32),

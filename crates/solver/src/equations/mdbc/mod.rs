@@ -335,6 +335,29 @@ pub fn paddle_wall(
     }
 }
 
+/// A floating body's boundary particle's interface vector and wall motion for mDBC
+/// (experiment for #17, CPU backend only): the rest normal `normal` rotated with the body,
+/// `n' = R(theta) n` (counter-clockwise theta, the rotation of
+/// [`crate::equations::floating::place`]), the body's rigid velocity at the particle,
+/// `V + omega (-r_z, r_x)` with `r = R(theta) (rest - X0)`, and as wall acceleration (the
+/// `clone` form's) only the centripetal part `-omega^2 r`: the body's linear and angular
+/// accelerations are not kept in its state and are taken as zero. Returns
+/// `(normal, velocity, acceleration)`.
+pub fn body_wall(
+    b: &crate::equations::floating::RigidBody,
+    rest: [f64; 2],
+    normal: [f64; 2],
+) -> ([f64; 2], [f64; 2], [f64; 2]) {
+    let s = &b.state;
+    let (sn, cs) = s.angle.sin_cos();
+    let rot = |v: [f64; 2]| [cs * v[0] - sn * v[1], sn * v[0] + cs * v[1]];
+    let r = rot([rest[0] - b.centre0[0], rest[1] - b.centre0[1]]);
+    let n = rot(normal);
+    let v = [s.vel[0] - s.omega * r[1], s.vel[1] + s.omega * r[0]];
+    let w2 = s.omega * s.omega;
+    (n, v, [-w2 * r[0], -w2 * r[1]])
+}
+
 /// The CPU backend's mDBC pass, run before each interaction pass: for every boundary particle
 /// of `parts` (sorted order, the same as `hot`'s), its ghost node's fluid neighbours are found
 /// through the cell list around the ghost's own cell (the ghost lies up to twice the particle's
@@ -343,7 +366,8 @@ pub fn paddle_wall(
 /// is as exact at x = 28 m as at 0) and the velocity set by `slip` ([`slip_velocity`], wall
 /// velocity 0 for fixed particles, the paddle's for moving ones, a flap's normals rotated with
 /// it, [`paddle_wall`]; with `mdbc_form: clone` the density from [`clone_pressure`], the
-/// wall's acceleration the paddle's at the particle). Writes the density into
+/// wall's acceleration the paddle's at the particle; a floating body's particles, those of
+/// `floating`, get their body's wall, [`body_wall`]). Writes the density into
 /// `parts` and `mrho`, the velocity into `parts`, and refreshes the boundary entries of `hot`
 /// (density, inverse, pressure, velocity). `normals` is indexed by particle id. Reads only
 /// fluid entries of `hot` and writes only boundary ones, so the result does not depend on the
@@ -358,6 +382,7 @@ pub(crate) fn cpu_pass(
     p: &crate::step::params::SimParams,
     kernel: &Wendland<f64>,
     paddle: crate::motion::PaddleKinematics,
+    floating: &[crate::equations::floating::RigidBody],
 ) {
     use flume_core::particles::Kind;
     let model = GhostModel::of(p, kernel);
@@ -375,7 +400,14 @@ pub(crate) fn cpu_pass(
                 }
                 let nv = normals[q.id as usize];
                 let nv = [nv[0] as f64, nv[1] as f64];
-                let (nv, wall, wall_acc) = if q.kind == Kind::Moving {
+                let floater = if q.kind == Kind::Moving {
+                    floating.iter().find(|b| b.holds(q.id))
+                } else {
+                    None
+                };
+                let (nv, wall, wall_acc) = if let Some(b) = floater {
+                    body_wall(b, q.rest, nv)
+                } else if q.kind == Kind::Moving {
                     paddle_wall(q.rest, nv, &paddle, p.flap_hinge)
                 } else {
                     (nv, [0.0, 0.0], [0.0, 0.0])
@@ -732,6 +764,51 @@ mod tests {
             paddle_wall([0.0, 0.3], [0.01, 0.0], &piston, None),
             ([0.01, 0.0], [0.2, 0.0], [1.5, 0.0])
         );
+    }
+
+    /// A floating body's particle keeps its interface on the body's turned outline: a particle
+    /// o below the bottom face of a box (interface vector (0, -o) at rest) of a body turned by
+    /// theta has its interface point on the turned face (the face's point rotated about the
+    /// centre), its wall velocity is the one [`crate::equations::floating::place`] gives the
+    /// particle, and its wall acceleration the centripetal -omega^2 r.
+    #[test]
+    fn body_wall_turns_with_the_body() {
+        use crate::equations::floating::{place, RigidBody, RigidState};
+        let c0 = [0.3, 0.1];
+        let s = RigidState {
+            pos: [0.31, 0.095],
+            angle: 0.2,
+            vel: [0.05, -0.02],
+            omega: 0.7,
+        };
+        let b = RigidBody {
+            first_id: 0,
+            count: 1,
+            mass: 10.0,
+            inertia: 0.02,
+            free: [true; 3],
+            centre0: c0,
+            state: s,
+            pre: s,
+            hold: 0.0,
+            clock: 0.0,
+        };
+        let (sn, cs) = s.angle.sin_cos();
+        for (x, o) in [(0.255, 0.005), (0.3, 0.015), (0.345, 0.025)] {
+            let rest = [x, 0.05 + o];
+            let (n, v, a) = body_wall(&b, rest, [0.0, -o]);
+            let (pos, pv) = place(&b, rest);
+            // the rest interface point (x, 0.05), placed with the body
+            let (face, _) = place(&b, [x, 0.05]);
+            let at = [pos[0] + n[0], pos[1] + n[1]];
+            assert!((at[0] - face[0]).abs() < 1e-15 && (at[1] - face[1]).abs() < 1e-15);
+            // still normal to the turned face (direction (cos, sin))
+            assert!((n[0] * cs + n[1] * sn).abs() < 1e-15 && (n[0].hypot(n[1]) - o).abs() < 1e-15);
+            assert!((v[0] - pv[0] as f64).abs() < 1e-7 && (v[1] - pv[1] as f64).abs() < 1e-7);
+            let r = [pos[0] - s.pos[0], pos[1] - s.pos[1]];
+            let w2 = s.omega * s.omega;
+            assert!((a[0] + w2 * r[0]).abs() < 1e-14 && (a[1] + w2 * r[1]).abs() < 1e-14);
+        }
     }
 
     #[test]
