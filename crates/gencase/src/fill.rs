@@ -150,7 +150,7 @@ pub fn fill(scene: &Scene, law: DensityLaw) -> Filled {
                     let p = point(k, dp);
                     if region.contains(p) && taken.insert(k) {
                         let n = match region {
-                            Region::Box(lo, hi) => box_normal(*lo, *hi, p, None),
+                            Region::Box(lo, hi) => body_box_normal(*lo, *hi, p),
                             Region::Polygon(poly) => {
                                 let c = closest_on_outline(poly, p);
                                 [c[0] - p[0], c[1] - p[1]]
@@ -324,6 +324,28 @@ fn box_normal(lo: [f64; 2], hi: [f64; 2], p: [f64; 2], facing: Option<[f64; 2]>)
     }
 }
 
+/// A box body's particle's interface vector: to its nearest face, and where two adjacent faces
+/// are equally near (the corner particles and the box's diagonals) the sum of both, towards
+/// the corner, so the normals keep the box's symmetry (the first of the faces, as
+/// [`box_normal`] takes, gave the bottom face one particle more than the top and the right
+/// face one more than the left: a net moment and heave under mDBC, #17).
+fn body_box_normal(lo: [f64; 2], hi: [f64; 2], p: [f64; 2]) -> [f64; 2] {
+    let faces = [
+        [lo[0] - p[0], 0.0],
+        [hi[0] - p[0], 0.0],
+        [0.0, lo[1] - p[1]],
+        [0.0, hi[1] - p[1]],
+    ];
+    let len = |v: &[f64; 2]| v[0].abs() + v[1].abs();
+    let near = faces.iter().map(len).fold(f64::INFINITY, f64::min);
+    let tol = 1e-9 * (hi[0] - lo[0]).max(hi[1] - lo[1]);
+    let tied: Vec<&[f64; 2]> = faces.iter().filter(|f| len(f) <= near + tol).collect();
+    // x and z parts from one tied face each (two opposite faces tied: the first)
+    let x = tied.iter().find(|f| f[0] != 0.0).map_or(0.0, |f| f[0]);
+    let z = tied.iter().find(|f| f[1] != 0.0).map_or(0.0, |f| f[1]);
+    [x, z]
+}
+
 /// Whether `p` is inside a wall primitive: in a solid region, or within a line wall's band
 /// (on or behind its interface, up to its thickness and half a dp more).
 fn inside_a_wall(scene: &Scene, p: [f64; 2]) -> bool {
@@ -478,6 +500,13 @@ pub(crate) mod tests {
         assert!((n[0] - 0.05).abs() < 1e-12 && n[1] == 0.0);
         let n = box_normal([0.0, 0.0], [1.0, 1.0], [0.9, 0.5], None);
         assert!((n[0] - 0.1).abs() < 1e-12);
+        // a box body's corner and diagonal particles point to the corner
+        let (lo, hi) = ([0.0, 0.0], [0.1, 0.1]);
+        assert_eq!(body_box_normal(lo, hi, [0.005, 0.005]), [-0.005, -0.005]);
+        let n = body_box_normal(lo, hi, [0.095, 0.095]);
+        assert!((n[0] - 0.005).abs() < 1e-15 && (n[1] - 0.005).abs() < 1e-15, "{n:?}");
+        let n = body_box_normal(lo, hi, [0.015, 0.055]);
+        assert!((n[0] + 0.015).abs() < 1e-15 && n[1] == 0.0);
     }
 
     #[test]
