@@ -116,10 +116,37 @@ fn a_box_of_density_500_floats_at_half_its_height() {
 /// is the measured bound with a margin, 1 dp, and no tilt beyond 0.02 rad.
 #[test]
 fn a_neutral_box_stays_nearly_in_place() {
+    let yaml = box_case("neutral", 0.25, [0.25, 0.05], [0.35, 0.15], 1000.0, 2.0);
+    neutral_drift_within("neutral box (DBC)", &yaml, 1.0);
+}
+
+/// The neutral box with mDBC in no-slip mode, the body's wall moving with it (the CPU backend;
+/// docs/physics.md §6.7): measured 0.29 dp over 2 s against DBC's 0.75 (the table in
+/// docs/results/README.md; 0.1 dp is still not met), asserted below 0.45 dp.
+#[test]
+fn a_neutral_box_under_mdbc_no_slip_drifts_less() {
+    let yaml = box_case(
+        "neutral_mdbc",
+        0.25,
+        [0.25, 0.05],
+        [0.35, 0.15],
+        1000.0,
+        2.0,
+    )
+    .replace(
+        "constants: {cfl: 0.2}",
+        "constants: {cfl: 0.2, boundary: mdbc, slip: no_slip}",
+    );
+    assert!(yaml.contains("boundary: mdbc"));
+    neutral_drift_within("neutral box (mDBC, no slip)", &yaml, 0.45);
+}
+
+/// Runs the neutral box `yaml` (centre (0.3, 0.1) m, dp 0.01 m) and asserts its largest drift
+/// over the run below `max_dp` dp and its tilt below 0.02 rad.
+fn neutral_drift_within(what: &str, yaml: &str, max_dp: f64) {
     let tmp = tempfile::tempdir().unwrap();
     let dp = 0.01;
-    let yaml = box_case("neutral", 0.25, [0.25, 0.05], [0.35, 0.15], 1000.0, 2.0);
-    let (_dir, rows) = run_box(tmp.path(), "neutral", &yaml);
+    let (_dir, rows) = run_box(tmp.path(), "neutral", yaml);
     let drift = rows
         .iter()
         .map(|r| ((r[1] - 0.3).powi(2) + (r[2] - 0.1).powi(2)).sqrt())
@@ -127,12 +154,12 @@ fn a_neutral_box_stays_nearly_in_place() {
     let tilt = rows.iter().map(|r| r[3].abs()).fold(0.0f64, f64::max);
     let last = rows.last().unwrap();
     println!(
-        "neutral box: max drift over 2 s {:.3} dp (at the end {:.3} dp), max |angle| {tilt:.5} rad",
+        "{what}: max drift over 2 s {:.3} dp (at the end {:.3} dp), max |angle| {tilt:.5} rad",
         drift / dp,
         ((last[1] - 0.3).powi(2) + (last[2] - 0.1).powi(2)).sqrt() / dp
     );
-    assert!(drift < 1.0 * dp, "drifted {} dp", drift / dp);
-    assert!(tilt < 0.02, "tilted {tilt} rad");
+    assert!(drift < max_dp * dp, "{what}: drifted {} dp", drift / dp);
+    assert!(tilt < 0.02, "{what}: tilted {tilt} rad");
 }
 
 /// Times at which `y` crosses zero, linearly interpolated, each counted once `y` has gone

@@ -74,6 +74,22 @@ fn shape_key(b: &BodySpec) -> &'static str {
     }
 }
 
+/// A warning for floating bodies under mDBC with `slip: wall` (the default): in that mode the
+/// fluid's force on a submerged body swings by more than its weight and a neutral box rises
+/// (1.4 dp in 2 s at coefsound 10); `no_slip` keeps it within 0.3 dp (docs/results/README.md).
+pub fn mdbc_wall_slip_warning(case: &CaseFile) -> Option<String> {
+    use flume_core::case::{BodyMotion, BoundaryCondition, Slip};
+    let c = &case.constants;
+    let floating = case
+        .bodies()
+        .1
+        .iter()
+        .any(|b| b.motion == BodyMotion::Floating);
+    (floating && c.boundary == BoundaryCondition::Mdbc && c.slip == Slip::Wall).then(|| {
+        "floating bodies with mDBC and `constants.slip: wall`: the body's force is noisy in that mode (a neutral box rises 1.4 dp in 2 s); `slip: no_slip` keeps it within 0.3 dp (docs/results/README.md)".to_string()
+    })
+}
+
 /// Checks each body against what was filled and where it must lie (`within`: the domain
 /// given, the flume's extent or the tank's walls, named by `what`), and returns what
 /// `case.yaml` records of it, a floating body's mass and inertia in the model `water`.
@@ -277,6 +293,20 @@ mod tests {
             ),
             "{text}"
         );
+    }
+
+    /// Floating bodies under mDBC are taken (the CPU backend moves them), with a warning in
+    /// `slip: wall`, none with `no_slip` or under DBC.
+    #[test]
+    fn floating_bodies_under_mdbc_warn_of_wall_slip() {
+        let raft = "    - name: raft\n      box: {min: [0.4, 0.1], max: [0.5, 0.3]}\n      motion: floating\n      density: 500.0\n";
+        let warned = |constants: &str| {
+            let g = gen(&tank(raft, constants)).unwrap();
+            g.warnings.iter().any(|w| w.contains("`slip: no_slip`"))
+        };
+        assert!(warned("constants: {boundary: mdbc}\n"));
+        assert!(!warned("constants: {boundary: mdbc, slip: no_slip}\n"));
+        assert!(!warned(""));
     }
 
     /// Each bad input names its field and says what is wrong.

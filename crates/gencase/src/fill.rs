@@ -504,7 +504,10 @@ pub(crate) mod tests {
         let (lo, hi) = ([0.0, 0.0], [0.1, 0.1]);
         assert_eq!(body_box_normal(lo, hi, [0.005, 0.005]), [-0.005, -0.005]);
         let n = body_box_normal(lo, hi, [0.095, 0.095]);
-        assert!((n[0] - 0.005).abs() < 1e-15 && (n[1] - 0.005).abs() < 1e-15, "{n:?}");
+        assert!(
+            (n[0] - 0.005).abs() < 1e-15 && (n[1] - 0.005).abs() < 1e-15,
+            "{n:?}"
+        );
         let n = body_box_normal(lo, hi, [0.015, 0.055]);
         assert!((n[0] + 0.015).abs() < 1e-15 && n[1] == 0.0);
     }

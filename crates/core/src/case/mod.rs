@@ -197,7 +197,8 @@ impl CaseFile {
         let (list, bodies) = self.bodies();
         check_bodies(file, text, list, bodies)?;
         // Floating bodies with mDBC run on the CPU backend only (the GPU backend refuses them
-        // when the bodies are installed: `StateError::FloatingMdbcGpu`; experiment, #17).
+        // when the bodies are installed: `StateError::FloatingMdbcUnsupported`); gencase warns
+        // of `slip: wall` with them.
         let names: Vec<&str> = bodies.iter().map(|b| b.name.as_str()).collect();
         check_moments(file, text, &self.gauges.moments, &names)?;
         if let Some(d) = &self.domain {

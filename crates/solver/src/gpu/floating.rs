@@ -19,7 +19,7 @@ impl GpuBackend {
             return Ok(());
         }
         if self.passes.mdbc.is_some() {
-            // shaders/mdbc.wgsl gives moving particles the paddle's wall only (experiment, #17)
+            // shaders/mdbc.wgsl gives moving particles the paddle's wall only (docs/physics.md §6.7)
             return Err(StateError::FloatingMdbcUnsupported);
         }
         let b = &self.bufs;

@@ -160,3 +160,22 @@ fn floating_body_matches_cpu() {
         worst[0], worst[1]
     );
 }
+
+/// mDBC's WGSL pass gives moving particles the paddle's wall only: the GPU backend refuses
+/// floating bodies under mDBC with a message that names the CPU backend, which moves them.
+#[test]
+fn the_gpu_refuses_floating_bodies_under_mdbc() {
+    let Some(gpu) = gpu_or_skip("the_gpu_refuses_floating_bodies_under_mdbc") else {
+        return;
+    };
+    let (set, mut p, body) = floating_tank();
+    p.boundary = flume_core::case::BoundaryCondition::Mdbc;
+    let normals = vec![[0.0f32, 0.0]; set.len()];
+    let paddle = PaddleKinematics::default();
+    let mut g = GpuBackend::with_gpu_normals(gpu, &set, Some(&normals), p, paddle).unwrap();
+    let e = g.set_floating(vec![body]).unwrap_err().to_string();
+    assert!(
+        e.contains("CPU backend only") && e.contains("--device cpu"),
+        "{e}"
+    );
+}

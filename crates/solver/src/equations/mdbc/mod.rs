@@ -336,7 +336,7 @@ pub fn paddle_wall(
 }
 
 /// A floating body's boundary particle's interface vector and wall motion for mDBC
-/// (experiment for #17, CPU backend only): the rest normal `normal` rotated with the body,
+/// (CPU backend only, docs/physics.md §6.7): the rest normal `normal` rotated with the body,
 /// `n' = R(theta) n` (counter-clockwise theta, the rotation of
 /// [`crate::equations::floating::place`]), the body's rigid velocity at the particle,
 /// `V + omega (-r_z, r_x)` with `r = R(theta) (rest - X0)`, and as wall acceleration (the
