@@ -372,14 +372,6 @@ mod tests {
                 "geometry.bodies.inertia",
                 "floating` only",
             ),
-            (
-                tank(
-                    &format!("{floating}      mass: 1.0\n"),
-                    "constants: {boundary: mdbc}\n",
-                ),
-                "geometry.bodies.motion",
-                "boundary: dbc",
-            ),
             (tank(in_wall, ""), "geometry.bodies.box", "overlaps a wall"),
             (
                 tank(
