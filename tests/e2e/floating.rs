@@ -275,3 +275,27 @@ fn the_dropped_box_moves_alike_on_the_gpu() {
     println!("dropped box, GPU vs CPU over 0.1 s: max |dx|, |dz| {dpos:.2e} m, max |du|, |dw| {dvel:.2e} m/s (max |w| {vmax:.4})");
     assert!(dpos < 1e-5 && dvel < 1e-3 * vmax, "{dpos} m, {dvel} m/s");
 }
+
+/// A floating body under mDBC asked of the GPU backend (whose mDBC pass knows only the paddle's
+/// wall): one message that names the CPU backend and a non-zero exit, no "cannot restart".
+#[test]
+fn the_gpu_refuses_a_floating_body_under_mdbc_with_one_message() {
+    let Some(tmp) = crate::gpu::gpu_dir_or_skip("the_gpu_refuses_a_floating_body_under_mdbc")
+    else {
+        return;
+    };
+    let yaml = box_case("mdbc_gpu", 0.2, [0.2, 0.15], [0.4, 0.25], 500.0, 0.01).replace(
+        "constants: {cfl: 0.2}",
+        "constants: {cfl: 0.2, boundary: mdbc}",
+    );
+    let dir = generate(tmp.path(), "mdbc_gpu", &yaml);
+    let case = dir.root.to_str().unwrap();
+    let out = crate::harness::run("solver", &["-q", "--device", "gpu", case], tmp.path());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert_contains("stderr", &stderr, &["CPU backend only", "--device cpu"]);
+    assert!(
+        !stderr.contains("cannot restart") && !stderr.contains("panicked"),
+        "{stderr}"
+    );
+}

@@ -329,9 +329,18 @@ pub fn run(opts: &Options, cwd: &Path) -> Result<Outcome, SolverError> {
     if let Some(w) = &threads.warning {
         early.push((true, w.clone()));
     }
-    let use_gpu = choose_device(opts.device, &mut early);
+    let mut use_gpu = choose_device(opts.device, &mut early);
     let dir = case_dir(opts, cwd)?;
     let mut case = ResolvedCase::load(&dir.case_file())?;
+    let floating_mdbc = case.constants.boundary == flume_core::case::BoundaryCondition::Mdbc
+        && case.bodies.iter().any(|b| b.floating.is_some());
+    if use_gpu && opts.device == Device::Auto && floating_mdbc {
+        use_gpu = false;
+        early.push((
+            false,
+            "device auto: using the CPU backend (mDBC on floating bodies runs on the CPU backend only)".into(),
+        ));
+    }
     apply_overrides(opts, &mut case);
     let log = if opts.bench.is_some() {
         console::RunLog::terminal(opts.quiet)
@@ -547,7 +556,11 @@ fn prepare_and_run(
     pool.install(|| {
         let mut backend = make_backend(opts, use_gpu, &frame, &ppath, params, paddle, log)?;
         let backend = backend.as_mut();
-        backend.set_floating(equations::floating::floating_bodies(&case.bodies))?;
+        // a backend that cannot move the case's bodies is a device that cannot run it (the
+        // state errors' "cannot restart" is for checkpoints)
+        backend
+            .set_floating(equations::floating::floating_bodies(&case.bodies))
+            .map_err(|e| SolverError::Device(e.to_string()))?;
         if let Some(steps) = opts.bench {
             let r = bench::bench(backend, &case, &params, steps, &dir.root)?;
             if use_gpu && opts.bench_allow_cpu_adapter {
