@@ -79,8 +79,8 @@ struct Consts {
     damp_start: f32,   // damping zone: its start, from the grid's origin [m]
     damp_inv_len: f32, // damping zone: 1 / (end - start) [1/m]
     damp_rate: f32,    // damping zone: sigma_max [1/s] (0: no zone)
-    _c4: u32,
-    _c5: u32,
+    kgc_lo: f32,       // kernel gradient correction: the blend's ends on M's least eigenvalue
+    kgc_hi: f32,       // (0: no correction)
     _c6: u32,
 }
 

@@ -1,6 +1,7 @@
 // Interaction pass (docs/physics.md §4), the fused per-particle walk over the 3 x 3 cells
 // around each particle, mirroring solver::equations::interaction line for line:
 // - fluid particle a: acceleration (gravity excluded) from pressure (p_a + p_b)/(rho_a rho_b)
+//   (along (L_a + L_b)/2 grad W with the kernel gradient correction, kgc.wgsl)
 //   and Monaghan viscosity (plus a laminar term where K.lam is not 0: Monaghan-Cleary-Gingold's
 //   or Lo & Shao's, K.lam_form), over
 //   fluid and boundary neighbours; density rate
@@ -21,6 +22,9 @@
 @group(0) @binding(8) var<storage, read_write> stats: array<atomic<u32>>;
 // shifting sums (grad C, div r, 0) of the corrector's pass, where K.shift_a != 0
 @group(0) @binding(9) var<storage, read_write> shift: array<vec4<f32>>;
+// the kernel gradient correction's L (xx, xz, zz, 0) per sorted particle (kgc.wgsl), read
+// where K.kgc_hi > 0
+@group(0) @binding(10) var<storage, read> kgc: array<vec4<f32>>;
 
 struct Acc {
     ax: f32,
@@ -35,9 +39,10 @@ struct Acc {
 }
 
 // Fluid particle a against the neighbours b in [b0, b1) (fluid ones if fb), `s` being a's
-// offset shifted into their cell's frame; with sums, the shifting sums too.
+// offset shifted into their cell's frame; with sums, the shifting sums too; `la` a's kernel
+// gradient correction matrix (used where K.kgc_hi > 0).
 fn pairs(acc: ptr<function, Acc>, b0: u32, b1: u32, fb: bool, s: vec2<f32>, va: vec2<f32>,
-         ra: f32, pa: f32, ira: f32, sums: bool) {
+         ra: f32, pa: f32, ira: f32, sums: bool, la: vec3<f32>) {
     for (var b = b0; b < b1; b++) {
         let h0 = hot0[b];
         let d = pair_offset(h0, s);
@@ -61,7 +66,16 @@ fn pairs(acc: ptr<function, Acc>, b0: u32, b1: u32, fb: bool, s: vec2<f32>, va: 
         let inv_r2e = 1.0 / (r2 + K.eta2);
         let dot_rr2 = (dvx * dx + dvz * dz) * inv_r2e;
         (*acc).visc = max((*acc).visc, dot_rr2);
-        let term = momentum_term((pa + h1.y) * ira * irb, dot_rr2, ra, rb);
+        var pressure = (pa + h1.y) * ira * irb;
+        if (K.kgc_hi > 0.0) {
+            // the pressure term along (L_a + L_b)/2 grad W (docs/physics.md §4.1.1), the
+            // viscous terms along grad W
+            let sm = 0.5 * (la + kgc[b].xyz);
+            (*acc).ax -= pressure * (sm.x * frx + sm.y * frz);
+            (*acc).az -= pressure * (sm.y * frx + sm.z * frz);
+            pressure = 0.0;
+        }
+        let term = momentum_term(pressure, dot_rr2, ra, rb);
         (*acc).ax -= term * frx;
         (*acc).az -= term * frz;
         // Lo & Shao's laminar term, per m_b
@@ -106,14 +120,19 @@ fn main(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: vec
         if ((key & 1u) == 1u) {
             let pa = hot1[i].y;
             let ira = 1.0 / ra;
+            var la = vec3<f32>(1.0, 0.0, 1.0);
+            if (K.kgc_hi > 0.0) {
+                la = kgc[i].xyz;
+            }
             var acc = Acc(0.0, 0.0, 0.0, 0.0, 0.0, false, 0.0, 0.0, 0.0);
             for (var z = block.y; z <= block.w; z++) {
                 for (var x = block.x; x <= block.z; x++) {
                     let cc = u32(z * K.nx + x);
                     let s = cell_shift(oa, c, x, z);
-                    pairs(&acc, starts[2u * cc], starts[2u * cc + 1u], false, s, va, ra, pa, ira, sums);
+                    pairs(&acc, starts[2u * cc], starts[2u * cc + 1u], false, s, va, ra, pa, ira, sums,
+                          la);
                     pairs(&acc, starts[2u * cc + 1u], starts[2u * cc + 2u], true, s, va, ra, pa, ira,
-                          sums);
+                          sums, la);
                 }
             }
             var dr = K.mass * ra * acc.ar;

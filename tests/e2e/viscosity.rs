@@ -175,8 +175,8 @@ fn laminar_standing_wave_decays_at_two_nu_k_squared() {
 
 /// The kernel gradient correction (docs/physics.md §4.1.1) on the basin without any viscosity
 /// (alpha 0, no laminar term): the first mode's numerical damping rate falls below half the
-/// uncorrected scheme's (measured 0.0350 /s plain, 0.0125 corrected) and its period comes
-/// within 0.5 % of linear theory (+0.8 % plain, +0.23 % corrected).
+/// uncorrected scheme's (measured 0.0350 /s plain, 0.0093 corrected) and its period comes
+/// within 0.5 % of linear theory (+0.8 % plain, +0.17 % corrected).
 #[test]
 fn the_gradient_correction_halves_the_inviscid_damping() {
     let tmp = tempfile::tempdir().unwrap();

@@ -334,17 +334,12 @@ pub fn run(opts: &Options, cwd: &Path) -> Result<Outcome, SolverError> {
     let mut case = ResolvedCase::load(&dir.case_file())?;
     let floating_mdbc = case.constants.boundary == flume_core::case::BoundaryCondition::Mdbc
         && case.bodies.iter().any(|b| b.floating.is_some());
-    let kgc = case.constants.gradient_correction == flume_core::case::GradientCorrection::Kgc;
-    if use_gpu && opts.device == Device::Auto && (floating_mdbc || kgc) {
+    if use_gpu && opts.device == Device::Auto && floating_mdbc {
         use_gpu = false;
-        let what = if kgc {
-            "the kernel gradient correction"
-        } else {
-            "mDBC on floating bodies"
-        };
         early.push((
             false,
-            format!("device auto: using the CPU backend ({what} runs on the CPU backend only)"),
+            "device auto: using the CPU backend (mDBC on floating bodies runs on the CPU backend only)"
+                .into(),
         ));
     }
     apply_overrides(opts, &mut case);

@@ -303,8 +303,9 @@ impl CpuBackend {
             });
     }
 
-    /// One interaction pass; with `sums` (the corrector's, when shifting) also the shifting sums.
-    fn interact(&mut self, sums: bool) -> PassStats {
+    /// One interaction pass; with `sums` (the corrector's, when shifting) also the shifting sums;
+    /// `matrices`: the kernel gradient correction's, afresh or the step's first pass's.
+    fn interact(&mut self, sums: bool, matrices: interact::Matrices) -> PassStats {
         let t0 = Instant::now();
         let st = interact::interact(
             &self.cells,
@@ -316,6 +317,7 @@ impl CpuBackend {
                 shift: &mut self.shift,
             },
             sums,
+            matrices,
         );
         self.times.interaction += t0.elapsed();
         st
@@ -365,7 +367,7 @@ impl CpuBackend {
         if let Some(k) = self.mdbc.as_ref().map(|m| m.paddle) {
             self.apply_mdbc(k);
         }
-        let st = self.interact(self.consts.shift_a != 0.0);
+        let st = self.interact(self.consts.shift_a != 0.0, interact::Matrices::New);
         stage(&st)
     }
 }
@@ -412,7 +414,7 @@ impl Backend for CpuBackend {
         if let Some(k) = self.mdbc.as_ref().map(|m| m.paddle) {
             self.apply_mdbc(k);
         }
-        let pre = self.interact(false);
+        let pre = self.interact(false, interact::Matrices::New);
         let t0 = Instant::now();
         self.move_floating(dt, true);
         integrate::predictor(&mut self.parts, &self.ace, &self.drho, &update(paddle.half));
@@ -421,7 +423,9 @@ impl Backend for CpuBackend {
         self.refresh_hot();
         self.apply_mdbc(paddle.half);
         let shifting = self.consts.shift_a != 0.0;
-        let cor = self.interact(shifting);
+        // the correction's matrices of the step's start serve its corrector too (docs/physics.md
+        // §4.1.1: the particles have moved by u dt / 2, below a hundredth of h, since)
+        let cor = self.interact(shifting, interact::Matrices::Kept);
         let t0 = Instant::now();
         self.move_floating(dt, false);
         let n_removed = integrate::corrector(

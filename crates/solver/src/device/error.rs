@@ -48,9 +48,6 @@ pub enum GpuError {
     /// Creating the device's resources failed (out of memory, or a validation error).
     #[error("creating GPU resources failed: {0}")]
     Resources(String),
-    /// A setting of the case that only the CPU backend has.
-    #[error("{0} runs on the CPU backend only (use --device cpu)")]
-    CpuOnly(&'static str),
     /// The device was lost or a read-back failed.
     #[error("the GPU device was lost or a read-back failed: {0}")]
     Lost(String),

@@ -85,8 +85,8 @@ pub struct ConstsUniform {
     pub damp_start: f32,
     pub damp_inv_len: f32,
     pub damp_rate: f32,
-    pub _c4: u32,
-    pub _c5: u32,
+    pub kgc_lo: f32,
+    pub kgc_hi: f32,
     pub _c6: u32,
 }
 
@@ -152,8 +152,8 @@ impl ConstsUniform {
             damp_start: c.damp_start,
             damp_inv_len: c.damp_inv_len,
             damp_rate: c.damp_rate,
-            _c4: 0,
-            _c5: 0,
+            kgc_lo: c.kgc_lo,
+            kgc_hi: c.kgc_hi,
             _c6: 0,
         }
     }
@@ -298,7 +298,7 @@ mod tests {
                     visc, cell, ddt, rho0, kg, inv_gamma, b, gamma7, gamma, diffusion, nx, nz,
                     max_cell_x, max_cell_z, max_off_x, max_off_z, drho_min, drho_max, g,
                     removed_key, boundary, slip, mdbc_clone, dp, lam, shift_a, shift_surface,
-                    lam_form, damp_start, damp_inv_len, damp_rate),
+                    lam_form, damp_start, damp_inv_len, damp_rate, kgc_lo, kgc_hi),
                 std::mem::size_of::<ConstsUniform>(),
             ),
             (

@@ -50,6 +50,8 @@ struct Passes {
     /// With `boundary: mdbc` only.
     mdbc: Option<StagedPass>,
     interaction: StagedPass,
+    /// The kernel gradient correction's matrices, with `gradient_correction: kgc` only.
+    kgc: Option<StagedPass>,
     integration: integration::gpu::Integration,
 }
 
@@ -188,11 +190,6 @@ impl GpuBackend {
     ) -> Result<Self, GpuError> {
         setup::validate(set)?;
         check_normals(set, normals, params.boundary)?;
-        if params.kgc.is_some() {
-            return Err(GpuError::CpuOnly(
-                "the kernel gradient correction (`constants.gradient_correction: kgc`)",
-            ));
-        }
         let gpu = open()?;
         let grid = Grid::new(&params);
         let n = set.len();
@@ -326,12 +323,17 @@ impl GpuBackend {
         self.passes.sort.encode(&self.gpu, enc, s, n);
     }
 
-    /// mDBC (with `boundary: mdbc`, as the CPU backend's `apply_mdbc`) and the interaction pass
-    /// for half step `s`, on the particles the sort just ordered.
+    /// mDBC (with `boundary: mdbc`, as the CPU backend's `apply_mdbc`), the kernel gradient
+    /// correction's matrices (with `gradient_correction: kgc`; afresh for each half step, as
+    /// the sort reorders the particles between them) and the interaction pass for half step
+    /// `s`, on the particles the sort just ordered.
     pub(crate) fn encode_interact(&self, enc: &mut wgpu::CommandEncoder, s: usize) {
         let mut p = compute_pass(enc, "interact");
         if let Some(m) = &self.passes.mdbc {
             m.dispatch(&self.gpu, &mut p, s, self.alive);
+        }
+        if let Some(k) = &self.passes.kgc {
+            k.dispatch(&self.gpu, &mut p, s, self.alive);
         }
         self.passes
             .interaction

@@ -173,6 +173,10 @@ pub(super) fn build(
     let rates = gpu.storage("rates", n64 * 16);
     let shifting = params.shifting != flume_core::case::Shifting::None;
     let shift = gpu.storage("shifting sums", if shifting { n64 * 16 } else { 16 });
+    let kgc = gpu.storage(
+        "gradient correction",
+        if params.kgc.is_some() { n64 * 16 } else { 16 },
+    );
     let stats = gpu.storage("stats", STATS_WORDS as u64 * 4);
     let records = gpu.storage("removal records", n64 * 32);
     let stats_staging = gpu.staging("stats read-back", STATS_WORDS as u64 * 4);
@@ -188,6 +192,13 @@ pub(super) fn build(
         hot0: &hot0,
         hot1: &hot1,
         skey: &skey,
+    };
+    let inter = interaction::gpu::Buffers {
+        sorted,
+        rates: &rates,
+        stats: &stats,
+        shift: &shift,
+        kgc: &kgc,
     };
     let passes = Passes {
         sort: neighbours::gpu::Sort::new(
@@ -213,16 +224,11 @@ pub(super) fn build(
                 },
             )
         }),
-        interaction: interaction::gpu::build(
-            gpu,
-            &u,
-            &interaction::gpu::Buffers {
-                sorted,
-                rates: &rates,
-                stats: &stats,
-                shift: &shift,
-            },
-        ),
+        interaction: interaction::gpu::build(gpu, &u, &inter),
+        kgc: params
+            .kgc
+            .is_some()
+            .then(|| interaction::gpu::build_kgc(gpu, &u, &inter)),
         integration: integration::gpu::Integration::new(
             gpu,
             &u,
@@ -241,7 +247,7 @@ pub(super) fn build(
         ),
     };
     let [s0, s1] = stage;
-    let mut other = vec![keys, ranks, s0, s1, shift];
+    let mut other = vec![keys, ranks, s0, s1, shift, kgc];
     other.extend(normals);
     let bufs = Buffers {
         consts,

@@ -30,6 +30,7 @@ mod validate {
             ("scan", super::neighbours::scan::SOURCE),
             ("sort", super::neighbours::gpu::SORT_SOURCE),
             ("interact", crate::equations::interaction::gpu::SOURCE),
+            ("kgc", crate::equations::interaction::gpu::KGC_SOURCE),
             ("predictor", super::integration::gpu::PREDICTOR_SOURCE),
             ("corrector", super::integration::gpu::CORRECTOR_SOURCE),
             ("paddle", super::integration::gpu::PADDLE_SOURCE),

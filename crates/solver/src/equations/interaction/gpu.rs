@@ -1,6 +1,7 @@
 //! The interaction pass on the GPU (`shaders/interact.wgsl`): forces, density rate and the
 //! time-step maxima (workgroup reduction, then `atomicMax` on the u32 bits), mirroring the CPU
-//! form in this folder ([`super::interact`]).
+//! form in this folder ([`super::interact`]); and, with the kernel gradient correction, the
+//! pass before it that computes the correction's matrices (`shaders/kgc.wgsl`, [`super::kgc`]).
 
 use crate::device::{slots, Gpu, Slot, StagedPass, Uniforms};
 use crate::equations::neighbours::gpu::Sorted;
@@ -8,9 +9,20 @@ use crate::equations::neighbours::gpu::Sorted;
 /// The pass's WGSL.
 pub const SOURCE: &str = shader!("interact.wgsl");
 
+/// The correction's matrices' WGSL.
+pub const KGC_SOURCE: &str = shader!("kgc.wgsl");
+
 /// Bindings: consts, step, stage, hot0, hot1, sorted keys, starts (read); rates, stats, shifting
-/// sums.
-pub const SLOTS: [Slot; 10] = slots(3, 4);
+/// sums; the correction's matrices (read).
+pub const SLOTS: [Slot; 11] = {
+    let mut s = slots(3, 4);
+    s[10] = Slot::Read;
+    s
+};
+
+/// The matrices' pass's bindings: consts, step, stage, hot0, hot1, sorted keys, starts (read);
+/// the matrices (written).
+pub const KGC_SLOTS: [Slot; 8] = slots(3, 4);
 
 /// The buffers the pass reads and writes (beside the uniforms).
 #[derive(Debug, Clone, Copy)]
@@ -23,6 +35,9 @@ pub struct Buffers<'a> {
     pub stats: &'a wgpu::Buffer,
     /// Shifting sums (written by the corrector's pass when shifting).
     pub shift: &'a wgpu::Buffer,
+    /// The kernel gradient correction's matrices, one vec4 per sorted particle (written by the
+    /// matrices' pass, read by the interaction; a placeholder without the correction).
+    pub kgc: &'a wgpu::Buffer,
 }
 
 /// Builds the pipeline and its bind groups for both half steps.
@@ -31,7 +46,17 @@ pub fn build(gpu: &Gpu, u: &Uniforms<'_>, b: &Buffers<'_>) -> StagedPass {
     StagedPass::new(gpu, "interact", SOURCE, &SLOTS, |s| {
         vec![
             u.consts, u.step, u.stage[s], t.hot0, t.hot1, t.skey, t.starts, b.rates, b.stats,
-            b.shift,
+            b.shift, b.kgc,
+        ]
+    })
+}
+
+/// Builds the matrices' pass (dispatched before each interaction pass, after mDBC's).
+pub fn build_kgc(gpu: &Gpu, u: &Uniforms<'_>, b: &Buffers<'_>) -> StagedPass {
+    let t = b.sorted;
+    StagedPass::new(gpu, "kgc", KGC_SOURCE, &KGC_SLOTS, |s| {
+        vec![
+            u.consts, u.step, u.stage[s], t.hot0, t.hot1, t.skey, t.starts, b.kgc,
         ]
     })
 }

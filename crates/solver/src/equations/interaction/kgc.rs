@@ -18,7 +18,17 @@ use super::*;
 pub(super) const IDENTITY: [f32; 3] = [1.0, 0.0, 1.0];
 
 /// M of fluid particle `i` in cell (cx, cz): [xx, xz, zz] (symmetric: grad W lies along r).
-fn matrix(i: usize, cx: usize, cz: usize, cells: &CellList, hot: &Lanes, k: &Consts) -> [f32; 3] {
+/// Plain loops and no closures, as in the interaction's walk, so that [`chunk_avx2`] compiles
+/// it for AVX2.
+#[inline(always)]
+fn matrix<const AVX: bool>(
+    i: usize,
+    cx: usize,
+    cz: usize,
+    cells: &CellList,
+    hot: &Lanes,
+    k: &Consts,
+) -> [f32; 3] {
     let me = Me {
         o: [hot.x[i], hot.z[i]],
         col: hot.col[i],
@@ -28,25 +38,149 @@ fn matrix(i: usize, cx: usize, cz: usize, cells: &CellList, hot: &Lanes, k: &Con
         ira: 0.0,
         la: IDENTITY,
     };
-    let (mut xx, mut xz, mut zz) = ([0.0f32; L], [0.0f32; L], [0.0f32; L]);
+    let mut acc = Moments::default();
     let (z0, z1, x0, x1) = around(cells, cx, cz);
     for z in z0..=z1 {
         let (az, r) = row(cells, k, (me.o[1], cz), z, (x0, x1));
-        for base in r.clone().step_by(L) {
-            let (dx, dz, r2) = rel(&me, az, base, hot, k);
-            let (irho, rem) = (load(&hot.irho, base), lanes_left(r.end - base));
-            for l in 0..L {
-                let inside = (IOTA[l] < rem) & (r2[l] < k.support2);
-                // (r_b - r_a) x grad_a W = -r_ab x (F r_ab)
-                let f = grad_factor(k, r2[l], inside) * irho[l];
-                xx[l] -= f * dx[l] * dx[l];
-                xz[l] -= f * dx[l] * dz[l];
-                zz[l] -= f * dz[l] * dz[l];
+        let mut base = r.start;
+        while base < r.end {
+            let rem = lanes_left(r.end - base);
+            #[cfg(target_arch = "x86_64")]
+            if AVX {
+                // SAFETY: AVX is true only in `chunk_avx2`, run where the CPU has AVX2.
+                unsafe { simd::moments(base, rem, az, &me, hot, k, &mut acc) };
+                base += L;
+                continue;
             }
+            moments(base, rem, az, &me, hot, k, &mut acc);
+            base += L;
         }
     }
-    let total = |v: &[f32; L]| k.mass * v.iter().sum::<f32>();
-    [total(&xx), total(&xz), total(&zz)]
+    let (mut sxx, mut sxz, mut szz) = (0.0f32, 0.0f32, 0.0f32);
+    for l in 0..L {
+        sxx += acc.xx[l];
+        sxz += acc.xz[l];
+        szz += acc.zz[l];
+    }
+    [k.mass * sxx, k.mass * sxz, k.mass * szz]
+}
+
+/// Per-lane sums of M's entries (without the mass).
+#[derive(Default)]
+struct Moments {
+    xx: [f32; L],
+    xz: [f32; L],
+    zz: [f32; L],
+}
+
+/// M's terms of the [`L`] candidates from `base` (as [`super::pairs`]: those beyond 2h or
+/// beyond `rem` add nothing): the portable form, [`simd::moments`] the AVX2 one.
+#[inline(always)]
+fn moments(base: usize, rem: f32, az: f32, me: &Me, hot: &Lanes, k: &Consts, acc: &mut Moments) {
+    let (dx, dz, r2) = rel(me, az, base, hot, k);
+    let irho = load(&hot.irho, base);
+    for l in 0..L {
+        let inside = (IOTA[l] < rem) & (r2[l] < k.support2);
+        // (r_b - r_a) x grad_a W = -r_ab x (F r_ab)
+        let f = grad_factor(k, r2[l], inside) * irho[l];
+        acc.xx[l] -= f * dx[l] * dx[l];
+        acc.xz[l] -= f * dx[l] * dz[l];
+        acc.zz[l] -= f * dz[l] * dz[l];
+    }
+}
+
+/// [`moments`] written with AVX intrinsics: the compiler unrolls the plain loop into scalar
+/// code (it vectorises the interaction's larger lane loop, not this small one), which made the
+/// matrices cost twice an interaction pass. The same arithmetic lane by lane (no FMA), so the
+/// two agree to rounding (a test below).
+#[cfg(target_arch = "x86_64")]
+mod simd {
+    use super::*;
+    use std::arch::x86_64::*;
+
+    /// See [`super::moments`].
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn moments(
+        base: usize,
+        rem: f32,
+        az: f32,
+        me: &Me,
+        hot: &Lanes,
+        k: &Consts,
+        acc: &mut Moments,
+    ) {
+        let xb = _mm256_loadu_ps(load(&hot.x, base).as_ptr());
+        let zb = _mm256_loadu_ps(load(&hot.z, base).as_ptr());
+        let cb = _mm256_loadu_ps(load(&hot.col, base).as_ptr());
+        let irho = _mm256_loadu_ps(load(&hot.irho, base).as_ptr());
+        let set = _mm256_set1_ps;
+        // a's x offset shifted by b's column difference in whole cells, as `rel` does
+        let ax = _mm256_sub_ps(
+            set(me.o[0]),
+            _mm256_mul_ps(_mm256_sub_ps(cb, set(me.col)), set(k.cell)),
+        );
+        let dx = _mm256_sub_ps(ax, xb);
+        let dz = _mm256_sub_ps(set(az), zb);
+        let r2 = _mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_mul_ps(dz, dz));
+        let iota = _mm256_loadu_ps(IOTA.as_ptr());
+        let inside = _mm256_and_ps(
+            _mm256_cmp_ps::<_CMP_LT_OQ>(iota, set(rem)),
+            _mm256_cmp_ps::<_CMP_LT_OQ>(r2, set(k.support2)),
+        );
+        let q = _mm256_mul_ps(_mm256_sqrt_ps(r2), set(k.kernel.inv_h));
+        let a = _mm256_sub_ps(set(1.0), _mm256_div_ps(q, set(2.0)));
+        let f = _mm256_mul_ps(
+            _mm256_mul_ps(_mm256_mul_ps(set(k.kernel.grad_coef), a), a),
+            a,
+        );
+        let f = _mm256_mul_ps(_mm256_and_ps(f, inside), irho);
+        // (r_b - r_a) x grad_a W = -r_ab x (F r_ab)
+        sub(&mut acc.xx, _mm256_mul_ps(_mm256_mul_ps(f, dx), dx));
+        sub(&mut acc.xz, _mm256_mul_ps(_mm256_mul_ps(f, dx), dz));
+        sub(&mut acc.zz, _mm256_mul_ps(_mm256_mul_ps(f, dz), dz));
+    }
+
+    /// `sum -= t`, lane by lane.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    unsafe fn sub(sum: &mut [f32; L], t: __m256) {
+        let s = _mm256_sub_ps(_mm256_loadu_ps(sum.as_ptr()), t);
+        _mm256_storeu_ps(sum.as_mut_ptr(), s);
+    }
+}
+
+/// L of the sorted particles `first..first + out.len()`.
+#[inline(always)]
+fn chunk<const AVX: bool>(
+    first: usize,
+    out: &mut [[f32; 3]],
+    cells: &CellList,
+    hot: &Lanes,
+    k: &Consts,
+) {
+    for (j, o) in out.iter_mut().enumerate() {
+        let i = first + j;
+        *o = if hot.fluid[i] == 1.0 {
+            let c = hot.cell[i] as usize;
+            let m = matrix::<AVX>(i, c % cells.nx, c / cells.nx, cells, hot, k);
+            correction(m, k.kgc_lo, k.kgc_hi)
+        } else {
+            IDENTITY
+        };
+    }
+}
+
+/// [`chunk`] compiled for AVX2, with [`simd::moments`].
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn chunk_avx2(
+    first: usize,
+    out: &mut [[f32; 3]],
+    cells: &CellList,
+    hot: &Lanes,
+    k: &Consts,
+) {
+    chunk::<true>(first, out, cells, hot, k)
 }
 
 /// L from M = [xx, xz, zz] and the blend `[lo, hi]` on M's least eigenvalue.
@@ -66,19 +200,20 @@ pub(super) fn correction(m: [f32; 3], lo: f32, hi: f32) -> [f32; 3] {
 
 /// Fills the lanes' L of the first `n` particles (padded with zeros to `n + L`, as every lane
 /// array).
-pub(super) fn fill(cells: &CellList, lanes: &mut Lanes, n: usize, k: &Consts) {
-    let mats: Vec<[f32; 3]> = (0..n)
-        .into_par_iter()
-        .with_min_len(512)
-        .map(|i| {
-            if lanes.fluid[i] != 1.0 {
-                return IDENTITY;
+pub(super) fn fill(cells: &CellList, lanes: &mut Lanes, n: usize, k: &Consts, avx2: bool) {
+    let mut mats = vec![IDENTITY; n];
+    let hot = &*lanes;
+    mats.par_chunks_mut(CHUNK)
+        .enumerate()
+        .for_each(|(ci, out)| {
+            #[cfg(target_arch = "x86_64")]
+            if avx2 {
+                // SAFETY: `avx2` is true only where the CPU has AVX2 (checked by the caller).
+                return unsafe { chunk_avx2(ci * CHUNK, out, cells, hot, k) };
             }
-            let c = lanes.cell[i] as usize;
-            let m = matrix(i, c % cells.nx, c / cells.nx, cells, lanes, k);
-            correction(m, k.kgc_lo, k.kgc_hi)
-        })
-        .collect();
+            let _ = avx2;
+            chunk::<false>(ci * CHUNK, out, cells, hot, k)
+        });
     for (j, v) in [&mut lanes.lxx, &mut lanes.lxz, &mut lanes.lzz]
         .into_iter()
         .enumerate()
@@ -94,24 +229,72 @@ mod tests {
     use super::*;
     use crate::cpu::CpuBackend;
     use crate::motion::PaddleKinematics;
-    use crate::step::SimParams;
+    use crate::step::{Consts, SimParams};
     use flume_core::case::BoxSpec;
     use flume_core::particles::{Kind, ParticleSet};
 
-    /// The GPU backend refuses the correction before it opens a device, naming the setting.
+    /// The matrices of a jittered block over a bed (the interaction tests' setup) against a
+    /// brute-force sum over all pairs in f64: L within 1e-4 (M's entries are about 1, and the
+    /// f32 sums over some 30 neighbours round at 1e-6), the AVX2 walk and the portable one
+    /// within 1e-6 of each other (the same operations, summed in the same order).
     #[test]
-    fn the_gpu_backend_refuses_the_correction() {
-        let (set, mut p) = crate::gpu::tests::jittered_tank(0.01, 10, 5, 1);
-        p.kgc = Some([0.8, 0.95]);
-        let paddle = PaddleKinematics::default();
-        let e = crate::gpu::GpuBackend::with_normals(&set, None, p, paddle).unwrap_err();
-        let text = e.to_string();
+    fn the_matrices_match_brute_force() {
+        let domain = BoxSpec {
+            min: [0.0, 0.0],
+            max: [1.2, 0.8],
+        };
+        let mut p = SimParams::for_test(0.02, 0.5, 10.0, domain);
+        p.kgc = Some([0.5, 0.75]);
+        let (cells, hot, parts) = super::super::tests::setup(&p);
+        let k = Consts::new(&p, &crate::step::Grid::new(&p));
+        let n = parts.len();
+        let walk = |avx2: bool| {
+            let mut lanes = Lanes::default();
+            lanes.fill(&hot, cells.nx, n);
+            fill(&cells, &mut lanes, n, &k, avx2);
+            (0..n)
+                .map(|i| [lanes.lxx[i], lanes.lxz[i], lanes.lzz[i]])
+                .collect::<Vec<_>>()
+        };
+        let plain = walk(false);
+        let kern = flume_core::kernel::Wendland::new(p.h);
+        let (mut worst, mut blended) = (0.0f32, 0);
+        for (a, &(pa, _, _, fa)) in parts.iter().enumerate() {
+            let want = if fa {
+                let mut m = [0.0f64; 3];
+                for &(pb, rb, _, _) in &parts {
+                    let d = [pa[0] - pb[0], pa[1] - pb[1]];
+                    let r2 = d[0] * d[0] + d[1] * d[1];
+                    if r2 >= 4.0 * p.h * p.h {
+                        continue;
+                    }
+                    let f = kern.grad_factor(r2.sqrt()) * p.mass / rb;
+                    m[0] -= f * d[0] * d[0];
+                    m[1] -= f * d[0] * d[1];
+                    m[2] -= f * d[1] * d[1];
+                }
+                correction(m.map(|v| v as f32), 0.5, 0.75)
+            } else {
+                IDENTITY
+            };
+            blended += usize::from(want != IDENTITY);
+            for j in 0..3 {
+                worst = worst.max((plain[a][j] - want[j]).abs());
+            }
+        }
+        eprintln!("matrices: worst |L - brute force| {worst:.2e}, {blended} of {n} corrected");
         assert!(
-            matches!(e, crate::gpu::GpuError::CpuOnly(_))
-                && text.contains("gradient_correction: kgc")
-                && text.contains("--device cpu"),
-            "{text}"
+            worst < 1e-4 && blended > n / 2,
+            "worst {worst}, {blended} of {n} corrected"
         );
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            for (a, b) in walk(true).iter().zip(&plain) {
+                for j in 0..3 {
+                    assert!((a[j] - b[j]).abs() < 1e-6, "AVX2 {a:?}, portable {b:?}");
+                }
+            }
+        }
     }
 
     /// A full support is corrected in full, a truncated one not at all, one in between in part.

@@ -184,26 +184,38 @@ pub type ShiftSums = [f32; 3];
 /// Computes `ace` (acceleration without gravity) and `drho` (density rate) of every particle
 /// (sorted order: the first `hot.key.len()` entries) and the pass maxima; where `sums`, also
 /// each particle's shifting sums into `shift` (docs/physics.md §5.3), which is as long as
-/// `ace` either way.
+/// `ace` either way. With the kernel gradient correction, `matrices` says whether its matrices
+/// are computed afresh (a pass without earlier ones in this order computes them anyway).
 pub fn interact(
     cells: &CellList,
     hot: &mut Hot,
     k: &Consts,
     out: Rates<'_>,
     sums: bool,
+    matrices: Matrices,
 ) -> PassStats {
     let n = hot.key.len();
-    let mut lanes = std::mem::take(&mut hot.lanes);
-    lanes.fill(hot, cells.nx, n);
-    if k.kgc_hi > 0.0 {
-        kgc::fill(cells, &mut lanes, n, k);
-    }
-    hot.lanes = lanes;
     #[cfg(target_arch = "x86_64")]
     let avx2 = std::arch::is_x86_feature_detected!("avx2");
     #[cfg(not(target_arch = "x86_64"))]
     let avx2 = false;
+    let mut lanes = std::mem::take(&mut hot.lanes);
+    lanes.fill(hot, cells.nx, n);
+    if k.kgc_hi > 0.0 && (matrices == Matrices::New || lanes.lxx.len() != n + L) {
+        kgc::fill(cells, &mut lanes, n, k, avx2);
+    }
+    hot.lanes = lanes;
     run_with(cells, &hot.lanes, n, k, out, sums, avx2)
+}
+
+/// Whether a pass computes the kernel gradient correction's matrices afresh or keeps those of
+/// the step's first pass (same particles in the same order; docs/physics.md §4.1.1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Matrices {
+    /// From the particles' present positions.
+    New,
+    /// Those of the last pass, where the particles have not been sorted since.
+    Kept,
 }
 
 /// What one pass writes, per particle in sorted order.
@@ -705,7 +717,7 @@ mod tests {
     /// (the bottom 3 rows, some moving), sorted; returns the cell list, the hot data (sorted)
     /// and the positions, densities and velocities in sorted order (f64).
     #[allow(clippy::type_complexity)]
-    fn setup(p: &SimParams) -> (CellList, Hot, Vec<([f64; 2], f64, [f64; 2], bool)>) {
+    pub(super) fn setup(p: &SimParams) -> (CellList, Hot, Vec<([f64; 2], f64, [f64; 2], bool)>) {
         let dp = p.dp;
         let mut seed = 11;
         let mut pts = Vec::new();
@@ -833,6 +845,7 @@ mod tests {
                 &k,
                 out(&mut ace, &mut drho, &mut sh),
                 true,
+                Matrices::New,
             );
             #[cfg(target_arch = "x86_64")]
             if std::arch::is_x86_feature_detected!("avx2") {
@@ -911,6 +924,7 @@ mod tests {
                 &k,
                 out(&mut ace, &mut drho, &mut sh),
                 true,
+                Matrices::New,
             );
             assert!(!st.nonfinite && st.visc_max > 0.0);
             let want = reference(&p, &parts);
