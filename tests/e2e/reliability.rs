@@ -676,3 +676,105 @@ fn the_cases_csv_style_reaches_every_solver_file() {
         "{err}"
     );
 }
+
+/// A box of density 500 dropped into a tank (dp 0.01, about 1,300 particles, to 0.3 s), with
+/// elevation and point gauges and two overtopping sections: `forces.csv`, `bodies.csv` and
+/// `overtopping.csv` beside the usual files.
+fn dropped_box() -> String {
+    r#"
+name: dropped
+dp: 0.01
+constants: {cfl: 0.2}
+run: {tmax: 0.3, tout: 0.02}
+gauges:
+  interval: 0.01
+  elevation: [0.05, 0.5]
+  points: [[0.1, 0.02]]
+  overtopping: [{x: 0.22, z_min: 0.0}, {x: 0.38, z_min: 0.15}]
+geometry:
+  fluid:
+    - polygon: [[0.0, 0.0], [0.6, 0.0], [0.6, 0.2], [0.0, 0.2]]
+  walls:
+    - polyline: [[0.0, 0.4], [0.0, 0.0], [0.6, 0.0], [0.6, 0.4]]
+  bodies:
+    - name: box
+      box: {min: [0.25, 0.21], max: [0.35, 0.27]}
+      motion: floating
+      density: 500
+"#
+    .into()
+}
+
+/// Restart with a floating body and overtopping sections (#17): SIGKILL after a checkpoint at
+/// t >= 0.15 s (1 thread; the sections have counted volume by then), `--restart` on 2 threads; every output, `forces.csv`, `bodies.csv` and
+/// `overtopping.csv` included, equals the uninterrupted 2-thread run's bitwise. The reference
+/// run is not trivial: the box falls (its centre moves by more than 1 cm) and the sections
+/// count volume.
+#[test]
+fn a_run_with_a_floating_body_and_overtopping_restarts_bitwise() {
+    let tmp = tempfile::tempdir().unwrap();
+    let reference = generate(tmp.path(), "dropped_ref", &dropped_box());
+    solve_on_2_threads(&reference, &["--quiet"], tmp.path());
+    let dir = generate(tmp.path(), "dropped_killed", &dropped_box());
+    let mut child = spawn(
+        &dir,
+        &[
+            "--threads",
+            "1",
+            "--checkpoint-every",
+            "0.05",
+            "--checkpoint-wall",
+            "0",
+        ],
+    );
+    // a checkpoint once the box has hit the water and the sections count (t >= 0.15 s)
+    let ck = dir.checkpoint_dir();
+    wait_for(&mut child, || {
+        solver::checkpoint::list(&ck)
+            .first()
+            .and_then(|(_, p)| solver::checkpoint::read(p).ok())
+            .is_some_and(|c| c.time >= 0.15)
+    });
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let (_, c) = solver::checkpoint::list(&ck)[0].clone();
+    let c = solver::checkpoint::read(&c).unwrap();
+    assert!(c.time >= 0.15 && c.time < 0.3, "{}", c.time);
+    assert!(
+        c.structures.sections.iter().any(|s| s.0 != 0.0),
+        "nothing counted by the checkpoint: {:?}",
+        c.structures
+            .sections
+            .iter()
+            .map(|s| s.0)
+            .collect::<Vec<_>>()
+    );
+    assert_eq!(c.structures.bodies.len(), 1);
+    assert_eq!(c.structures.sections.len(), 2);
+    let err = solve_on_2_threads(&dir, &["--restart"], tmp.path());
+    assert!(err.contains("restarting from"), "{err}");
+    assert_same_outputs(&reference, &dir);
+    for f in ["forces.csv", "bodies.csv", "overtopping.csv"] {
+        let (ga, gb) = (reference.gauges_dir().join(f), dir.gauges_dir().join(f));
+        assert!(
+            std::fs::read(&ga).unwrap() == std::fs::read(&gb).unwrap(),
+            "gauges/{f} differs from the uninterrupted run's"
+        );
+    }
+    let (_, rows) = crate::solver::read_csv(&reference.gauges_dir().join("bodies.csv"));
+    let (z0, z1) = (rows[0][2], rows[rows.len() - 1][2]);
+    assert!(
+        (z0 - z1).abs() > 0.01,
+        "the box did not fall: z {z0} to {z1}"
+    );
+    let (_, rows) = crate::solver::read_csv(&reference.gauges_dir().join("overtopping.csv"));
+    let last = &rows[rows.len() - 1];
+    assert!(
+        last[2] != 0.0 || last[4] != 0.0,
+        "no volume counted: {last:?}"
+    );
+    println!(
+        "restart at t = {:.4} s: the box from z {z0:.4} to {z1:.4} m; volumes {:.3e}, {:.3e} m^3/m",
+        c.time, last[2], last[4]
+    );
+}

@@ -10,29 +10,33 @@
 //! The payload holds the case stamp (dp, h, initial particle count: a checkpoint of another case
 //! is refused), the loop's state (time, steps, the next dt, the dt-floor counts, the output
 //! schedule, the gauges' next sample time and their files' lengths, the frames written, the run
-//! and removal logs, removals not yet logged) and the particles (f64 positions and densities,
-//! f32 velocities, as the CPU backend keeps them). The paddle needs nothing: its law is a
-//! function of time.
+//! and removal logs, removals not yet logged), the structures' part (the lengths of
+//! `forces.csv`, `bodies.csv` and `overtopping.csv`, the overtopping sections' counts and each
+//! particle's side of them at the last sample, the floating bodies' motion and clocks: see
+//! [`Structures`]) and the particles (f64 positions and densities, f32 velocities, as the CPU
+//! backend keeps them). The paddle needs nothing: its law is a function of time.
 //!
 //! The reader checks the size, magic, version and checksum before it parses, and every count
 //! against the bytes that remain before it allocates, so a truncated, corrupt, foreign or
 //! hostile file gets one clear message and never a panic or an absurd allocation. Files are
 //! written atomically (temp file + rename); the last two are kept.
 
-use crate::step::backend::{RemovalReason, Removed, SimState, StateParticle};
+use crate::step::backend::{RemovalReason, Removed, RigidState, SimState, StateParticle};
 use flume_core::particles::Kind;
 use flume_core::vtk::SeriesEntry;
 use std::path::{Path, PathBuf};
 
 /// The first bytes of a checkpoint.
 pub const MAGIC: &[u8; 8] = b"OFLMCKPT";
-/// The format version this solver writes and reads.
-pub const VERSION: u32 = 1;
+/// The format version this solver writes and reads (2: with the structures' part).
+pub const VERSION: u32 = 2;
 const HEADER: usize = 8 + 4 + 8 + 4;
 /// Bytes of one particle record.
 const PARTICLE: usize = 16 + 16 + 8 + 8 + 4 + 1 + 1;
 /// Bytes of one pending removal record.
 const PENDING: usize = 8 + 4 + 16 + 8 + 1;
+/// Bytes of one floating body's record: centre, angle, velocity, angular velocity, clock.
+const BODY: usize = 7 * 8;
 
 /// Which case a checkpoint belongs to.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -88,8 +92,39 @@ pub struct Checkpoint {
     pub removed_log: String,
     /// Removals not yet in the removal log, with their times.
     pub pending: Vec<(f64, Removed)>,
+    /// The structures' gauges and the floating bodies.
+    pub structures: Structures,
     /// The particles.
     pub state: SimState,
+}
+
+/// The structures' part of a checkpoint (docs/physics.md §6.6, §6.7, §9.8): what a restart
+/// needs to continue `forces.csv`, `bodies.csv` and `overtopping.csv` and the floating bodies'
+/// motion as an uninterrupted run would.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Structures {
+    /// Bytes of `forces.csv`, `bodies.csv` and `overtopping.csv` written so far (`u64::MAX`:
+    /// the run has no such file).
+    pub lens: [u64; 3],
+    /// The time of the gauges' last sample [s] (where the next discharge's interval starts).
+    pub last_sample: Option<f64>,
+    /// Per overtopping section: the cumulative volume [m^3/m] and each particle's side of the
+    /// section at the last sample, by id ([`crate::overtopping::Section::state`]).
+    pub sections: Vec<(f64, Vec<u8>)>,
+    /// Per floating body, in the case's order: its state and its clock [s].
+    pub bodies: Vec<(RigidState, f64)>,
+}
+
+impl Default for Structures {
+    /// No structures: no files, no sections, no bodies.
+    fn default() -> Self {
+        Self {
+            lens: [u64::MAX; 3],
+            last_sample: None,
+            sections: Vec::new(),
+            bodies: Vec::new(),
+        }
+    }
 }
 
 /// Encodes `c` as a checkpoint file's bytes.
@@ -139,6 +174,25 @@ pub fn encode(c: &Checkpoint) -> Vec<u8> {
             RemovalReason::OutOfDomain => 1,
             RemovalReason::Density => 2,
         });
+    }
+    let st = &c.structures;
+    for &l in &st.lens {
+        u(&mut p, l);
+    }
+    f(&mut p, st.last_sample.unwrap_or(f64::NAN));
+    u(&mut p, st.sections.len() as u64);
+    for (volume, side) in &st.sections {
+        f(&mut p, *volume);
+        u(&mut p, side.len() as u64);
+        p.extend_from_slice(side);
+    }
+    u(&mut p, st.bodies.len() as u64);
+    for (b, clock) in &st.bodies {
+        for v in [
+            b.pos[0], b.pos[1], b.angle, b.vel[0], b.vel[1], b.omega, *clock,
+        ] {
+            f(&mut p, v);
+        }
     }
     u(&mut p, n as u64);
     for q in &c.state.particles {
@@ -237,6 +291,9 @@ pub enum DecodeError {
     /// An unknown particle type.
     #[error("particle {0} has an unknown type")]
     ParticleType(u32),
+    /// An overtopping section's side code other than unseen, upstream or downstream.
+    #[error("an overtopping section has an unknown side code {0}")]
+    SideCode(u8),
     /// An unknown removal code.
     #[error("particle {id} has an unknown removal code {code}")]
     RemovalCode {
@@ -364,6 +421,58 @@ impl<'a> Cursor<'a> {
 }
 
 impl Cursor<'_> {
+    /// The structures' part, checked (finite numbers, known side codes).
+    fn structures(&mut self) -> Result<Structures, DecodeError> {
+        let c = self;
+        let mut lens = [0; 3];
+        for l in &mut lens {
+            *l = c.u64("structure gauge length")?;
+        }
+        let last = c.f64("last sample time")?;
+        let last_sample = if last.is_nan() {
+            None
+        } else if last.is_finite() {
+            Some(last)
+        } else {
+            return Err(DecodeError::NotFinite {
+                what: "last sample time",
+                value: last,
+            });
+        };
+        let nsec = c.count(16, "overtopping sections")?;
+        let mut sections = Vec::with_capacity(nsec);
+        for _ in 0..nsec {
+            let volume = c.finite("overtopping volume")?;
+            let n = c.count(1, "overtopping sides")?;
+            let side = c.take(n, "overtopping sides")?.to_vec();
+            if let Some(&bad) = side.iter().find(|&&s| s > 2) {
+                return Err(DecodeError::SideCode(bad));
+            }
+            sections.push((volume, side));
+        }
+        let nb = c.count(BODY, "floating bodies")?;
+        let mut bodies = Vec::with_capacity(nb);
+        for _ in 0..nb {
+            let mut v = [0.0; 7];
+            for x in &mut v {
+                *x = c.finite("floating body")?;
+            }
+            let state = RigidState {
+                pos: [v[0], v[1]],
+                angle: v[2],
+                vel: [v[3], v[4]],
+                omega: v[5],
+            };
+            bodies.push((state, v[6]));
+        }
+        Ok(Structures {
+            lens,
+            last_sample,
+            sections,
+            bodies,
+        })
+    }
+
     /// One pending removal: time, id, position, density, reason.
     fn removal(&mut self) -> Result<(f64, Removed), DecodeError> {
         let c = self;
@@ -494,6 +603,7 @@ pub fn decode(bytes: &[u8]) -> Result<Checkpoint, DecodeError> {
     for _ in 0..npending {
         pending.push(c.removal()?);
     }
+    let structures = c.structures()?;
     let n = c.count(PARTICLE, "particles")?;
     if n as u64 > stamp.particles {
         return Err(DecodeError::TooManyParticles {
@@ -529,6 +639,7 @@ pub fn decode(bytes: &[u8]) -> Result<Checkpoint, DecodeError> {
         run_log,
         removed_log,
         pending,
+        structures,
         state: SimState { particles },
     })
 }
@@ -668,6 +779,20 @@ mod tests {
                     reason: RemovalReason::Density,
                 },
             )],
+            structures: Structures {
+                lens: [u64::MAX, 77, 301],
+                last_sample: Some(1.24),
+                sections: vec![(0.012_345, vec![0, 1, 2]), (-1e-9, vec![])],
+                bodies: vec![(
+                    RigidState {
+                        pos: [0.3, 0.1 + 1e-16],
+                        angle: -0.02,
+                        vel: [1e-5, -0.25],
+                        omega: 0.5,
+                    },
+                    1.25,
+                )],
+            },
             state: SimState {
                 particles: vec![
                     StateParticle {
@@ -720,7 +845,7 @@ mod tests {
         let mut b = good.clone();
         b[8] = 7;
         let e = decode(&b).unwrap_err().to_string();
-        assert!(e.contains("version 7") && e.contains("version 1"), "{e}");
+        assert!(e.contains("version 7") && e.contains("version 2"), "{e}");
         let mut b = good.clone();
         let last = b.len() - 3;
         b[last] ^= 0x10;
@@ -728,6 +853,15 @@ mod tests {
         let mut b = good.clone();
         b.push(0);
         assert_eq!(decode(&b).unwrap_err(), DecodeError::Junk(1));
+        // an overtopping side code other than 0, 1, 2 (with a valid checksum)
+        let mut c = sample();
+        c.structures.sections[0].1[1] = 9;
+        assert_eq!(decode(&encode(&c)).unwrap_err(), DecodeError::SideCode(9));
+        // a floating body's state that is not finite
+        let mut c = sample();
+        c.structures.bodies[0].0.omega = f64::INFINITY;
+        let e = decode(&encode(&c)).unwrap_err();
+        assert!(e.to_string().contains("floating body"), "{e}");
     }
 
     /// A hostile file with a valid checksum that claims 2^60 particles is refused before any

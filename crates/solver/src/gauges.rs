@@ -9,6 +9,7 @@
 //! `gauges/<name>.csv` when the run ends, so a file under the final name is always whole.
 //! A point without fluid (Shepard sum below the threshold) is written as an empty cell.
 
+use crate::checkpoint::Structures;
 use crate::equations::floating::RigidState;
 use crate::overtopping::Section;
 use crate::step::backend::{HostParticles, Load, LoadBody};
@@ -126,6 +127,34 @@ impl GaugeFile {
             .map_err(|e| SolverError::io(&self.partial, e))?;
         std::fs::rename(&self.partial, &self.path).map_err(|e| SolverError::io(&self.path, e))
     }
+}
+
+/// A gauge file of an interrupted run reopened at `len` bytes where the case has it (`want`)
+/// and the checkpoint recorded it (`len` not `u64::MAX`); none where neither; an error where
+/// the two disagree (the case changed since the checkpoint).
+fn reopen_if(
+    want: bool,
+    path: PathBuf,
+    len: u64,
+    columns: Vec<Column>,
+    csv: &CsvSettings,
+) -> Result<Option<GaugeFile>, SolverError> {
+    match (want, len) {
+        (false, u64::MAX) => Ok(None),
+        (true, l) if l != u64::MAX => GaugeFile::reopen(path, l, columns, csv.format()).map(Some),
+        _ => {
+            Err(changed(&path.file_name().map_or_else(String::new, |n| {
+                n.to_string_lossy().into_owned()
+            })))
+        }
+    }
+}
+
+/// The error of a restart whose case's gauges (`name`) differ from the checkpoint's.
+fn changed(name: &str) -> SolverError {
+    SolverError::BadOption(format!(
+        "the case's gauges ({name}) changed since the checkpoint was written: run without --restart"
+    ))
 }
 
 /// What the sampler needs besides the particles.
@@ -286,57 +315,100 @@ impl Gauges {
         ))
     }
 
-    /// Adds `forces.csv` for `bodies` and `overtopping.csv` for the spec's sections (over
-    /// particle ids below `ids`), where the case has them.
+    /// Adds `forces.csv` for `bodies`, `bodies.csv` for the floating ones and `overtopping.csv`
+    /// for the spec's sections (over particle ids below `ids`), where the case has them; with
+    /// `resume` (a restart), reopens them cut back to the checkpoint's lengths and continues
+    /// the sections' counts.
     pub fn structures(
         &mut self,
         dir: &CaseDir,
         bodies: &[ResolvedBody],
         ids: usize,
         csv: &CsvSettings,
+        resume: Option<&Structures>,
     ) -> Result<(), SolverError> {
         let gdir = dir.gauges_dir();
-        if (!bodies.is_empty() || !self.spec.overtopping.is_empty()) && !self.any() {
+        let has = [
+            !bodies.is_empty(),
+            bodies.iter().any(|b| b.floating.is_some()),
+            !self.spec.overtopping.is_empty(),
+        ];
+        if has.iter().any(|&h| h) && !self.any() && resume.is_none() {
             std::fs::create_dir_all(&gdir).map_err(|e| SolverError::io(&gdir, e))?;
             flume_core::manifest::Manifest::record_dir(&dir.root, "gauges")
                 .map_err(|e| SolverError::io(&gdir, e))?;
         }
-        if !bodies.is_empty() {
-            self.bodies = bodies
-                .iter()
-                .map(|b| LoadBody {
-                    first_id: b.first_id,
-                    count: b.count,
-                    about: b.moment_about,
-                })
-                .collect();
-            self.forces = Some(GaugeFile::create(
-                gdir.join("forces.csv"),
-                forces_columns(bodies),
-                csv.format(),
-            )?);
+        let names = ["forces.csv", "bodies.csv", "overtopping.csv"];
+        let columns = [
+            forces_columns(bodies),
+            bodies_columns(bodies),
+            overtopping_columns(&self.spec.overtopping),
+        ];
+        let mut files = Vec::with_capacity(3);
+        for ((name, cols), (k, &want)) in names.into_iter().zip(columns).zip(has.iter().enumerate())
+        {
+            let path = gdir.join(name);
+            files.push(match resume {
+                None if want => Some(GaugeFile::create(path, cols, csv.format())?),
+                None => None,
+                Some(r) => reopen_if(want, path, r.lens[k], cols, csv)?,
+            });
         }
-        if bodies.iter().any(|b| b.floating.is_some()) {
-            self.rigid = Some(GaugeFile::create(
-                gdir.join("bodies.csv"),
-                bodies_columns(bodies),
-                csv.format(),
-            )?);
-        }
-        if !self.spec.overtopping.is_empty() {
-            self.sections = self
-                .spec
-                .overtopping
-                .iter()
-                .map(|o| Section::new(*o, ids))
-                .collect();
-            self.overtopping = Some(GaugeFile::create(
-                gdir.join("overtopping.csv"),
-                overtopping_columns(&self.spec.overtopping),
-                csv.format(),
-            )?);
+        let [forces, rigid, overtopping]: [Option<GaugeFile>; 3] = files
+            .try_into()
+            .unwrap_or_else(|_| unreachable!("three files"));
+        (self.forces, self.rigid, self.overtopping) = (forces, rigid, overtopping);
+        self.bodies = bodies
+            .iter()
+            .map(|b| LoadBody {
+                first_id: b.first_id,
+                count: b.count,
+                about: b.moment_about,
+            })
+            .collect();
+        self.sections = self
+            .spec
+            .overtopping
+            .iter()
+            .map(|o| Section::new(*o, ids))
+            .collect();
+        if let Some(r) = resume {
+            if r.sections.len() != self.sections.len() {
+                return Err(changed("overtopping.csv"));
+            }
+            for (s, (volume, side)) in self.sections.iter_mut().zip(&r.sections) {
+                s.restore(*volume, side);
+            }
+            self.last_t = r.last_sample;
         }
         Ok(())
+    }
+
+    /// The structures' part of a checkpoint (without the bodies' motion, which the backend
+    /// holds): the files flushed and their lengths, the sections' counts, the last sample time.
+    pub fn structure_state(&mut self) -> Result<Structures, SolverError> {
+        let mut lens = [u64::MAX; 3];
+        for (l, f) in
+            lens.iter_mut()
+                .zip([&mut self.forces, &mut self.rigid, &mut self.overtopping])
+        {
+            if let Some(f) = f {
+                *l = f.len()?;
+            }
+        }
+        Ok(Structures {
+            lens,
+            last_sample: self.last_t,
+            sections: self
+                .sections
+                .iter()
+                .map(|s| {
+                    let (v, side) = s.state();
+                    (v, side.to_vec())
+                })
+                .collect(),
+            bodies: Vec::new(),
+        })
     }
 
     /// The bodies whose loads a sample takes (empty: none; then no load pass runs).
@@ -358,32 +430,19 @@ impl Gauges {
         csv: &CsvSettings,
     ) -> Result<Self, SolverError> {
         let gdir = dir.gauges_dir();
-        let open = |want: bool,
-                    name: &str,
-                    len: u64,
-                    columns: Vec<Column>|
-         -> Result<Option<GaugeFile>, SolverError> {
-            match (want, len) {
-                (false, u64::MAX) => Ok(None),
-                (true, l) if l != u64::MAX => {
-                    GaugeFile::reopen(gdir.join(name), l, columns, csv.format()).map(Some)
-                }
-                _ => Err(SolverError::BadOption(format!(
-                    "the case's gauges ({name}) changed since the checkpoint was written: run without --restart"
-                ))),
-            }
-        };
-        let elevation = open(
+        let elevation = reopen_if(
             !spec.elevation.is_empty(),
-            "elevation.csv",
+            gdir.join("elevation.csv"),
             lens[0],
             elevation_columns(&spec.elevation, still_water),
+            csv,
         )?;
-        let points = open(
+        let points = reopen_if(
             !spec.points.is_empty(),
-            "points.csv",
+            gdir.join("points.csv"),
             lens[1],
             points_columns(&spec.points),
+            csv,
         )?;
         Ok(Self::assemble(
             spec,

@@ -593,12 +593,40 @@ fn prepare_and_run(
         ));
         if let Some(ck) = &resume {
             backend.import_state(&ck.state)?;
+            resume_floating(backend, &case, &ck.structures)?;
         }
         let cfg = run::RunConfig::from_case(&case, progress);
         let s = run::run_case(backend, &case, &params, dir, &cfg, resume.as_ref(), log)?;
         log.summary(&s.text());
         Ok(Outcome::Run(s))
     })
+}
+
+/// A restart's floating bodies: the case's, moved to the checkpoint's states and clocks
+/// (`structures`), their particles placed accordingly (the same places the checkpoint holds).
+fn resume_floating(
+    backend: &mut dyn step::Backend,
+    case: &ResolvedCase,
+    structures: &checkpoint::Structures,
+) -> Result<(), SolverError> {
+    let mut bodies = equations::floating::floating_bodies(&case.bodies);
+    if bodies.len() != structures.bodies.len() {
+        return Err(SolverError::BadOption(format!(
+            "the case has {} floating bodies, the checkpoint {}: the case changed since it was written; run without --restart",
+            bodies.len(),
+            structures.bodies.len()
+        )));
+    }
+    if bodies.is_empty() {
+        return Ok(());
+    }
+    for (b, (state, clock)) in bodies.iter_mut().zip(&structures.bodies) {
+        b.state = *state;
+        b.clock = *clock;
+    }
+    backend
+        .set_floating(bodies)
+        .map_err(|e| SolverError::Device(e.to_string()))
 }
 
 /// The backend the run asked for, holding the initial particles.

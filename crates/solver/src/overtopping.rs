@@ -43,6 +43,18 @@ impl Section {
         }
     }
 
+    /// The cumulative volume [m^3/m] and each particle's side at the last sample, by id (for a
+    /// checkpoint).
+    pub fn state(&self) -> (f64, &[u8]) {
+        (self.volume, &self.side)
+    }
+
+    /// Continues from [`Section::state`] (a restart).
+    pub fn restore(&mut self, volume: f64, side: &[u8]) {
+        self.volume = volume;
+        self.side = side.to_vec();
+    }
+
     /// Counts the crossings since the last call from the fluid particles `fluid` (mass `mass`
     /// each); `dt` is the time since the last call (None at the first).
     pub fn sample(&mut self, fluid: &HostParticles, mass: f64, dt: Option<f64>) -> Sample {

@@ -47,6 +47,12 @@ pub(super) fn write_checkpoint(
         }
     };
     let gauge_len = gauges.lengths()?;
+    let mut structures = gauges.structure_state()?;
+    structures.bodies = backend
+        .floating()
+        .iter()
+        .map(|b| (b.state, b.clock))
+        .collect();
     let (series, run_log, removed_log) = outputs.snapshot();
     let c = Checkpoint {
         stamp: ck.stamp,
@@ -69,6 +75,7 @@ pub(super) fn write_checkpoint(
         run_log,
         removed_log,
         pending: pending.to_vec(),
+        structures,
         state,
     };
     let path = checkpoint::write(&ck.dir, &c).map_err(|e| {

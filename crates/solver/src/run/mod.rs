@@ -272,27 +272,27 @@ impl RunOutputs {
                 "a case with active absorption cannot be restarted yet (the absorbing paddle's state is not in the checkpoint): run without --restart".into(),
             ));
         }
-        if resume.is_some() && (!case.bodies.is_empty() || !case.gauges.overtopping.is_empty()) {
-            return Err(SolverError::BadOption(
-                "a case with bodies or overtopping sections cannot be restarted yet (its forces.csv, bodies.csv and overtopping.csv, and a floating body's motion, are not in the checkpoint): run without --restart".into(),
-            ));
-        }
         let gauges = match resume {
             None => {
                 let mut g = Gauges::new(dir, &case.gauges, sample, domain, swl, csv)?;
-                g.structures(dir, &case.bodies, case.counts.total, csv)?;
+                g.structures(dir, &case.bodies, case.counts.total, csv, None)?;
                 g
             }
-            Some(c) => Gauges::resume(
-                dir,
-                &case.gauges,
-                sample,
-                domain,
-                swl,
-                c.gauge_len,
-                c.gauge_next,
-                csv,
-            )?,
+            Some(c) => {
+                let mut g = Gauges::resume(
+                    dir,
+                    &case.gauges,
+                    sample,
+                    domain,
+                    swl,
+                    c.gauge_len,
+                    c.gauge_next,
+                    csv,
+                )?;
+                let (bodies, total) = (&case.bodies, case.counts.total);
+                g.structures(dir, bodies, total, csv, Some(&c.structures))?;
+                g
+            }
         };
         Ok(Self {
             outputs,
