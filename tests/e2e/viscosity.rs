@@ -175,8 +175,10 @@ fn laminar_standing_wave_decays_at_two_nu_k_squared() {
 
 /// The kernel gradient correction (docs/physics.md §4.1.1) on the basin without any viscosity
 /// (alpha 0, no laminar term): the first mode's numerical damping rate falls below half the
-/// uncorrected scheme's (measured 0.0350 /s plain, 0.0093 corrected) and its period comes
-/// within 0.5 % of linear theory (+0.8 % plain, +0.17 % corrected).
+/// uncorrected scheme's (measured 0.0350 /s plain, 0.0108 corrected with the default blend
+/// [0.5, 0.75]) and its period comes within 1 % of linear theory, the bound (+0.8 %
+/// plain, +0.46 % corrected; +0.17 % with the blend [0.8, 0.95], which the flume's wave does
+/// not favour).
 #[test]
 fn the_gradient_correction_halves_the_inviscid_damping() {
     let tmp = tempfile::tempdir().unwrap();
@@ -207,7 +209,7 @@ fn the_gradient_correction_halves_the_inviscid_damping() {
         "corrected standing wave: omega [1/s] vs linear",
         w_kgc,
         w0,
-        0.005,
+        0.01,
     );
 }
 

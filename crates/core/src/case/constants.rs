@@ -178,7 +178,7 @@ impl Default for Constants {
             shifting_coef: 2.0,
             shifting_surface: 1.5,
             gradient_correction: GradientCorrection::None,
-            kgc_blend: [0.8, 0.95],
+            kgc_blend: [0.5, 0.75],
             density_diffusion: DensityDiffusion::None,
             delta: 0.1,
             hswl: None,
