@@ -74,20 +74,28 @@ fn shape_key(b: &BodySpec) -> &'static str {
     }
 }
 
-/// A warning for floating bodies under mDBC with `slip: wall` (the default): in that mode the
-/// fluid's force on a submerged body swings by more than its weight and a neutral box rises
-/// (1.4 dp in 2 s at coefsound 10); `no_slip` keeps it within 0.3 dp (docs/results/README.md).
-pub fn mdbc_wall_slip_warning(case: &CaseFile) -> Option<String> {
-    use flume_core::case::{BodyMotion, BoundaryCondition, Slip};
+/// Warnings for floating bodies under settings that upset their loads
+/// (docs/results/README.md): mDBC with `slip: wall` (the default), in which the fluid's force on
+/// a submerged body swings by more than its weight and a neutral box rises (1.4 dp in 2 s at
+/// coefsound 10; `no_slip` keeps it within 0.3 dp); and the kernel gradient correction, which
+/// shifts a body's buoyancy by about 0.2 % of its weight (a neutral box sinks 4.6 dp in 2 s
+/// with DBC, against 0.75 dp without it; with mDBC it rises 8 dp and tilts).
+pub fn floating_warnings(case: &CaseFile) -> Vec<String> {
+    use flume_core::case::{BodyMotion, BoundaryCondition, GradientCorrection, Slip};
     let c = &case.constants;
     let floating = case
         .bodies()
         .1
         .iter()
         .any(|b| b.motion == BodyMotion::Floating);
-    (floating && c.boundary == BoundaryCondition::Mdbc && c.slip == Slip::Wall).then(|| {
-        "floating bodies with mDBC and `constants.slip: wall`: the body's force is noisy in that mode (a neutral box rises 1.4 dp in 2 s); `slip: no_slip` keeps it within 0.3 dp (docs/results/README.md)".to_string()
-    })
+    let mut out = Vec::new();
+    if floating && c.boundary == BoundaryCondition::Mdbc && c.slip == Slip::Wall {
+        out.push("floating bodies with mDBC and `constants.slip: wall`: the body's force is noisy in that mode (a neutral box rises 1.4 dp in 2 s); `slip: no_slip` keeps it within 0.3 dp (docs/results/README.md)".to_string());
+    }
+    if floating && c.gradient_correction == GradientCorrection::Kgc {
+        out.push("floating bodies with `constants.gradient_correction: kgc`: the correction shifts a body's buoyancy by about 0.2 % of its weight (a neutral box sinks 4.6 dp in 2 s with DBC, 0.75 dp without the correction); leave it at `none` for floating bodies (docs/results/README.md)".to_string());
+    }
+    out
 }
 
 /// Checks each body against what was filled and where it must lie (`within`: the domain
@@ -222,6 +230,24 @@ mod tests {
     }
 
     const BLOCK: &str = "    - name: block\n      box: {min: [0.4, 0.0], max: [0.5, 0.3]}\n";
+
+    /// A floating box with the kernel gradient correction is warned of (its buoyancy), and one
+    /// without it, or a fixed body with it, is not.
+    #[test]
+    fn the_correction_with_a_floating_body_is_warned_of() {
+        let float = "    - name: box\n      box: {min: [0.1, 0.22], max: [0.2, 0.3]}\n      motion: floating\n      density: 500\n";
+        let kgc = "constants: {gradient_correction: kgc}\n";
+        let warned = |text: &str| {
+            gen(text)
+                .unwrap()
+                .warnings
+                .iter()
+                .any(|w| w.contains("gradient_correction: kgc") && w.contains("buoyancy"))
+        };
+        assert!(warned(&tank(float, kgc)));
+        assert!(!warned(&tank(float, "")));
+        assert!(!warned(&tank(BLOCK, kgc)));
+    }
 
     #[test]
     fn a_body_is_filled_and_recorded() {

@@ -149,9 +149,7 @@ pub fn generate_with(
         None => (None, None, 0.0),
     };
     bodies::add(case, &mut scene, file, text)?;
-    if let Some(w) = bodies::mdbc_wall_slip_warning(case) {
-        warnings.push(w);
-    }
+    warnings.extend(bodies::floating_warnings(case));
     let hswl = c.hswl.unwrap_or(hswl_geom);
     let mut constants = c.clone();
     constants.coefh = Some(coefh);
