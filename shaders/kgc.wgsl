@@ -7,12 +7,13 @@
 // truncated support keeps the plain gradient); boundary particles keep L = I. Written as
 // (xx, xz, zz, 0) per sorted particle for the interaction pass that follows.
 
+// the matrices written here; then the sort's output, as the interaction pass reads it
+@group(0) @binding(7) var<storage, read_write> kgc: array<vec4<f32>>;
 @group(0) @binding(1) var<uniform> S: Step;
 @group(0) @binding(3) var<storage, read> hot0: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read> hot1: array<vec2<f32>>;
 @group(0) @binding(5) var<storage, read> skey: array<u32>;
 @group(0) @binding(6) var<storage, read> starts: array<u32>;
-@group(0) @binding(7) var<storage, read_write> kgc: array<vec4<f32>>;
 
 // L from M = (xx, xz, zz) and the blend on M's least eigenvalue (kgc::correction).
 fn correction(m: vec3<f32>) -> vec3<f32> {

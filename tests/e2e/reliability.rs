@@ -76,6 +76,26 @@ fn signal(child: &Child, sig: &str, times: usize) {
     assert!(ok.success());
 }
 
+/// Runs the solver on `dir` on one thread, checkpoints every 0.05 simulated s, and SIGKILLs it
+/// once its newest checkpoint satisfies `ready`; returns that checkpoint.
+fn kill_after_checkpoint(
+    dir: &CaseDir,
+    ready: impl Fn(&solver::checkpoint::Checkpoint) -> bool,
+) -> solver::checkpoint::Checkpoint {
+    let args = ["--threads", "1", "--checkpoint-every", "0.05"];
+    let mut child = spawn(dir, &[&args[..], &["--checkpoint-wall", "0"]].concat());
+    let ck = dir.checkpoint_dir();
+    let newest = || {
+        solver::checkpoint::list(&ck)
+            .first()
+            .and_then(|(_, p)| solver::checkpoint::read(p).ok())
+    };
+    wait_for(&mut child, || newest().is_some_and(|c| ready(&c)));
+    child.kill().unwrap();
+    child.wait().unwrap();
+    newest().expect("the checkpoint it waited for")
+}
+
 /// Every output of `b` equals `a`'s byte for byte (frames, series, gauges, removal log), the
 /// run log apart from its wall-time column.
 fn assert_same_outputs(a: &CaseDir, b: &CaseDir) {
@@ -127,23 +147,7 @@ fn sigkill_then_restart_equals_the_uninterrupted_run_bitwise() {
     let reference = reference();
     let tmp = tempfile::tempdir().unwrap();
     let dir = generate(tmp.path(), "killed", &dam());
-    let mut child = spawn(
-        &dir,
-        &[
-            "--threads",
-            "1",
-            "--checkpoint-every",
-            "0.05",
-            "--checkpoint-wall",
-            "0",
-        ],
-    );
-    let ck = dir.checkpoint_dir();
-    wait_for(&mut child, || {
-        solver::checkpoint::list(&ck).iter().any(|(s, _)| *s > 0)
-    });
-    child.kill().unwrap();
-    child.wait().unwrap();
+    let c = kill_after_checkpoint(&dir, |c| c.steps > 0);
     // what is there under a final name is whole
     let series = read_series(&dir.series()).unwrap();
     assert!(series.len() < 16, "killed after the end");
@@ -151,8 +155,6 @@ fn sigkill_then_restart_equals_the_uninterrupted_run_bitwise() {
         read_frame(&dir.frame(i)).unwrap();
     }
     assert!(!dir.gauges_dir().join("elevation.csv").exists());
-    let (_, c) = solver::checkpoint::list(&ck)[0].clone();
-    let c = solver::checkpoint::read(&c).unwrap();
     assert!(c.time > 0.0 && c.time < 0.3);
 
     let err = solve_on_2_threads(&dir, &["--restart"], tmp.path());
@@ -716,29 +718,8 @@ fn a_run_with_a_floating_body_and_overtopping_restarts_bitwise() {
     let reference = generate(tmp.path(), "dropped_ref", &dropped_box());
     solve_on_2_threads(&reference, &["--quiet"], tmp.path());
     let dir = generate(tmp.path(), "dropped_killed", &dropped_box());
-    let mut child = spawn(
-        &dir,
-        &[
-            "--threads",
-            "1",
-            "--checkpoint-every",
-            "0.05",
-            "--checkpoint-wall",
-            "0",
-        ],
-    );
     // a checkpoint once the box has hit the water and the sections count (t >= 0.15 s)
-    let ck = dir.checkpoint_dir();
-    wait_for(&mut child, || {
-        solver::checkpoint::list(&ck)
-            .first()
-            .and_then(|(_, p)| solver::checkpoint::read(p).ok())
-            .is_some_and(|c| c.time >= 0.15)
-    });
-    child.kill().unwrap();
-    child.wait().unwrap();
-    let (_, c) = solver::checkpoint::list(&ck)[0].clone();
-    let c = solver::checkpoint::read(&c).unwrap();
+    let c = kill_after_checkpoint(&dir, |c| c.time >= 0.15);
     assert!(c.time >= 0.15 && c.time < 0.3, "{}", c.time);
     assert!(
         c.structures.sections.iter().any(|s| s.0 != 0.0),

@@ -311,6 +311,15 @@ impl SideBySide {
     }
 }
 
+/// Each id's slot in `ids` (`usize::MAX` for ids below `n` it does not hold).
+pub(crate) fn slots_by_id(ids: &[u32], n: usize) -> Vec<usize> {
+    let mut at = vec![usize::MAX; n];
+    for (s, &id) in ids.iter().enumerate() {
+        at[id as usize] = s;
+    }
+    at
+}
+
 /// Runs `steps` steps on the CPU and the GPU backend side by side, each choosing its own dt
 /// from its own reductions, without a paddle; panics on a blow-up.
 pub(crate) fn side_by_side(
@@ -339,10 +348,7 @@ pub(crate) fn side_by_side(
     cpu.download(Selection::All, &mut hc);
     g.download(Selection::All, &mut hg);
     assert_eq!(hg.set.len(), hc.set.len());
-    let mut at = vec![usize::MAX; n_ids];
-    for (s, &id) in hg.set.id.iter().enumerate() {
-        at[id as usize] = s;
-    }
+    let at = slots_by_id(&hg.set.id, n_ids);
     SideBySide {
         worst_dt,
         steps,

@@ -54,30 +54,47 @@ fn abs_sums(cpu: &CpuBackend, p: &SimParams) -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// The GPU's rates (sorted order), downloaded particles' ids and stage maxima after one pass
-/// on `set` with `p`, and the CPU backend after the same pass.
-#[allow(clippy::type_complexity)]
+/// The paddle of these tests: displaced and moving, so that its particles' velocity counts.
+const PADDLE: PaddleKinematics = PaddleKinematics {
+    displacement: 0.004,
+    velocity: -0.2,
+    acceleration: 0.0,
+};
+
+/// One pass on `set` with `p` on both backends.
+struct Both {
+    /// The GPU's rates, in its (sorted) order.
+    rates: Vec<([f32; 2], f32)>,
+    /// The GPU's slot of each particle id.
+    at: Vec<usize>,
+    /// The GPU's and the CPU's stage maxima.
+    gs: StageStats,
+    cs: StageStats,
+    /// The CPU backend after its pass.
+    cpu: CpuBackend,
+}
+
 fn both_rates(
     gpu: &crate::gpu::Gpu,
     set: &flume_core::particles::ParticleSet,
     p: SimParams,
-    paddle: PaddleKinematics,
-) -> (
-    Vec<([f32; 2], f32)>,
-    Vec<u32>,
-    StageStats,
-    CpuBackend,
-    StageStats,
-) {
-    let mut cpu = CpuBackend::new(set, p, paddle).unwrap();
+) -> Both {
+    let mut cpu = CpuBackend::new(set, p, PADDLE).unwrap();
     let cs = cpu.compute_rates();
-    let mut g = GpuBackend::with_gpu(gpu.clone(), set, p, paddle).unwrap();
+    let mut g = GpuBackend::with_gpu(gpu.clone(), set, p, PADDLE).unwrap();
     let gs = g.compute_rates().unwrap();
     let rates = g.rates().unwrap();
     let mut host = HostParticles::default();
     g.download(Selection::All, &mut host);
     assert_eq!(host.set.len(), set.len());
-    (rates, host.set.id.clone(), gs, cpu, cs)
+    let at = crate::gpu::tests::slots_by_id(&host.set.id, set.len());
+    Both {
+        rates,
+        at,
+        gs,
+        cs,
+        cpu,
+    }
 }
 
 /// The kernel gradient correction (docs/physics.md §4.1.1) on the GPU against the CPU: the
@@ -90,25 +107,16 @@ fn kgc_interaction_matches_cpu() {
     let Some(gpu) = gpu_or_skip("kgc_interaction_matches_cpu") else {
         return;
     };
-    const K: f64 = 16.0;
-    let eps = f32::EPSILON as f64;
     let (set, mut p) = jittered_tank(0.01, 40, 30, 2);
+    let (tol, eps) = (16.0, f32::EPSILON as f64);
     p.diffusion = DensityDiffusion::Fourtakas;
     p.alpha = 0.01;
-    let paddle = PaddleKinematics {
-        displacement: 0.004,
-        velocity: -0.2,
-        acceleration: 0.0,
-    };
-    let mut plain = CpuBackend::new(&set, p, paddle).unwrap();
+    let mut plain = CpuBackend::new(&set, p, PADDLE).unwrap();
     plain.compute_rates();
     p.kgc = Some([0.5, 0.75]);
-    let (rates, ids, gs, cpu, cs) = both_rates(&gpu, &set, p, paddle);
-    let mut at = vec![usize::MAX; set.len()];
-    for (s, &id) in ids.iter().enumerate() {
-        at[id as usize] = s;
-    }
-    let bounds = abs_sums(&cpu, &p);
+    let both = both_rates(&gpu, &set, p);
+    let (rates, at, cpu) = (&both.rates, &both.at, &both.cpu);
+    let bounds = abs_sums(cpu, &p);
     let (ace, drho) = cpu.rates();
     let (plain_ace, _) = plain.rates();
     let (mut worst, mut moved) = (0.0f64, 0.0f64);
@@ -119,12 +127,12 @@ fn kgc_interaction_matches_cpu() {
             let e = (ga[k] as f64 - ace[c][k] as f64).abs();
             worst = worst.max(e / bound);
             assert!(
-                e <= K * bound + 1e-30,
+                e <= tol * bound + 1e-30,
                 "a[{k}] of {}: GPU {} vs CPU {} (bound {})",
                 q.id,
                 ga[k],
                 ace[c][k],
-                K * bound
+                tol * bound
             );
         }
         // the particles were sorted alike (same state, same cell list)
@@ -136,10 +144,11 @@ fn kgc_interaction_matches_cpu() {
         assert!(er <= 8.0 * eps * bounds[c].1 + 1e-30, "drho of {}", q.id);
     }
     let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1e-12);
+    let (gs, cs) = (both.gs, both.cs);
     assert!(rel(gs.ace_max, cs.ace_max) < 1e-5, "{gs:?} vs {cs:?}");
     println!("kgc: worst |GPU-CPU| / (eps sum|term|) {worst:.2}; the correction moves a by up to {moved:.0} of it");
     assert!(
-        moved > 50.0 * K,
+        moved > 50.0 * tol,
         "the correction changes the rates by only {moved:.1} eps sum|term|"
     );
 }
@@ -169,25 +178,15 @@ fn interaction_matches_cpu() {
         p.viscosity = viscosity;
         // strong enough to be seen beside the pressure term
         p.nu = 0.01;
-        let paddle = PaddleKinematics {
-            displacement: 0.004,
-            velocity: -0.2,
-            acceleration: 0.0,
-        };
-        let mut cpu = CpuBackend::new(&set, p, paddle).unwrap();
-        let cs = cpu.compute_rates();
-        let mut g = GpuBackend::with_gpu(gpu.clone(), &set, p, paddle).unwrap();
-        let gs = g.compute_rates().unwrap();
-        let rates = g.rates().unwrap();
-        let mut host = HostParticles::default();
-        g.download(Selection::All, &mut host);
-        assert_eq!(host.set.len(), set.len());
+        let Both {
+            rates,
+            at,
+            gs,
+            cs,
+            cpu,
+        } = both_rates(&gpu, &set, p);
         let (ace, drho) = cpu.rates();
         let bounds = abs_sums(&cpu, &p);
-        let mut at = vec![usize::MAX; set.len()];
-        for (s, &id) in host.set.id.iter().enumerate() {
-            at[id as usize] = s;
-        }
         let (mut worst_a, mut worst_r) = (0.0f64, 0.0f64);
         for (c, q) in cpu.particles().iter().enumerate() {
             let s = at[q.id as usize];

@@ -17,18 +17,13 @@ use super::*;
 /// The identity, [xx, xz, zz]: the matrix of a particle the correction leaves alone.
 pub(super) const IDENTITY: [f32; 3] = [1.0, 0.0, 1.0];
 
-/// M of fluid particle `i` in cell (cx, cz): [xx, xz, zz] (symmetric: grad W lies along r).
+/// M of fluid particle `i`: [xx, xz, zz] (symmetric: grad W lies along r).
 /// Plain loops and no closures, as in the interaction's walk, so that [`chunk_avx2`] compiles
 /// it for AVX2.
 #[inline(always)]
-fn matrix<const AVX: bool>(
-    i: usize,
-    cx: usize,
-    cz: usize,
-    cells: &CellList,
-    hot: &Lanes,
-    k: &Consts,
-) -> [f32; 3] {
+fn matrix<const AVX: bool>(i: usize, cells: &CellList, hot: &Lanes, k: &Consts) -> [f32; 3] {
+    let c = hot.cell[i] as usize;
+    let (cx, cz) = (c % cells.nx, c / cells.nx);
     let me = Me {
         o: [hot.x[i], hot.z[i]],
         col: hot.col[i],
@@ -42,18 +37,15 @@ fn matrix<const AVX: bool>(
     let (z0, z1, x0, x1) = around(cells, cx, cz);
     for z in z0..=z1 {
         let (az, r) = row(cells, k, (me.o[1], cz), z, (x0, x1));
-        let mut base = r.start;
-        while base < r.end {
+        for base in r.clone().step_by(L) {
             let rem = lanes_left(r.end - base);
             #[cfg(target_arch = "x86_64")]
             if AVX {
                 // SAFETY: AVX is true only in `chunk_avx2`, run where the CPU has AVX2.
-                unsafe { simd::moments(base, rem, az, &me, hot, k, &mut acc) };
-                base += L;
+                unsafe { simd::moments(&me, hot, k, base, rem, az, &mut acc) };
                 continue;
             }
-            moments(base, rem, az, &me, hot, k, &mut acc);
-            base += L;
+            moments(&me, hot, k, base, rem, az, &mut acc);
         }
     }
     let (mut sxx, mut sxz, mut szz) = (0.0f32, 0.0f32, 0.0f32);
@@ -76,7 +68,7 @@ struct Moments {
 /// M's terms of the [`L`] candidates from `base` (as [`super::pairs`]: those beyond 2h or
 /// beyond `rem` add nothing): the portable form, [`simd::moments`] the AVX2 one.
 #[inline(always)]
-fn moments(base: usize, rem: f32, az: f32, me: &Me, hot: &Lanes, k: &Consts, acc: &mut Moments) {
+fn moments(me: &Me, hot: &Lanes, k: &Consts, base: usize, rem: f32, az: f32, acc: &mut Moments) {
     let (dx, dz, r2) = rel(me, az, base, hot, k);
     let irho = load(&hot.irho, base);
     for l in 0..L {
@@ -101,12 +93,12 @@ mod simd {
     /// See [`super::moments`].
     #[target_feature(enable = "avx2")]
     pub(super) unsafe fn moments(
-        base: usize,
-        rem: f32,
-        az: f32,
         me: &Me,
         hot: &Lanes,
         k: &Consts,
+        base: usize,
+        rem: f32,
+        az: f32,
         acc: &mut Moments,
     ) {
         let xb = _mm256_loadu_ps(load(&hot.x, base).as_ptr());
@@ -161,9 +153,7 @@ fn chunk<const AVX: bool>(
     for (j, o) in out.iter_mut().enumerate() {
         let i = first + j;
         *o = if hot.fluid[i] == 1.0 {
-            let c = hot.cell[i] as usize;
-            let m = matrix::<AVX>(i, c % cells.nx, c / cells.nx, cells, hot, k);
-            correction(m, k.kgc_lo, k.kgc_hi)
+            correction(matrix::<AVX>(i, cells, hot, k), k.kgc_lo, k.kgc_hi)
         } else {
             IDENTITY
         };
@@ -230,8 +220,7 @@ mod tests {
     use crate::cpu::CpuBackend;
     use crate::motion::PaddleKinematics;
     use crate::step::{Consts, SimParams};
-    use flume_core::case::BoxSpec;
-    use flume_core::particles::{Kind, ParticleSet};
+    use flume_core::{case::BoxSpec, particles::Kind, particles::ParticleSet};
 
     /// The matrices of a jittered block over a bed (the interaction tests' setup) against a
     /// brute-force sum over all pairs in f64: L within 1e-4 (M's entries are about 1, and the
@@ -239,11 +228,7 @@ mod tests {
     /// within 1e-6 of each other (the same operations, summed in the same order).
     #[test]
     fn the_matrices_match_brute_force() {
-        let domain = BoxSpec {
-            min: [0.0, 0.0],
-            max: [1.2, 0.8],
-        };
-        let mut p = SimParams::for_test(0.02, 0.5, 10.0, domain);
+        let mut p = super::super::tests::params();
         p.kgc = Some([0.5, 0.75]);
         let (cells, hot, parts) = super::super::tests::setup(&p);
         let k = Consts::new(&p, &crate::step::Grid::new(&p));

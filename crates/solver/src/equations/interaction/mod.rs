@@ -756,6 +756,50 @@ mod tests {
         (cells, hot, sorted)
     }
 
+    /// The tests' parameters: dp 0.02 in a 1.2 m x 0.8 m domain.
+    pub(super) fn params() -> SimParams {
+        let domain = BoxSpec {
+            min: [0.0, 0.0],
+            max: [1.2, 0.8],
+        };
+        SimParams::for_test(0.02, 0.5, 10.0, domain)
+    }
+
+    /// [`setup`] and one pass over it (with the shifting sums, the matrices afresh).
+    struct Passed {
+        cells: CellList,
+        hot: Hot,
+        k: Consts,
+        st: PassStats,
+        ace: Vec<[f32; 2]>,
+        drho: Vec<f32>,
+        parts: Vec<([f64; 2], f64, [f64; 2], bool)>,
+    }
+
+    fn setup_and_pass(p: &SimParams) -> Passed {
+        let (cells, mut hot, parts) = setup(p);
+        let k = Consts::new(p, &crate::step::Grid::new(p));
+        let n = parts.len();
+        let (mut ace, mut drho, mut sh) = (vec![[0.0; 2]; n], vec![0.0; n], vec![[0.0; 3]; n]);
+        let st = interact(
+            &cells,
+            &mut hot,
+            &k,
+            out(&mut ace, &mut drho, &mut sh),
+            true,
+            Matrices::New,
+        );
+        Passed {
+            cells,
+            hot,
+            k,
+            st,
+            ace,
+            drho,
+            parts,
+        }
+    }
+
     /// The pass by brute force over all pairs in f64 (the formulas of the module's header).
     fn reference(p: &SimParams, parts: &[([f64; 2], f64, [f64; 2], bool)]) -> Vec<([f64; 2], f64)> {
         let kern = flume_core::kernel::Wendland::new(p.h);
@@ -827,32 +871,17 @@ mod tests {
     /// largest acceleration) for the comparison to mean something; AVX2 against SSE2 bit for bit.
     #[test]
     fn laminar_term_matches_brute_force() {
-        let domain = BoxSpec {
-            min: [0.0, 0.0],
-            max: [1.2, 0.8],
-        };
-        let mut p = SimParams::for_test(0.02, 0.5, 10.0, domain);
+        let mut p = params();
         p.alpha = 0.0;
         p.nu = 0.02;
         let rates = |p: &SimParams| {
-            let (cells, mut hot, parts) = setup(p);
-            let k = Consts::new(p, &crate::step::Grid::new(p));
-            let n = parts.len();
-            let (mut ace, mut drho, mut sh) = (vec![[0.0; 2]; n], vec![0.0; n], vec![[0.0; 3]; n]);
-            interact(
-                &cells,
-                &mut hot,
-                &k,
-                out(&mut ace, &mut drho, &mut sh),
-                true,
-                Matrices::New,
-            );
+            let r = setup_and_pass(p);
             #[cfg(target_arch = "x86_64")]
             if std::arch::is_x86_feature_detected!("avx2") {
-                let (_, a2, d2) = sse2_rates(&cells, &hot, &k);
-                assert!(a2 == ace && d2 == drho, "SSE2 and AVX2 differ");
+                let (_, a2, d2) = sse2_rates(&r.cells, &r.hot, &r.k);
+                assert!(a2 == r.ace && d2 == r.drho, "SSE2 and AVX2 differ");
             }
-            (ace, reference(p, &parts))
+            (r.ace, reference(p, &r.parts))
         };
         let (plain, want_plain) = rates(&p);
         for form in [
@@ -901,33 +930,20 @@ mod tests {
     /// against the SSE2 one bit for bit.
     #[test]
     fn pass_matches_brute_force_and_avx2_matches_sse2() {
-        let domain = BoxSpec {
-            min: [0.0, 0.0],
-            max: [1.2, 0.8],
-        };
         for diffusion in [
             DensityDiffusion::None,
             DensityDiffusion::Molteni,
             DensityDiffusion::Fourtakas,
             DensityDiffusion::FourtakasFull,
         ] {
-            let mut p = SimParams::for_test(0.02, 0.5, 10.0, domain);
+            let mut p = params();
             p.alpha = 0.2;
             p.diffusion = diffusion;
-            let (cells, mut hot, parts) = setup(&p);
-            let k = Consts::new(&p, &crate::step::Grid::new(&p));
+            let r = setup_and_pass(&p);
+            let (st, ace, drho, parts) = (r.st, &r.ace, &r.drho, &r.parts);
             let n = parts.len();
-            let (mut ace, mut drho, mut sh) = (vec![[0.0; 2]; n], vec![0.0; n], vec![[0.0; 3]; n]);
-            let st = interact(
-                &cells,
-                &mut hot,
-                &k,
-                out(&mut ace, &mut drho, &mut sh),
-                true,
-                Matrices::New,
-            );
             assert!(!st.nonfinite && st.visc_max > 0.0);
-            let want = reference(&p, &parts);
+            let want = reference(&p, parts);
             let amax = want
                 .iter()
                 .map(|w| w.0[0].hypot(w.0[1]))
@@ -953,10 +969,10 @@ mod tests {
             }
             #[cfg(target_arch = "x86_64")]
             if std::arch::is_x86_feature_detected!("avx2") {
-                let (st2, a2, d2) = sse2_rates(&cells, &hot, &k);
+                let (st2, a2, d2) = sse2_rates(&r.cells, &r.hot, &r.k);
                 assert_eq!(st, st2);
                 assert!(
-                    a2 == ace && d2 == drho,
+                    &a2 == ace && &d2 == drho,
                     "{diffusion:?}: SSE2 and AVX2 differ"
                 );
             }
