@@ -24,6 +24,9 @@ struct Body {
 @group(0) @binding(7) var<storage, read> bodies: array<Body>;
 @group(0) @binding(8) var<storage, read_write> per: array<vec4<f32>>;
 @group(0) @binding(9) var<storage, read_write> out: array<vec4<f32>>;
+// the kernel gradient correction's L (xx, xz, zz, 0) of the last pass (kgc.wgsl), read where
+// K.kgc_hi > 0
+@group(0) @binding(10) var<storage, read> kgc: array<vec4<f32>>;
 
 @compute @workgroup_size(256)
 fn forces(inv: Invocation) {
@@ -73,7 +76,14 @@ fn forces(inv: Invocation) {
                 let dv = vec2<f32>(h0.z - vb.x, h0.w - vb.y);
                 let inv_r2e = 1.0 / (r2 + K.eta2);
                 let dot_rr2 = (dv.x * r.x + dv.y * r.y) * inv_r2e;
-                let term = momentum_term((hot1[a].y + pb) * (1.0 / ra) * irb, dot_rr2, ra, rb);
+                var pressure = (hot1[a].y + pb) * (1.0 / ra) * irb;
+                if (K.kgc_hi > 0.0) {
+                    // the pressure part along (L_a + L_b)/2 grad W, L_b = I (interact.wgsl)
+                    let sm = 0.5 * (kgc[a].xyz + vec3<f32>(1.0, 0.0, 1.0));
+                    f += pressure * fac * vec2<f32>(sm.x * r.x + sm.y * r.y, sm.y * r.x + sm.z * r.y);
+                    pressure = 0.0;
+                }
+                let term = momentum_term(pressure, dot_rr2, ra, rb);
                 f += term * fac * r;
                 let lam = lo_shao_factor(fac * r2, inv_r2e, ra, rb);
                 if (lam != 0.0) {

@@ -78,8 +78,8 @@ fn shape_key(b: &BodySpec) -> &'static str {
 /// (docs/results/README.md): mDBC with `slip: wall` (the default), in which the fluid's force on
 /// a submerged body swings by more than its weight and a neutral box rises (1.4 dp in 2 s at
 /// coefsound 10; `no_slip` keeps it within 0.3 dp); and the kernel gradient correction, which
-/// shifts a body's buoyancy by about 0.2 % of its weight (a neutral box sinks 4.6 dp in 2 s
-/// with DBC, against 0.75 dp without it; with mDBC it rises 8 dp and tilts).
+/// shifts a body's buoyancy by about 0.1 % of its weight (a neutral box sinks 2.3 dp in 2 s
+/// with DBC, against 0.75 dp without it; with mDBC it rises 4 dp and tilts).
 pub fn floating_warnings(case: &CaseFile) -> Vec<String> {
     use flume_core::case::{BodyMotion, BoundaryCondition, GradientCorrection, Slip};
     let c = &case.constants;
@@ -93,7 +93,7 @@ pub fn floating_warnings(case: &CaseFile) -> Vec<String> {
         out.push("floating bodies with mDBC and `constants.slip: wall`: the body's force is noisy in that mode (a neutral box rises 1.4 dp in 2 s); `slip: no_slip` keeps it within 0.3 dp (docs/results/README.md)".to_string());
     }
     if floating && c.gradient_correction == GradientCorrection::Kgc {
-        out.push("floating bodies with `constants.gradient_correction: kgc`: the correction shifts a body's buoyancy by about 0.2 % of its weight (a neutral box sinks 4.6 dp in 2 s with DBC, 0.75 dp without the correction); leave it at `none` for floating bodies (docs/results/README.md)".to_string());
+        out.push("floating bodies with `constants.gradient_correction: kgc`: the correction shifts a body's buoyancy by about 0.1 % of its weight (a neutral box sinks 2.3 dp in 2 s with DBC, 0.75 dp without the correction); leave it at `none` for floating bodies (docs/results/README.md)".to_string());
     }
     out
 }

@@ -35,6 +35,7 @@ impl GpuBackend {
             &b.step,
             sorted,
             [&b.parts[0], &b.parts[1]],
+            &b.kgc,
             bodies,
             &self.grid,
         );

@@ -73,6 +73,8 @@ pub(crate) struct Buffers {
     pub(crate) stats: wgpu::Buffer,
     pub(crate) records: wgpu::Buffer,
     pub(crate) stats_staging: wgpu::Buffer,
+    /// The kernel gradient correction's matrices (a placeholder without it).
+    pub(crate) kgc: wgpu::Buffer,
     pub(crate) _other: Vec<wgpu::Buffer>,
 }
 
@@ -694,6 +696,7 @@ impl Backend for GpuBackend {
                     skey: &b.skey,
                 },
                 parts: &b.parts[0],
+                kgc: &b.kgc,
             };
             let origin = self.grid.origin;
             self.loads = Some(crate::equations::loads::gpu::Loads::new(

@@ -247,7 +247,7 @@ pub(super) fn build(
         ),
     };
     let [s0, s1] = stage;
-    let mut other = vec![keys, ranks, s0, s1, shift, kgc];
+    let mut other = vec![keys, ranks, s0, s1, shift];
     other.extend(normals);
     let bufs = Buffers {
         consts,
@@ -261,6 +261,7 @@ pub(super) fn build(
         stats,
         records,
         stats_staging,
+        kgc,
         _other: other,
     };
     (bufs, passes)

@@ -90,12 +90,14 @@ pub struct Floating {
 
 impl Floating {
     /// Builds the passes for `bodies` over the particle buffers `parts` ([0] A, [1] B).
+    #[allow(clippy::too_many_arguments)]
     pub fn new(
         gpu: &Gpu,
         consts: &wgpu::Buffer,
         step: &wgpu::Buffer,
         sorted: Sorted<'_>,
         parts: [&wgpu::Buffer; 2],
+        kgc: &wgpu::Buffer,
         bodies: Vec<RigidBody>,
         grid: &Grid,
     ) -> Self {
@@ -106,6 +108,7 @@ impl Floating {
                 step,
                 sorted,
                 parts: p,
+                kgc,
             };
             Loads::new(gpu, &inp, &at, grid.origin)
         });

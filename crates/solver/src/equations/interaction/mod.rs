@@ -53,6 +53,19 @@ pub struct Hot {
     pub lanes: Lanes,
 }
 
+impl Hot {
+    /// The kernel gradient correction's matrix L = [xx, xz, zz] of sorted particle `i` in the
+    /// last pass (docs/physics.md §4.1.1; the identity without the correction).
+    pub fn correction_matrix(&self, i: usize) -> [f32; 3] {
+        let l = &self.lanes;
+        if i < l.lxx.len() {
+            [l.lxx[i], l.lxz[i], l.lzz[i]]
+        } else {
+            kgc::IDENTITY
+        }
+    }
+}
+
 /// Lanes of the SIMD loop over candidates.
 pub const L: usize = 8;
 

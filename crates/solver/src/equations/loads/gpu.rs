@@ -12,7 +12,11 @@ pub const SOURCE: &str = shader!("loads.wgsl");
 
 /// Bindings: consts, step (uniforms); hot0, hot1, sorted keys, starts, particles A, bodies
 /// (read); per-particle loads, per-body sums.
-pub const SLOTS: [Slot; 10] = slots(2, 6);
+pub const SLOTS: [Slot; 11] = {
+    let mut s = slots(2, 6);
+    s[10] = Slot::Read;
+    s
+};
 
 /// The host mirror of WGSL `Body`.
 #[repr(C)]
@@ -41,6 +45,8 @@ pub struct Inputs<'a> {
     pub sorted: Sorted<'a>,
     /// The particles in sorted order (buffer A between steps).
     pub parts: &'a wgpu::Buffer,
+    /// The kernel gradient correction's matrices of the last pass (a placeholder without it).
+    pub kgc: &'a wgpu::Buffer,
 }
 
 /// The two pipelines, their bind group and buffers, for one set of bodies.
@@ -89,7 +95,7 @@ impl Loads {
         let s = inp.sorted;
         let buffers = [
             inp.consts, inp.step, s.hot0, s.hot1, s.skey, s.starts, inp.parts, &table_buf, &per,
-            &out,
+            &out, inp.kgc,
         ];
         let bind = [
             forces.bind(gpu, "loads forces", &buffers),

@@ -1,6 +1,7 @@
 //! The loads pass on the GPU against its CPU form: the force and moment sums on two bodies of
 //! the jittered tank (the bed's top layer; the side walls' inner layers, fixed and moving
-//! particles alike) at the uploaded state and after one step, with DBC and with mDBC.
+//! particles alike) at the uploaded state and after one step, with DBC, with mDBC and with the
+//! kernel gradient correction.
 
 use super::{Load, LoadBody};
 use crate::cpu::CpuBackend;
@@ -99,4 +100,40 @@ fn loads_match_cpu_with_mdbc() {
     let mut gpu = GpuBackend::with_gpu_normals(gpu, &set, Some(&normals), p, paddle).unwrap();
     let (worst, c) = compare(&mut cpu, &mut gpu, &bodies);
     println!("loads (mDBC): CPU {c:?}, worst |GPU - CPU| / |F| {worst:.2e}");
+}
+
+/// The same with the kernel gradient correction: the loads' pressure part along
+/// (L_a + I)/2 grad W on both backends, within 1e-4 of the largest force component at the
+/// start and 1e-3 after a step (the GPU recomputes the matrices for the corrector, the CPU
+/// keeps the predictor's: their loads after the step differ by M's change over half a step,
+/// measured 1.9e-4; 1.1e-7 at the start).
+#[test]
+fn loads_match_cpu_with_kgc() {
+    let Some(gpu) = gpu_or_skip("loads_match_cpu_with_kgc") else {
+        return;
+    };
+    let (nfx, nfz) = (40, 20);
+    let (set, mut p) = jittered_tank(0.01, nfx, nfz, 5);
+    p.kgc = Some([0.5, 0.75]);
+    let bodies = tank_bodies(&set, (nfx * nfz) as u32, nfz);
+    let paddle = PaddleKinematics::default();
+    let mut cpu = CpuBackend::new(&set, p, paddle).unwrap();
+    let mut gpu = GpuBackend::with_gpu(gpu, &set, p, paddle).unwrap();
+    let (c, g) = (loads(&mut cpu, &bodies), loads(&mut gpu, &bodies));
+    for (stage, tol) in [(0, 1e-4), (1, 1e-3)] {
+        let mut worst = 0.0f64;
+        for (k, (a, b)) in c[stage].iter().zip(&g[stage]).enumerate() {
+            let scale = a.fx.abs().max(a.fz.abs());
+            assert!(scale > 1.0, "body {k}: no load {a:?}");
+            for (x, y, what) in [(a.fx, b.fx, "Fx"), (a.fz, b.fz, "Fz"), (a.m, b.m, "M")] {
+                let e = (x - y).abs() / scale;
+                worst = worst.max(e);
+                assert!(
+                    e < tol,
+                    "stage {stage}, body {k} {what}: GPU {y} vs CPU {x}"
+                );
+            }
+        }
+        println!("loads (kgc), stage {stage}: worst |GPU - CPU| / |F| {worst:.2e}");
+    }
 }

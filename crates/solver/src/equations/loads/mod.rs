@@ -11,6 +11,9 @@
 //! T_ab = (p_a + p_b)/(rho_a rho_b) + Pi_ab,   grad_a W_ab = F_ab r_ab,  r_ab = r_a - r_b
 //! ```
 //!
+//! With the kernel gradient correction (§4.1.1) the pressure part of T_ab acts along
+//! (L_a + I)/2 grad_a W_ab (a body's particles keep L = I), as in the interaction.
+//!
 //! and a body's load is F = sum_b F_b, M = sum_b (x_b - x_p) F_b,z - (z_b - z_p) F_b,x about its
 //! moment point p (positive counter-clockwise with x to the right and z up). The pass runs
 //! only at gauge times and only over the bodies' particles: without bodies it costs nothing.
@@ -47,6 +50,7 @@ pub fn particle_force(i: usize, cells: &CellList, hot: &Hot, k: &Consts) -> [f32
     let (x0, x1) = (cx.saturating_sub(1), (cx + 1).min(cells.nx - 1));
     let lam_mcg = k.lam != 0.0 && k.lam_form == LamForm::Mcg;
     let lam_ls = k.lam != 0.0 && k.lam_form == LamForm::LoShao;
+    let kgc = k.kgc_hi > 0.0;
     let (mut fx, mut fz) = (0.0f32, 0.0f32);
     for z in z0..=z1 {
         let sz = ob[1] - (z as i32 - cz as i32) as f32 * k.cell;
@@ -73,6 +77,14 @@ pub fn particle_force(i: usize, cells: &CellList, hot: &Hot, k: &Consts) -> [f32
             let inv_r2e = 1.0 / (r2 + k.eta2);
             let dot = (dvx * rx + dvz * rz) * inv_r2e;
             let mut term = (hot.press[a] + pb) * ira * irb;
+            if kgc {
+                // the pressure part along (L_a + L_b)/2 grad W, L_b = I (interaction::pairs)
+                let la = hot.correction_matrix(a);
+                let (sxx, sxz, szz) = (0.5 * (la[0] + 1.0), 0.5 * la[1], 0.5 * (la[2] + 1.0));
+                fx += term * (sxx * fac * rx + sxz * fac * rz);
+                fz += term * (sxz * fac * rx + szz * fac * rz);
+                term = 0.0;
+            }
             if dot < 0.0 {
                 term -= k.visc * dot / (ra + rb);
             }
@@ -124,4 +136,53 @@ pub fn body_loads(
         l.m += (p[0] - a[0]) * fz - (p[1] - a[1]) * fx;
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cpu::CpuBackend;
+    use crate::gpu::tests::jittered_tank;
+    use crate::step::backend::Backend;
+    use flume_core::particles::Kind;
+
+    /// The loads are the reaction to what the fluid felt: with every boundary particle of the
+    /// jittered tank in one body, its load equals minus the fluid's total momentum rate
+    /// (the fluid-fluid pair forces cancel), within 1e-5 of the body's weight-scale load, plain
+    /// and with the kernel gradient correction (whose pressure term the loads must share).
+    #[test]
+    fn a_body_of_every_wall_carries_the_fluids_momentum_rate() {
+        let (nfx, nfz) = (40, 20);
+        let (set, p0) = jittered_tank(0.01, nfx, nfz, 5);
+        let nf = (nfx * nfz) as u32;
+        let all = [LoadBody {
+            first_id: nf,
+            count: set.len() as u32 - nf,
+            about: [0.0, 0.0],
+        }];
+        for kgc in [None, Some([0.5, 0.75])] {
+            let mut p = p0;
+            p.kgc = kgc;
+            let mut cpu = CpuBackend::new(&set, p, Default::default()).unwrap();
+            cpu.compute_rates();
+            let (ace, _) = cpu.rates();
+            let mut want = [0.0f64; 2];
+            for (q, a) in cpu.particles().iter().zip(ace) {
+                if q.kind == Kind::Fluid {
+                    want[0] -= p.mass * a[0] as f64;
+                    want[1] -= p.mass * a[1] as f64;
+                }
+            }
+            let got = cpu.body_loads(&all)[0];
+            let scale = want[1].abs();
+            println!(
+                "{kgc:?}: load ({:.4}, {:.4}) N/m, fluid's -m sum a ({:.4}, {:.4})",
+                got.fx, got.fz, want[0], want[1]
+            );
+            assert!(scale > 10.0, "{want:?}");
+            for (g, w) in [(got.fx, want[0]), (got.fz, want[1])] {
+                assert!((g - w).abs() < 1e-5 * scale, "{kgc:?}: load {g} vs {w}");
+            }
+        }
+    }
 }
